@@ -1,0 +1,103 @@
+"""Units at the I/O boundary.
+
+Inside soilshock every number is SI (Pa, kg/m^3, m/s, m, s).  Case files and
+command-line options may give a quantity as a string with a unit
+(``"250 MPa"``, ``"1.36 g/cm^3"``, ``"1 ms"``); a bare number is taken as SI.
+This module converts such values once, at load time, and checks their
+dimension, so that a density given in MPa is an error and not a wrong run.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Annotated, Any
+
+from pydantic import BeforeValidator
+
+#: Name of each physical dimension used by soilshock -> its SI unit.
+SI_UNITS: dict[str, str] = {
+    "density": "kg/m^3",
+    "pressure": "Pa",
+    "velocity": "m/s",
+    "length": "m",
+    "time": "s",
+    "dimensionless": "",
+    "specific_energy": "J/kg",
+}
+
+
+class UnitError(ValueError):
+    """A quantity that cannot be read or has the wrong dimension."""
+
+
+@lru_cache(maxsize=1)
+def _registry():
+    import pint  # imported lazily: pint's start-up is slow and a run needs it once
+
+    return pint.UnitRegistry()
+
+
+def to_si(value: Any, dimension: str) -> float:
+    """Convert ``value`` (number or "number unit" string) to SI for ``dimension``.
+
+    Raises :class:`UnitError` with a message that names the value, the unit and
+    the dimension that was expected.
+    """
+    if dimension not in SI_UNITS:
+        raise KeyError(f"unknown dimension {dimension!r}")
+    if isinstance(value, bool):
+        raise UnitError(f"expected a number or a quantity string, got {value!r}")
+    if isinstance(value, (int, float)):
+        return float(value)
+    if not isinstance(value, str):
+        raise UnitError(f"expected a number or a quantity string such as '1 {SI_UNITS[dimension] or '1'}', "
+                        f"got {type(value).__name__} {value!r}")
+    text = value.strip()
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    ureg = _registry()
+    try:
+        q = ureg.Quantity(text)
+    except Exception as exc:  # pint raises several error types for bad strings
+        raise UnitError(f"cannot read {value!r} as a quantity ({exc.__class__.__name__}); "
+                        f"write a number and a unit, e.g. '1 {SI_UNITS[dimension] or '1'}'") from None
+    si = SI_UNITS[dimension]
+    target = ureg.Unit(si) if si else ureg.dimensionless
+    if q.dimensionality != target.dimensionality:
+        raise UnitError(f"{value!r} is not a {dimension} (expected a unit convertible to "
+                        f"{si or 'a pure number'}, got dimension {q.dimensionality})")
+    mag = q.to(target).magnitude
+    return float(mag)
+
+
+def quantity(dimension: str):
+    """A pydantic ``Annotated[float, ...]`` type that accepts numbers or unit strings."""
+
+    def _convert(v: Any) -> Any:
+        if isinstance(v, (str, int, float)) and not isinstance(v, bool):
+            return to_si(v, dimension)
+        return v  # let pydantic's float validation report the type error
+
+    return Annotated[float, BeforeValidator(_convert)]
+
+
+def quantity_list(dimension: str):
+    """A list of quantities of one dimension."""
+
+    def _convert(v: Any) -> Any:
+        if isinstance(v, list):
+            return [to_si(x, dimension) if isinstance(x, (str, int, float)) and not isinstance(x, bool)
+                    else x for x in v]
+        return v
+
+    return Annotated[list[float], BeforeValidator(_convert)]
+
+
+Density = quantity("density")
+Pressure = quantity("pressure")
+Velocity = quantity("velocity")
+Length = quantity("length")
+Time = quantity("time")
+Dimensionless = quantity("dimensionless")
