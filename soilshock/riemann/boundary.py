@@ -1,0 +1,83 @@
+"""Boundary forms of the decay problem: prescribed normal stress, rigid wall.
+
+A boundary face has the medium on one side only.  ``side = +1``: the medium
+lies to the left of the face (a right boundary) and the wave into it is a
+left-moving one; ``side = -1``: the medium lies to the right (left boundary).
+
+* prescribed normal stress Sigma_b (free surface: Sigma_b = 0): the wave of
+  the medium's side is taken to Sigma = Sigma_b, eqs. (2.10) for the
+  nonlinear decay, Sigma - sigma = +/- Z (U - u) for the linearized one; the
+  boundary carries no shear (T = 0, V from the shear wave).
+* rigid wall (free slip): the decay against the mirror state
+  (rho, -u, s, v, -tau), so that U = 0 and T = 0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..materials import layout as L
+from ..materials.eos import pressure_c2
+from ..materials.strength import longitudinal_speed2
+from . import state as Q
+from .dispatch import decay, LINEARIZED
+from .nonlinear import _max_density, _wave_speeds, density_at_stress, wave_function
+from .shear import shear_impedance
+
+
+@njit(cache=True)
+def stress_boundary(kind, q, mat, side, sigma_b, out):
+    """Decay at a face where the normal stress is prescribed (Sigma = sigma_b)."""
+    rho = q[Q.RHO]
+    rs = q[Q.RHO_STAR]
+    p, c2 = pressure_c2(mat, rho, rs)
+    a2 = longitudinal_speed2(mat, rho, c2)
+    sig0 = q[Q.S] - p
+    flag = Q.FLAG_OK
+    pc = mat[L.P_CUT]
+    if pc > -L.NO_BOUND and sigma_b > -pc:
+        sigma_b = -pc  # the medium cannot be pulled: it leaves the boundary
+        flag = Q.FLAG_SEPARATED
+    if kind == LINEARIZED:
+        z = rho * math.sqrt(a2)
+        U = q[Q.U] + side * (sigma_b - sig0) / z if z > 0.0 else q[Q.U]
+        R = rho + (sig0 - sigma_b) / a2 if a2 > 0.0 else rho
+        head = q[Q.U] - side * math.sqrt(a2)
+        tail = head
+    else:
+        R, ok = density_at_stress(mat, rho, q[Q.S], rs, sigma_b, _max_density(mat, rho))
+        f = wave_function(mat, rho, q[Q.S], rs, R)[0]
+        U = q[Q.U] - side * f
+        head, tail = _wave_speeds(mat, q, R, U, -side)
+    zs = shear_impedance(mat[L.SHEAR_MODULUS], R)
+    out[Q.OUT_U] = U
+    out[Q.OUT_SIGMA] = sigma_b
+    out[Q.OUT_V] = q[Q.V] - side * q[Q.TAU] / zs if zs > 0.0 else q[Q.V]
+    out[Q.OUT_T] = 0.0
+    out[Q.OUT_RL] = R
+    out[Q.OUT_RR] = R
+    out[Q.OUT_UR] = U
+    out[Q.OUT_WL_HEAD] = head
+    out[Q.OUT_WL_TAIL] = tail
+    out[Q.OUT_WR_HEAD] = head
+    out[Q.OUT_WR_TAIL] = tail
+    out[Q.OUT_FLAG] = flag
+    out[Q.OUT_ITER] = 0
+
+
+@njit(cache=True)
+def wall_boundary(kind, q, mat, side, out):
+    """Decay at a rigid free-slip wall, by the mirror state."""
+    m = q.copy()
+    m[Q.U] = -q[Q.U]
+    m[Q.TAU] = -q[Q.TAU]
+    if side > 0:
+        decay(kind, q, m, mat, mat, out)
+    else:
+        decay(kind, m, q, mat, mat, out)
+    out[Q.OUT_U] = 0.0
+    out[Q.OUT_UR] = 0.0
+    out[Q.OUT_T] = 0.0

@@ -1,0 +1,102 @@
+"""Linearized (acoustic) decay of refs [6, 7] of the paper.
+
+Each side is replaced by its acoustic approximation about the initial state:
+longitudinal impedance Z = rho a, a^2 = c^2 + 4 mu/(3 rho) (2.3), so that
+across the left wave  Sigma - sigma1 =  Z1 (U - u1)
+across the right wave Sigma - sigma2 = -Z2 (U - u2)
+(the left-rectangle approximation of the integral in (2.13)).  Rarefaction and
+shock do not differ: both are jumps at u1 - a1 and u2 + a2.  Shear by (2.14)
+with the initial densities.
+
+Tension cut-off: where a side cannot carry tension (``p_cut``), the contact
+normal stress is at most -p_cut; if the sides would need more, they separate.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..materials import layout as L
+from ..materials.eos import pressure_c2
+from ..materials.strength import longitudinal_speed2
+from . import state as Q
+from .shear import shear_decay, shear_impedance
+
+
+@njit(cache=True)
+def contact_tension_limit(matl, matr):
+    """Largest normal stress the contact carries (the tension cut-off), Pa."""
+    lim = L.NO_BOUND
+    for mat in (matl, matr):
+        pc = mat[L.P_CUT]
+        if pc > -L.NO_BOUND and -pc < lim:
+            lim = -pc
+    return lim
+
+
+@njit(cache=True)
+def linearized(ql, qr, matl, matr, out):
+    """Acoustic decay of the discontinuity between states ``ql`` and ``qr``.
+
+    Parameters
+    ----------
+    ql, qr : float64[NQ]
+        Side states (layout :mod:`soilshock.riemann.state`).
+    matl, matr : float64[:]
+        Material parameter vectors.
+    out : float64[NOUT]
+        Result (written).
+    """
+    rl = ql[Q.RHO]
+    rr = qr[Q.RHO]
+    pl, c2l = pressure_c2(matl, rl, ql[Q.RHO_STAR])
+    pr, c2r = pressure_c2(matr, rr, qr[Q.RHO_STAR])
+    a2l = longitudinal_speed2(matl, rl, c2l)
+    a2r = longitudinal_speed2(matr, rr, c2r)
+    al = math.sqrt(a2l)
+    ar = math.sqrt(a2r)
+    zl = rl * al
+    zr = rr * ar
+    sigl = ql[Q.S] - pl
+    sigr = qr[Q.S] - pr
+    ul = ql[Q.U]
+    ur = qr[Q.U]
+    z = zl + zr
+    if z > 0.0:
+        sig = (zl * sigr + zr * sigl + zl * zr * (ur - ul)) / z
+        U = (zl * ul + zr * ur + sigr - sigl) / z
+    else:  # two media without stiffness: nothing propagates
+        sig = 0.5 * (sigl + sigr)
+        U = 0.5 * (ul + ur)
+    UR = U
+    flag = Q.FLAG_OK
+    lim = contact_tension_limit(matl, matr)
+    if sig > lim:
+        sig = lim
+        U = ul + (sig - sigl) / zl if zl > 0.0 else ul
+        UR = ur - (sig - sigr) / zr if zr > 0.0 else ur
+        flag = Q.FLAG_SEPARATED
+    RL = rl + (sigl - sig) / a2l if a2l > 0.0 else rl
+    RR = rr + (sigr - sig) / a2r if a2r > 0.0 else rr
+    if flag == Q.FLAG_SEPARATED:
+        V = ql[Q.V]
+        T = 0.0
+    else:
+        V, T = shear_decay(shear_impedance(matl[L.SHEAR_MODULUS], rl),
+                           shear_impedance(matr[L.SHEAR_MODULUS], rr),
+                           ql[Q.V], qr[Q.V], ql[Q.TAU], qr[Q.TAU])
+    out[Q.OUT_U] = U
+    out[Q.OUT_SIGMA] = sig
+    out[Q.OUT_V] = V
+    out[Q.OUT_T] = T
+    out[Q.OUT_RL] = RL
+    out[Q.OUT_RR] = RR
+    out[Q.OUT_UR] = UR
+    out[Q.OUT_WL_HEAD] = ul - al
+    out[Q.OUT_WL_TAIL] = ul - al
+    out[Q.OUT_WR_HEAD] = ur + ar
+    out[Q.OUT_WR_TAIL] = ur + ar
+    out[Q.OUT_FLAG] = flag
+    out[Q.OUT_ITER] = 0
