@@ -4,7 +4,9 @@ Each side is replaced by its acoustic approximation about the initial state:
 longitudinal impedance Z = rho a, a^2 = c^2 + 4 mu/(3 rho) (2.3), so that
 across the left wave  Sigma - sigma1 =  Z1 (U - u1)
 across the right wave Sigma - sigma2 = -Z2 (U - u2)
-(the left-rectangle approximation of the integral in (2.13)).  Rarefaction and
+(the left-rectangle approximation of the integral in (2.13)).  Densities next
+to the contact from d rho = -d sigma / a^2 taken in ln rho (always positive).
+Rarefaction and
 shock do not differ: both are jumps at u1 - a1 and u2 + a2.  Shear by (2.14)
 with the initial densities.
 
@@ -78,8 +80,10 @@ def linearized(ql, qr, matl, matr, out):
         U = ul + (sig - sigl) / zl if zl > 0.0 else ul
         UR = ur - (sig - sigr) / zr if zr > 0.0 else ur
         flag = Q.FLAG_SEPARATED
-    RL = rl + (sigl - sig) / a2l if a2l > 0.0 else rl
-    RR = rr + (sigr - sig) / a2r if a2r > 0.0 else rr
+    # acoustic density change d rho = -d sigma / a^2, integrated as d ln rho so
+    # that a strong rarefaction cannot give a negative density
+    RL = rl * math.exp((sigl - sig) / (rl * a2l)) if a2l > 0.0 else rl
+    RR = rr * math.exp((sigr - sig) / (rr * a2r)) if a2r > 0.0 else rr
     if flag == Q.FLAG_SEPARATED:
         V = ql[Q.V]
         T = 0.0

@@ -54,7 +54,8 @@ def linearized_ref(left: SideState, right: SideState, mat_left, mat_right) -> di
         U = sl.u + (Sigma - sigl) / zl
         UR = sr.u - (Sigma - sigr) / zr
     out.update(U=U, Sigma=Sigma, U_right=UR, separated=separated,
-               R_left=sl.rho + (sigl - Sigma) / al**2, R_right=sr.rho + (sigr - Sigma) / ar**2)
+               R_left=sl.rho * math.exp((sigl - Sigma) / (sl.rho * al**2)),
+               R_right=sr.rho * math.exp((sigr - Sigma) / (sr.rho * ar**2)))
     if separated:
         out.update(V=sl.v, T=0.0)
     else:

@@ -1,0 +1,216 @@
+"""Linearized and nonlinear decay kernels: twins, limits, symmetry, robustness."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from soilshock.materials import MaterialSpec, build_material, preset
+from soilshock.riemann import SideState, boundary_vector, decay_vector, solve
+from soilshock.riemann import state as Q
+from soilshock.riemann.nonlinear import path_stress, wave_function
+from soilshock.riemann.reference import _WavePath, linearized_ref, nonlinear_ref
+
+from ..gas_dynamics import gas_riemann
+
+TABLE1 = preset("table1")
+SAND = preset("sand")
+STEEL = preset("steel")
+TNT = preset("tnt-products")
+GAS = build_material(MaterialSpec(reference_density=1.0, eos="polytropic", state_pressure=1e5, gamma=1.4), "gas")
+
+CASES = {
+    "table1": (SideState.from_stress(TABLE1, 1360.0, -100e6), SideState(1000.0), TABLE1, TABLE1),
+    "table1-shear": (SideState.from_stress(TABLE1, 1100.0, -30e6, v=3.0, tau=2e6),
+                     SideState(1000.0, u=-20.0, v=-1.0, tau=-1e6), TABLE1, TABLE1),
+    "sand-impact": (SideState(1760.0), SideState(1760.0, u=-300.0), SAND, SAND),
+    "steel-on-sand": (SideState(7800.0, u=200.0), SideState(1760.0), STEEL, SAND),
+    "products-sand": (SideState(1600.0), SideState(1760.0), TNT, SAND),
+    "gas-tube": (SideState(1.0), SideState(0.125), GAS, GAS),
+    "unloaded-sand": (SideState(1950.0, rho_star=2000.0, u=30.0), SideState(1900.0, rho_star=2050.0), SAND, SAND),
+}
+
+
+def _close(a, b, rel, what):
+    assert abs(a - b) <= rel * (abs(a) + abs(b)) + 1e-9, f"{what}: {a!r} vs {b!r}"
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_nonlinear_kernel_equals_reference_twin(name):
+    left, right, ml, mr = CASES[name]
+    k = decay_vector(left, right, ml, mr, "nonlinear")
+    r = nonlinear_ref(left, right, ml, mr)
+    assert int(k[Q.OUT_FLAG]) in (Q.FLAG_OK, Q.FLAG_SEPARATED)
+    assert (int(k[Q.OUT_FLAG]) == Q.FLAG_SEPARATED) == r["separated"]
+    scale_s = abs(r["Sigma"]) + abs(left.s) + abs(right.s) + ml.pressure(left.rho) + mr.pressure(right.rho)
+    assert abs(k[Q.OUT_SIGMA] - r["Sigma"]) <= 1e-9 * scale_s
+    for key, slot in (("U", Q.OUT_U), ("U_right", Q.OUT_UR), ("R_left", Q.OUT_RL), ("R_right", Q.OUT_RR),
+                      ("V", Q.OUT_V), ("T", Q.OUT_T)):
+        _close(k[slot], r[key], 1e-9, key)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_linearized_kernel_equals_reference_twin(name):
+    left, right, ml, mr = CASES[name]
+    k = decay_vector(left, right, ml, mr, "linearized")
+    r = linearized_ref(left, right, ml, mr)
+    for key, slot in (("U", Q.OUT_U), ("Sigma", Q.OUT_SIGMA), ("U_right", Q.OUT_UR), ("R_left", Q.OUT_RL),
+                      ("R_right", Q.OUT_RR), ("V", Q.OUT_V), ("T", Q.OUT_T)):
+        _close(k[slot], r[key], 1e-12, key)
+
+
+def test_linearized_table1_is_the_papers_acoustic_answer():
+    """seed-notes: the linearized decay of the Table 1 data gives Sigma ~ -43.9 MPa, U ~ 65.5 m/s."""
+    left, right, ml, mr = CASES["table1"]
+    sol = solve(left, right, ml, mr, "linearized")
+    assert sol.Sigma / 1e6 == pytest.approx(-43.9, abs=0.05)
+    assert sol.U == pytest.approx(65.5, abs=0.05)
+
+
+@pytest.mark.parametrize("mat,rho,sig0", [(TABLE1, 1200.0, -60e6), (SAND, 1900.0, None), (STEEL, 7800.0, -1e8)])
+def test_small_jumps_nonlinear_minus_linearized_is_second_order(mat, rho, sig0):
+    """The two decays have second-order tangency at the initial point (sec. 2)."""
+    errs = []
+    for amp in (0.02, 0.01, 0.005):
+        base = SideState(rho) if sig0 is None else SideState.from_stress(mat, rho, sig0)
+        u_jump = amp * mat.longitudinal_speed(rho)
+        left = SideState(base.rho, u=0.5 * u_jump, s=base.s, rho_star=base.rho_star)
+        right = SideState(base.rho * (1 + 0.3 * amp), u=-0.5 * u_jump, s=base.s,
+                          rho_star=None if not mat.has_memory else base.rho * (1 + 0.3 * amp))
+        nl = solve(left, right, mat, mat, "nonlinear")
+        li = solve(left, right, mat, mat, "linearized")
+        errs.append(abs(nl.U - li.U) / u_jump)
+    r1, r2 = errs[0] / errs[1], errs[1] / errs[2]
+    # the difference is quadratic in the amplitude: relative to the jump it halves with it
+    assert 1.8 < r1 < 2.2 and 1.8 < r2 < 2.2, errs
+
+
+@pytest.mark.parametrize("solver", ["linearized", "nonlinear"])
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_mirroring_the_states_mirrors_the_answer(solver, name):
+    left, right, ml, mr = CASES[name]
+
+    def mirror(s):  # x -> -x: u and tau = sigma_xy change sign, v and s do not
+        return SideState(s.rho, -s.u, s.s, s.v, -s.tau, s.rho_star)
+
+    a = decay_vector(left, right, ml, mr, solver)
+    b = decay_vector(mirror(right), mirror(left), mr, ml, solver)
+    sc = abs(a[Q.OUT_SIGMA]) + 1.0
+    assert abs(a[Q.OUT_SIGMA] - b[Q.OUT_SIGMA]) <= 1e-9 * sc
+    _close(a[Q.OUT_U], -b[Q.OUT_UR], 1e-9, "U")
+    _close(a[Q.OUT_RL], b[Q.OUT_RR], 1e-9, "R")
+    _close(a[Q.OUT_V], b[Q.OUT_V], 1e-9, "V")
+    _close(a[Q.OUT_T], -b[Q.OUT_T], 1e-9, "T")
+
+
+@pytest.mark.parametrize("rl,ul,rr,ur", [(1.0, 0.0, 0.125, 0.0), (1.0, 300.0, 1.0, -300.0), (0.5, -100.0, 1.0, 50.0),
+                                         (2.0, 0.0, 1.0, 200.0)])
+def test_fluid_limit_is_barotropic_gas_dynamics(rl, ul, rr, ur):
+    """mu = 0: the nonlinear decay is the exact solution of barotropic gas dynamics."""
+    kappa = GAS.pressure(1.0)
+    P, U, RL, RR = gas_riemann(kappa, 1.4, rl, ul, rr, ur)
+    sol = solve(SideState(rl, ul), SideState(rr, ur), GAS, GAS, "nonlinear")
+    assert -sol.Sigma == pytest.approx(P, rel=1e-10)
+    assert sol.U == pytest.approx(U, rel=1e-10, abs=1e-9)
+    assert sol.R_left == pytest.approx(_gas_rho(kappa, P), rel=1e-10)
+
+
+def _gas_rho(kappa, p):
+    return (p / kappa) ** (1 / 1.4)
+
+
+def test_vanishing_shear_modulus_tends_to_the_fluid():
+    fluid = build_material(MaterialSpec(reference_density=1000.0, eos="linear", bulk_modulus=250e6), "f")
+    left, right = SideState(1300.0), SideState(1000.0)
+    ref = solve(left, right, fluid, fluid, "nonlinear")
+    diffs = []
+    for mu in (1e6, 1e5, 1e4):
+        m = build_material(MaterialSpec(reference_density=1000.0, eos="linear", bulk_modulus=250e6,
+                                        strength="elastic", shear_modulus=mu), "e")
+        diffs.append(abs(solve(left, right, m, m, "nonlinear").U - ref.U))
+    assert diffs[0] > diffs[1] > diffs[2] and diffs[2] < 1e-3 * ref.U
+
+
+@pytest.mark.parametrize("solver", ["linearized", "nonlinear"])
+def test_wall_and_free_surface(solver):
+    st_ = SideState.from_stress(TABLE1, 1200.0, -55e6, u=40.0, v=2.0, tau=1e6)
+    for side in ("left", "right"):
+        w = boundary_vector(st_, TABLE1, side, "wall", solver)
+        assert w[Q.OUT_U] == 0.0 and w[Q.OUT_T] == 0.0
+        f = boundary_vector(st_, TABLE1, side, "free", solver)
+        assert f[Q.OUT_SIGMA] == 0.0 and f[Q.OUT_T] == 0.0
+    # free surface of a medium on the left: the left wave taken to Sigma = 0
+    f = boundary_vector(st_, TABLE1, "right", "free", solver)
+    if solver == "nonlinear":
+        path = _WavePath(st_, TABLE1)
+        R = path.density(0.0)
+        assert f[Q.OUT_U] == pytest.approx(st_.u - path.f(R), rel=1e-10)
+        assert f[Q.OUT_RL] == pytest.approx(R, rel=1e-10)
+    else:
+        z = 1200.0 * TABLE1.longitudinal_speed(1200.0)
+        sig = st_.s - TABLE1.pressure(1200.0)
+        assert f[Q.OUT_U] == pytest.approx(st_.u - sig / z, rel=1e-12)
+    # prescribed stress equals the two-sided decay against a medium that holds that stress rigidly
+    s = boundary_vector(st_, TABLE1, "right", "stress", solver, stress=-20e6)
+    assert s[Q.OUT_SIGMA] == -20e6
+
+
+def test_sand_cannot_be_pulled():
+    """No tension: sand pulled apart separates with Sigma = 0 (cut-off p = 0)."""
+    for solver in ("linearized", "nonlinear"):
+        sol = solve(SideState(1760.0, u=-10.0), SideState(1760.0, u=10.0), SAND, SAND, solver)
+        assert sol.separated and sol.Sigma == 0.0 and sol.U <= sol.U_right
+        f = boundary_vector(SideState(1800.0, u=-5.0), SAND, "left", "stress", solver, stress=1e6)
+        assert int(f[Q.OUT_FLAG]) == Q.FLAG_SEPARATED and f[Q.OUT_SIGMA] == 0.0
+
+
+# ------------------------------------------------------------------ properties
+MATS = {"table1": TABLE1, "sand": SAND, "steel": STEEL, "tnt": TNT, "gas": GAS}
+
+
+@st.composite
+def side_states(draw):
+    name = draw(st.sampled_from(sorted(MATS)))
+    m = MATS[name]
+    rho0 = m.reference_density
+    lo, hi = (0.2, 3.0) if name in ("gas", "tnt") else (0.9, 1.3)
+    rho = rho0 * draw(st.floats(lo, hi))
+    if m.max_density < math.inf:
+        rho = min(rho, 0.999 * m.max_density)
+    rho_star = None
+    if m.has_memory:
+        rho = max(rho, rho0)
+        rho_star = rho * draw(st.floats(1.0, 1.15))
+    p = m.pressure(rho, rho_star)
+    ylim = (2 / 3) * min(m.yield_stress(p), 1e12)
+    s = draw(st.floats(-1.0, 1.0)) * ylim if m.shear_modulus > 0 else 0.0
+    u = draw(st.floats(-800.0, 800.0))
+    v = draw(st.floats(-50.0, 50.0))
+    tau = draw(st.floats(-1.0, 1.0)) * ylim / 2
+    return SideState(rho, u, s, v, tau, rho_star), m
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(side_states(), side_states(), st.sampled_from(["linearized", "nonlinear"]))
+def test_random_states_give_finite_consistent_answers(a, b, solver):
+    (left, ml), (right, mr) = a, b
+    out = decay_vector(left, right, ml, mr, solver)  # raises RiemannError on failure
+    assert np.all(np.isfinite(out))
+    assert out[Q.OUT_RL] > 0 and out[Q.OUT_RR] > 0
+    assert out[Q.OUT_U] <= out[Q.OUT_UR] + 1e-9 * (1 + abs(out[Q.OUT_U]))
+    if solver == "nonlinear":
+        # the contact state lies on both wave curves (2.10)
+        sig = out[Q.OUT_SIGMA]
+        for st_, m, R, sign, Uc in ((left, ml, out[Q.OUT_RL], -1, out[Q.OUT_U]),
+                                    (right, mr, out[Q.OUT_RR], 1, out[Q.OUT_UR])):
+            rs = st_.memory(m)
+            s_path, _ = path_stress(m.params, st_.rho, st_.s, rs, R)
+            f, _ = wave_function(m.params, st_.rho, st_.s, rs, R)
+            sc = abs(sig) + abs(st_.s) + abs(m.pressure(st_.rho, rs)) + 1e3
+            if int(out[Q.OUT_FLAG]) == Q.FLAG_OK or s_path <= sig + 1e-6 * sc:
+                assert abs(s_path - sig) <= 1e-7 * sc or int(out[Q.OUT_FLAG]) == Q.FLAG_SEPARATED
+            if int(out[Q.OUT_FLAG]) == Q.FLAG_OK:
+                assert abs((st_.u + sign * f) - Uc) <= 1e-7 * (abs(st_.u) + abs(f) + 1.0)
