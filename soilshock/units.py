@@ -9,6 +9,8 @@ dimension, so that a density given in MPa is an error and not a wrong run.
 
 from __future__ import annotations
 
+import math
+import re
 from functools import lru_cache
 from typing import Annotated, Any
 
@@ -45,38 +47,70 @@ def to_si(value: Any, dimension: str) -> float:
     """
     if dimension not in SI_UNITS:
         raise KeyError(f"unknown dimension {dimension!r}")
+    example = f"'1 {SI_UNITS[dimension]}'" if SI_UNITS[dimension] else "a plain number such as 0.3"
     if isinstance(value, bool):
         raise UnitError(f"expected a number or a quantity string, got {value!r}")
     if isinstance(value, (int, float)):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:
+            raise UnitError(f"the integer {str(value)[:12]}... is too large for a float") from None
     if not isinstance(value, str):
-        raise UnitError(f"expected a number or a quantity string such as '1 {SI_UNITS[dimension] or '1'}', "
+        raise UnitError(f"expected a number or a quantity string such as {example}, "
                         f"got {type(value).__name__} {value!r}")
     text = value.strip()
     try:
-        return float(text)
+        plain = float(text)
     except ValueError:
         pass
+    else:
+        if not math.isfinite(plain):
+            raise UnitError(f"{value!r} is not a finite number")
+        return plain
+    _check_powers(value, text)
     ureg = _registry()
     try:
         q = ureg.Quantity(text)
     except Exception as exc:  # pint raises several error types for bad strings
         raise UnitError(f"cannot read {value!r} as a quantity ({exc.__class__.__name__}); "
-                        f"write a number and a unit, e.g. '1 {SI_UNITS[dimension] or '1'}'") from None
+                        f"write a number and a unit, e.g. {example}") from None
     si = SI_UNITS[dimension]
     target = ureg.Unit(si) if si else ureg.dimensionless
     if q.dimensionality != target.dimensionality:
         raise UnitError(f"{value!r} is not a {dimension} (expected a unit convertible to "
                         f"{si or 'a pure number'}, got dimension {q.dimensionality})")
-    mag = q.to(target).magnitude
-    return float(mag)
+    try:
+        mag = float(q.to(target).magnitude)
+    except (OverflowError, ValueError, TypeError) as exc:
+        raise UnitError(f"cannot convert {value!r} to {si or 'a number'} ({exc.__class__.__name__})") from None
+    if not math.isfinite(mag):
+        raise UnitError(f"{value!r} is not a finite quantity")
+    # pint's factors carry round-off ("1 g/cm^3" -> 999.9999999999999): keep 15 digits
+    return float(f"{mag:.15g}")
+
+
+_POWER = re.compile(r"(\^|\*\*)\s*\(?\s*([-+]?[0-9.eE+-]*)")
+
+
+def _check_powers(value: str, text: str) -> None:
+    """Refuse exponents that would make pint compute for ever ("9^9^9 s")."""
+    if re.search(r"(\^|\*\*)[^a-zA-Z]*(\^|\*\*)", text):
+        raise UnitError(f"cannot read {value!r}: chained powers are not allowed")
+    for m in _POWER.finditer(text):
+        try:
+            e = float(m.group(2))
+        except ValueError:
+            continue
+        if abs(e) > 12:
+            raise UnitError(f"cannot read {value!r}: exponent {m.group(2)} is outside -12..12 "
+                            "(write large numbers as 1e400, not 10^400)")
 
 
 def quantity(dimension: str):
     """A pydantic ``Annotated[float, ...]`` type that accepts numbers or unit strings."""
 
     def _convert(v: Any) -> Any:
-        if isinstance(v, (str, int, float)) and not isinstance(v, bool):
+        if isinstance(v, (str, int, float)):  # booleans too: to_si refuses them clearly
             return to_si(v, dimension)
         return v  # let pydantic's float validation report the type error
 
@@ -88,8 +122,7 @@ def quantity_list(dimension: str):
 
     def _convert(v: Any) -> Any:
         if isinstance(v, list):
-            return [to_si(x, dimension) if isinstance(x, (str, int, float)) and not isinstance(x, bool)
-                    else x for x in v]
+            return [to_si(x, dimension) if isinstance(x, (str, int, float)) else x for x in v]
         return v
 
     return Annotated[list[float], BeforeValidator(_convert)]

@@ -16,7 +16,8 @@ Model (paper, section 1: "barotropic equation p = f(rho)"; Grigoryan soil):
   - murnaghan:   p = p* + rho* C_u^2/g ((rho/rho*)^g - 1)
 
   with C_u(rho*)^2 = C0^2 + c_L(rho*)^2 (C0 the unloading speed at the
-  initial state, seed-notes "the sand"), or C_u from a table of (rho*, C_u).
+  initial state, seed-notes "the sand"), or C_u from a table of (rho*, C_u)
+  (linear in between, never below c_L(rho*)).
 * tension cut-off: p is never below ``p_cut`` (soil separates, c^2 = 0).
 """
 
@@ -40,6 +41,11 @@ def _hugoniot(rho0, A, B, rho):
     p = rho0 A^2 eps / (1 - B eps)^2.
     """
     eps = 1.0 - rho0 / rho
+    if eps < 0.0:
+        # in tension the adiabat has no meaning and the formula turns back
+        # (a minimum at eps = -1/B): continue it by its tangent at rho0
+        K = rho0 * A * A
+        return K * eps, K * rho0 / (rho * rho)
     lim = (1.0 - 1e-9) / B if B > 0.0 else 1e300
     if eps > lim:
         eps = lim
@@ -156,7 +162,10 @@ def unloading_speed2(mat, rho_star):
                 i += 1
             w = (rho_star - mat[off + i]) / (mat[off + i + 1] - mat[off + i])
             c = (1.0 - w) * mat[off + n + i] + w * mat[off + n + i + 1]
-        return c * c
+        # beyond the table the loading curve may stiffen past it: unloading is
+        # never softer than loading (inside the table this is checked at build)
+        cl2 = loading(mat, rho_star)[1]
+        return max(c * c, cl2)
     C0 = mat[L.UNLOAD_C0]
     cl2 = loading(mat, rho_star)[1]
     return C0 * C0 + cl2
@@ -206,12 +215,23 @@ def separation_density(mat, rho_star):
 
     Below it the material has separated (p = p_cut, c = 0).  Returns 0.0 when
     the cut-off is not reached for rho > 0, rho_star when it is reached there.
+    Closed form on the linear and Murnaghan unloading branches; bisection on
+    a reversible loading curve.
     """
     pc = mat[L.P_CUT]
     if pc <= -L.NO_BOUND:
         return 0.0
-    if pressure_c2(mat, rho_star, rho_star)[0] <= pc:
+    ps = pressure_c2(mat, rho_star, rho_star)[0]
+    if ps <= pc:
         return rho_star
+    ukind = int(mat[L.UNLOAD_KIND])
+    if ukind == L.UNLOAD_LINEAR:
+        r = rho_star + (pc - ps) / unloading_speed2(mat, rho_star)
+        return r if r > 0.0 else 0.0
+    if ukind == L.UNLOAD_MURNAGHAN:
+        g = mat[L.UNLOAD_GAMMA]
+        x = 1.0 + g * (pc - ps) / (rho_star * unloading_speed2(mat, rho_star))
+        return rho_star * x ** (1.0 / g) if x > 0.0 else 0.0
     lo = 1e-12 * rho_star
     if pressure_c2(mat, lo, rho_star)[0] > pc:
         return 0.0

@@ -323,9 +323,11 @@ def _check_built(mat: Material) -> None:
     """Checks that need the assembled curves."""
     spec = mat.spec
     if spec.unloading_table_density is not None:
-        for rs, cu in zip(spec.unloading_table_density, spec.unloading_table_speed):
+        d = np.asarray(spec.unloading_table_density)
+        grid = np.unique(np.concatenate([d, np.linspace(d[0], d[-1], 801)]))
+        for rs, cu in zip(grid, np.interp(grid, d, spec.unloading_table_speed)):
             cl = math.sqrt(eos.loading(mat.params, rs)[1])
-            if cu < cl:
+            if cu < cl * (1 - 1e-12):
                 raise ValueError(f"unloading_table_speed {cu:g} m/s at rho* = {rs:g} kg/m^3 is below the "
                                  f"loading sound speed {cl:g} m/s there: unloading must be stiffer")
     if spec.eos == "sand":

@@ -11,8 +11,11 @@ Kinds:
 * elastic    mu > 0, no yield
 * mises      Y = Y0 (perfect plasticity; steel, the Table 1 medium)
 * grigoryan  Y(p) = min(Y_cap, b + k p); in tension (p < 0) the strength falls
-             linearly to zero at p = -b/k and stays zero: no shear strength in
-             tension.
+             linearly to zero at p = -b/k and stays zero.  With a tension
+             cut-off at p = 0 (the sand) p never falls below 0 and Y >= b, the
+             cohesion; what keeps soil from pulling is the contact rule of the
+             decay solvers: no tensile normal stress beyond -p_cut across a
+             face, else the media separate.
 """
 
 from __future__ import annotations

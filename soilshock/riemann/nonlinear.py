@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit
 
 from ..materials import layout as L
-from ..materials.eos import pressure_c2
+from ..materials.eos import pressure_c2, separation_density
 from . import state as Q
 from .linearized import contact_tension_limit, linearized
 from .shear import shear_decay, shear_impedance
@@ -64,7 +64,28 @@ def path_stress(mat, rho_k, s_k, rs_k, R):
 
 @njit(cache=True)
 def fan_integral(mat, rho_k, rs_k, R):
-    """int_R^rho_k a(z)/z dz for R < rho_k (composite Gauss-Legendre in ln z)."""
+    """int_R^rho_k a(z)/z dz for R < rho_k.
+
+    Composite Gauss-Legendre in ln z on the smooth part of the branch; below
+    the separation density (tension cut-off: c = 0, a^2 = 4 mu/(3 z)) the
+    integral is closed: 2 sqrt(4 mu/3) (R^-1/2 - z_sep^-1/2).  Splitting
+    there keeps the integral, and so the contact equation, smooth in R.
+    """
+    total = 0.0
+    if mat[L.P_CUT] > -L.NO_BOUND:
+        z_sep = separation_density(mat, rs_k)
+        if z_sep > R:
+            top = z_sep if z_sep < rho_k else rho_k
+            k = math.sqrt(4.0 * mat[L.SHEAR_MODULUS] / 3.0)
+            total += 2.0 * k * (1.0 / math.sqrt(R) - 1.0 / math.sqrt(top))
+            if top >= rho_k:
+                return total
+            R = top
+    return total + _smooth_fan_integral(mat, rho_k, rs_k, R)
+
+
+@njit(cache=True)
+def _smooth_fan_integral(mat, rho_k, rs_k, R):
     x0 = math.log(R)
     x1 = math.log(rho_k)
     span = x1 - x0

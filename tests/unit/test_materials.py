@@ -368,11 +368,6 @@ def test_hugoniot_satisfies_rankine_hugoniot(name, A, B):
         assert D == pytest.approx(A + B * u, rel=1e-10)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG soilshock/materials/eos.py _hugoniot (lines ~42-49): continued into tension (eps < 0) the "
-    "formula p = rho0 A^2 eps/(1 - B eps)^2 has a minimum at eps = -1/B; below rho0/(1 + 1/B) p "
-    "decreases with expansion and c^2 = dp/drho < 0 (Material.sound_speed raises a math domain error). "
-    "With no tension_cutoff the nonlinear decay then reports separation at Sigma ~ 0"))
 def test_hugoniot_in_tension_is_monotone():
     m = material("hugoniot-reversible")  # no tension cut-off
     rho = np.linspace(0.3 * m.reference_density, m.reference_density, 301)
@@ -577,19 +572,16 @@ def test_unloading_needs_exactly_one_speed_source():
 
 def test_unloading_table_softer_than_loading_is_rejected():
     spec = MaterialSpec(**{**SAND_LIKE_TABLE, "unloading_table_speed": [500.0, 600.0, 1800.0]})
-    with pytest.raises(ValueError, match="unloading_table_speed.*2000"):
+    with pytest.raises(ValueError, match=r"unloading_table_speed .* at rho\* = .* below the loading sound speed"):
         build_material(spec)
 
 
 def _stiffer_everywhere(m, rho_stars):
-    return all(m.sound_speed(rs * (1 - 1e-9), rs) >= m.sound_speed(rs, rs) for rs in rho_stars)
+    # C_u(rho*), the speed at the top of the unloading branch, against c_L(rho*)
+    return all(math.sqrt(eos.unloading_speed2(m.params, rs)) >= math.sqrt(eos.loading(m.params, rs)[1])
+               for rs in rho_stars)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG soilshock/materials/model.py _check_built (lines ~325-330) checks C_u >= c_L only at the "
-    "unloading-table knots; C_u is interpolated linearly in between (eos.unloading_speed2), so a "
-    "table that passes at its knots can be softer than loading between them (rho* = 2000: "
-    "C_u = 790 < c_L = 914.7 m/s)"))
 def test_unloading_table_softer_between_knots_is_rejected_or_absent():
     spec = MaterialSpec(**{**SAND_LIKE_TABLE, "unloading_table_density": [1800.0, 2300.0],
                            "unloading_table_speed": [290.0, 1540.0]})  # both knots stiffer than loading
@@ -600,10 +592,6 @@ def test_unloading_table_softer_between_knots_is_rejected_or_absent():
     assert _stiffer_everywhere(m, np.linspace(1765.0, 2400.0, 161))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG soilshock/materials/eos.py unloading_speed2 (lines ~151-152) holds C_u constant beyond the "
-    "last unloading-table knot while c_L keeps growing, and model.py _check_built does not look "
-    "there: sand with unloading table up to 2150 kg/m^3 has C_u = 1300 < c_L = 3002 m/s at rho* = 2500"))
 def test_unloading_table_softer_beyond_last_knot_is_rejected_or_absent():
     try:
         m = preset("sand", unloading_sound_speed=None, unloading_table_density=[1800.0, 2150.0],

@@ -1,0 +1,278 @@
+"""Godunov's scheme in Euler variables on a moving 1D grid (numba kernels).
+
+One step from t^n to t^n + dt (the paper's "predictor" and "corrector"):
+
+1. **Predictor.**  At every face the decay of the discontinuity between the
+   two neighbouring cells (or a boundary form) gives the contact velocity U,
+   the normal stress Sigma and the wave speeds (riemann/).
+2. **Face motion.**  Fixed faces w = 0, Lagrangian faces (material
+   interfaces, free and loaded surfaces) w = U, redistributed faces move in
+   proportion between the non-redistributed faces of their block (the
+   combined Lagrange-Euler grid of the paper).
+3. **Fluxes.**  The decay is sampled on the face's ray x/t = w; through a
+   face swept from r^n to r^(n+1) with mean area A (geometry.py)
+
+       mass      F_m = A rho_f (u_f - w)
+       momentum  F_p = A (rho_f u_f (u_f - w) - sigma_f)
+
+   (a Lagrangian face carries only -A Sigma).
+4. **Corrector.**  Conservative update of mass and momentum with the hoop
+   source -sigma_thth (A_{i+1/2} - A_{i-1/2}) (eq. 1.1 with erratum 4),
+   transport of rho s and rho rho* with the mass flux (donor cell), the
+   deviator rate of (1.2) from the face velocities U (no rotation in 1D: the
+   Jaumann rate is the material rate), return to Y(p), compaction memory
+   rho* = max(rho*, rho).
+
+Data are contiguous float64 arrays; the cell state ``W[i]`` has the layout of
+a decay side state (riemann/state.py), so faces read it without copying.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..materials import layout as L
+from ..materials.eos import pressure_c2
+from ..materials.strength import longitudinal_speed2
+from ..riemann import state as Q
+from ..riemann.boundary import stress_boundary, wall_boundary
+from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
+from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, sample_decay
+from .geometry import cell_volume, swept_area
+from .plasticity import radial_return_1d
+
+ADAPTIVE = 2  # predictor: nonlinear decay only where the jump is large
+
+# face motion
+FIXED = 0
+LAGRANGE = 1
+REDISTRIBUTE = 2
+
+# boundary kinds
+BC_WALL = 0
+BC_FREE = 1
+BC_STRESS = 2     # prescribed normal stress (a pressure history: sigma = -p(t))
+BC_TRANSMIT = 3
+BC_SYMMETRY = 4   # r = 0 of a cylinder or sphere: a wall
+
+# status codes (diag[0]); diag[1] cell or face index
+OK = 0
+ERR_NAN = 1
+ERR_DENSITY = 2
+ERR_TANGLED = 3
+ERR_DECAY = 4
+ERR_MAX_DENSITY = 5
+
+STATUS_TEXT = {
+    OK: "ok",
+    ERR_NAN: "a value became NaN or infinite",
+    ERR_DENSITY: "the density became zero or negative",
+    ERR_TANGLED: "two faces crossed (the grid tangled)",
+    ERR_DECAY: "the decay problem at a face could not be solved",
+    ERR_MAX_DENSITY: "the density reached the limit of the material's shock adiabat",
+}
+
+
+@njit(cache=True)
+def stable_dt(cfl, rf, wf, mid, mats, W):
+    """CFL time step: cfl * min dr / (|u - w| + a), a^2 = c^2 + 4 mu/(3 rho)."""
+    n = W.shape[0]
+    dt = 1e300
+    for i in range(n):
+        mat = mats[mid[i]]
+        rho = W[i, Q.RHO]
+        c2 = pressure_c2(mat, rho, W[i, Q.RHO_STAR])[1]
+        a = math.sqrt(longitudinal_speed2(mat, rho, c2))
+        u = W[i, Q.U]
+        v = max(abs(u - wf[i]), abs(u - wf[i + 1]))
+        dr = rf[i + 1] - rf[i]
+        d = cfl * dr / (v + a) if v + a > 0.0 else 1e300
+        if d < dt:
+            dt = d
+    return dt
+
+
+@njit(cache=True)
+def _jump_is_small(mat_l, mat_r, ql, qr, tol):
+    """Adaptive predictor: is the acoustic decay good enough here?"""
+    rl = ql[Q.RHO]
+    rr = qr[Q.RHO]
+    pl, c2l = pressure_c2(mat_l, rl, ql[Q.RHO_STAR])
+    pr, c2r = pressure_c2(mat_r, rr, qr[Q.RHO_STAR])
+    a2 = min(longitudinal_speed2(mat_l, rl, c2l), longitudinal_speed2(mat_r, rr, c2r))
+    rho = min(rl, rr)
+    if a2 <= 0.0:
+        return False
+    dsig = abs((qr[Q.S] - pr) - (ql[Q.S] - pl)) / (rho * a2)
+    du = abs(qr[Q.U] - ql[Q.U]) / math.sqrt(a2)
+    drs = abs(qr[Q.RHO_STAR] - ql[Q.RHO_STAR]) / rho
+    return dsig < tol and du < tol and drs < tol
+
+
+@njit(cache=True)
+def predictor(kind, tol, mid, mats, W, bc_kind, bc_value, FO):
+    """Decay at every face (FO[f] has the layout of riemann/state.py)."""
+    n = W.shape[0]
+    nf = n + 1
+    for f in range(nf):
+        out = FO[f]
+        if f == 0 or f == n:
+            side = -1 if f == 0 else 1
+            c = 0 if f == 0 else n - 1
+            b = 0 if f == 0 else 1
+            mat = mats[mid[c]]
+            k = bc_kind[b]
+            if k == BC_WALL or k == BC_SYMMETRY:
+                wall_boundary(kind if kind != ADAPTIVE else NONLINEAR, W[c], mat, side, out)
+            elif k == BC_FREE:
+                stress_boundary(kind if kind != ADAPTIVE else NONLINEAR, W[c], mat, side, 0.0, out)
+            elif k == BC_STRESS:
+                stress_boundary(kind if kind != ADAPTIVE else NONLINEAR, W[c], mat, side, bc_value[b], out)
+            else:  # transmitting: the decay with a copy of the cell
+                decay(LINEARIZED, W[c], W[c], mat, mat, out)
+            continue
+        ml = mats[mid[f - 1]]
+        mr = mats[mid[f]]
+        k = kind
+        if kind == ADAPTIVE:
+            k = LINEARIZED if _jump_is_small(ml, mr, W[f - 1], W[f], tol) else NONLINEAR
+        decay(k, W[f - 1], W[f], ml, mr, out)
+
+
+@njit(cache=True)
+def face_velocities(rf, fmode, flo, fhi, FO, wf):
+    """Velocities of the faces from their motion mode and the decay results."""
+    nf = rf.shape[0]
+    for f in range(nf):
+        if fmode[f] == LAGRANGE:
+            wf[f] = 0.5 * (FO[f, Q.OUT_U] + FO[f, Q.OUT_UR])
+        elif fmode[f] == FIXED:
+            wf[f] = 0.0
+    for f in range(nf):
+        if fmode[f] == REDISTRIBUTE:
+            a = flo[f]
+            b = fhi[f]
+            x = (rf[f] - rf[a]) / (rf[b] - rf[a])
+            wf[f] = wf[a] + x * (wf[b] - wf[a])
+
+
+@njit(cache=True)
+def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, cons,
+                 bc_kind, bc_value, FO, flux, diag):
+    """Advance the state by one step of length dt (arrays updated in place).
+
+    cons[i] = (M, P, M s_rr, M s_tt, M rho*) per cell; flux[f] = (F_m, F_p,
+    donor s_rr, donor s_tt, donor rho*, A_swept).  Returns the status code
+    (also in diag[0]) and the offending index in diag[1].
+    """
+    n = W.shape[0]
+    nf = n + 1
+    predictor(kind, tol, mid, mats, W, bc_kind, bc_value, FO)
+    for f in range(nf):
+        if int(FO[f, Q.OUT_FLAG]) == Q.FLAG_FAILED or not math.isfinite(FO[f, Q.OUT_SIGMA]):
+            diag[0] = ERR_DECAY
+            diag[1] = f
+            return ERR_DECAY
+    face_velocities(rf, fmode, flo, fhi, FO, wf)
+    res = np.empty(NFACE)
+    for f in range(nf):
+        rn = rf[f] + dt * wf[f]
+        A = swept_area(nu, rf[f], rn)
+        flux[f, 5] = A
+        w = wf[f]
+        if fmode[f] == LAGRANGE or (f == 0 and bc_kind[0] != BC_TRANSMIT) or \
+                (f == n and bc_kind[1] != BC_TRANSMIT):
+            # a material surface: no mass crosses it, only the stress acts
+            flux[f, 0] = 0.0
+            flux[f, 1] = -A * FO[f, Q.OUT_SIGMA]
+            continue
+        cl = f - 1 if f > 0 else 0
+        cr = f if f < n else n - 1
+        sample_decay(W[cl], W[cr], mats[mid[cl]], mats[mid[cr]], FO[f], w, res)
+        fm = A * res[FACE_RHO] * (res[FACE_U] - w)
+        flux[f, 0] = fm
+        flux[f, 1] = fm * res[FACE_U] - A * res[FACE_SIGMA]
+        d = cl if fm > 0.0 else cr
+        flux[f, 2] = W[d, Q.S]
+        flux[f, 3] = stt[d]
+        flux[f, 4] = W[d, Q.RHO_STAR]
+    # new face positions; faces must stay ordered
+    for f in range(nf):
+        rf[f] = rf[f] + dt * wf[f]
+    for f in range(n):
+        if not rf[f + 1] > rf[f]:
+            diag[0] = ERR_TANGLED
+            diag[1] = f
+            return ERR_TANGLED
+    for i in range(n):
+        mat = mats[mid[i]]
+        r0o = rf[i] - dt * wf[i]
+        r1o = rf[i + 1] - dt * wf[i + 1]
+        v_old = cell_volume(nu, r0o, r1o)
+        v_new = cell_volume(nu, rf[i], rf[i + 1])
+        M0 = cons[i, 0]
+        fl = flux[i]
+        fr = flux[i + 1]
+        M1 = M0 - dt * (fr[0] - fl[0])
+        p_old = pressure_c2(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])[0]
+        s_tt_old = stt[i]
+        P1 = cons[i, 1] - dt * (fr[1] - fl[1]) - dt * (s_tt_old - p_old) * (fr[5] - fl[5])
+        # deviator rate (1.2) from the face velocities seen by this cell
+        Ul = FO[i, Q.OUT_UR]
+        Ur = FO[i + 1, Q.OUT_U]
+        vh = 0.5 * (v_old + v_new)
+        drh = 0.5 * ((rf[i + 1] - rf[i]) + (r1o - r0o))
+        theta = (fr[5] * Ur - fl[5] * Ul) / vh
+        err = (Ur - Ul) / drh
+        ett = (theta - err) / nu if nu > 0 else 0.0
+        mu2 = 2.0 * mat[L.SHEAR_MODULUS]
+        MS = cons[i, 2] - dt * (fr[0] * fr[2] - fl[0] * fl[2]) + dt * M0 * mu2 * (err - theta / 3.0)
+        MT = cons[i, 3] - dt * (fr[0] * fr[3] - fl[0] * fl[3]) + dt * M0 * mu2 * (ett - theta / 3.0)
+        MR = cons[i, 4] - dt * (fr[0] * fr[4] - fl[0] * fl[4])
+        if not (M1 > 0.0):
+            diag[0] = ERR_DENSITY if math.isfinite(M1) else ERR_NAN
+            diag[1] = i
+            return diag[0]
+        rho = M1 / v_new
+        if rho >= mat[L.RHO_MAX]:
+            diag[0] = ERR_MAX_DENSITY
+            diag[1] = i
+            return ERR_MAX_DENSITY
+        rs = MR / M1
+        if rs < rho:
+            rs = rho
+        p = pressure_c2(mat, rho, rs)[0]
+        srr, s_tt, _ = radial_return_1d(mat, nu, p, MS / M1, MT / M1)
+        u = P1 / M1
+        if not (math.isfinite(u) and math.isfinite(srr) and math.isfinite(s_tt) and math.isfinite(p)):
+            diag[0] = ERR_NAN
+            diag[1] = i
+            return ERR_NAN
+        W[i, Q.RHO] = rho
+        W[i, Q.U] = u
+        W[i, Q.S] = srr
+        W[i, Q.RHO_STAR] = rs
+        stt[i] = s_tt
+        cons[i, 0] = M1
+        cons[i, 1] = P1
+        cons[i, 2] = M1 * srr
+        cons[i, 3] = M1 * s_tt
+        cons[i, 4] = M1 * rs
+    diag[0] = OK
+    return OK
+
+
+@njit(cache=True)
+def conservative_from_primitive(nu, rf, W, stt, cons):
+    n = W.shape[0]
+    for i in range(n):
+        V = cell_volume(nu, rf[i], rf[i + 1])
+        M = W[i, Q.RHO] * V
+        cons[i, 0] = M
+        cons[i, 1] = M * W[i, Q.U]
+        cons[i, 2] = M * W[i, Q.S]
+        cons[i, 3] = M * stt[i]
+        cons[i, 4] = M * W[i, Q.RHO_STAR]

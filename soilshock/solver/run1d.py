@@ -1,0 +1,258 @@
+"""The 1D simulation: set-up from blocks of material, stepping, diagnostics.
+
+Problems describe a 1D run as data (:class:`Block`, :class:`Boundary`); this
+module turns them into the arrays the kernels advance and drives the steps.
+No Python object enters a step: one call of ``godunov_step`` advances all
+cells.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from ..materials import Material, material_table
+from ..riemann import SideState
+from ..riemann import state as Q
+from ..riemann.dispatch import KERNEL_SOLVERS
+from . import godunov1d as G
+from .geometry import GEOMETRIES, cell_volume
+
+PREDICTORS = {**KERNEL_SOLVERS, "adaptive": G.ADAPTIVE}
+MOTIONS = {"euler": G.FIXED, "lagrange": G.LAGRANGE, "redistribute": G.REDISTRIBUTE}
+BOUNDARIES = {"wall": G.BC_WALL, "free": G.BC_FREE, "pressure": G.BC_STRESS,
+              "transmitting": G.BC_TRANSMIT, "symmetry": G.BC_SYMMETRY}
+
+
+class SimulationError(RuntimeError):
+    """A run that went bad: names the cell, the step and the time."""
+
+    def __init__(self, message: str, *, step: int, time: float, index: int):
+        super().__init__(message)
+        self.step, self.time, self.index = step, time, index
+
+
+@dataclass
+class Region:
+    """Initial state on [r0, r1) of a block."""
+
+    r0: float
+    r1: float
+    state: SideState
+
+
+@dataclass
+class Block:
+    """Cells of one material between r0 and r1."""
+
+    material: Material
+    r0: float
+    r1: float
+    cells: int
+    regions: list[Region]
+    motion: str = "euler"
+    name: str = ""
+
+
+@dataclass
+class Boundary:
+    """A domain end: wall, free, pressure (history), transmitting or symmetry."""
+
+    kind: str = "transmitting"
+    times: Sequence[float] = ()
+    pressures: Sequence[float] = ()
+
+    def pressure(self, t: float) -> float:
+        if self.kind != "pressure":
+            return 0.0
+        if len(self.times) == 1:
+            return float(self.pressures[0])
+        return float(np.interp(t, self.times, self.pressures))
+
+
+@dataclass
+class Simulation1D:
+    """State and driver of a 1D Godunov run."""
+
+    geometry: str
+    blocks: list[Block]
+    left: Boundary = field(default_factory=Boundary)
+    right: Boundary = field(default_factory=Boundary)
+    predictor: str = "nonlinear"
+    cfl: float = 0.5
+    adaptive_tolerance: float = 0.01
+
+    def __post_init__(self):
+        if self.geometry not in GEOMETRIES:
+            raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES)}, got {self.geometry!r}")
+        if self.predictor not in PREDICTORS:
+            raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
+        if not (0 < self.cfl <= 1):
+            raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
+        for b in (self.left, self.right):
+            if b.kind not in BOUNDARIES:
+                raise ValueError(f"boundary must be one of {', '.join(BOUNDARIES)}, got {b.kind!r}")
+        self.nu = GEOMETRIES[self.geometry]
+        self._build()
+
+    # ------------------------------------------------------------------ set-up
+    def _build(self):
+        blocks = self.blocks
+        if not blocks:
+            raise ValueError("a 1D run needs at least one block")
+        mats: list[Material] = []
+        for b in blocks:
+            if b.material not in mats:
+                mats.append(b.material)
+        faces = [np.array([blocks[0].r0])]
+        mid, fmode, flo, fhi = [], [], [], []
+        start = 0
+        for k, b in enumerate(blocks):
+            if b.cells < 1:
+                raise ValueError(f"block {b.name or k}: cells must be >= 1, got {b.cells}")
+            if not b.r1 > b.r0:
+                raise ValueError(f"block {b.name or k}: r1 must exceed r0, got {b.r0} .. {b.r1}")
+            if k > 0 and abs(b.r0 - blocks[k - 1].r1) > 1e-12 * max(1.0, abs(b.r0)):
+                raise ValueError(f"block {b.name or k} starts at {b.r0} but the previous one ends at "
+                                 f"{blocks[k - 1].r1}: blocks must touch")
+            if b.motion not in MOTIONS:
+                raise ValueError(f"block {b.name or k}: motion must be one of {', '.join(MOTIONS)}, "
+                                 f"got {b.motion!r}")
+            if self.nu > 0 and b.r0 < 0:
+                raise ValueError(f"block {b.name or k}: r must be >= 0 in {self.geometry} geometry")
+            faces.append(np.linspace(b.r0, b.r1, b.cells + 1)[1:])
+            mid += [mats.index(b.material)] * b.cells
+            end = start + b.cells
+            for f in range(start, end + 1):
+                interior = start < f < end
+                mode = MOTIONS[b.motion] if interior else G.LAGRANGE
+                if len(fmode) > f:  # the shared face between two blocks: an interface
+                    fmode[f], flo[f], fhi[f] = G.LAGRANGE, f, f
+                    continue
+                fmode.append(mode)
+                flo.append(start)
+                fhi.append(end)
+            start = end
+        self.rf = np.ascontiguousarray(np.concatenate(faces))
+        n = len(mid)
+        for side, f in ((self.left, 0), (self.right, n)):
+            lagrangian = side.kind in ("free", "pressure")
+            fmode[f] = G.LAGRANGE if lagrangian else G.FIXED
+        self.fmode = np.array(fmode, dtype=np.int64)
+        self.flo = np.array(flo, dtype=np.int64)
+        self.fhi = np.array(fhi, dtype=np.int64)
+        self.mid = np.array(mid, dtype=np.int64)
+        self.materials = mats
+        self.mats = material_table(mats)
+        self.W = np.zeros((n, Q.NQ))
+        self.stt = np.zeros(n)
+        centres = 0.5 * (self.rf[:-1] + self.rf[1:])
+        c0 = 0
+        for b in blocks:
+            for i in range(c0, c0 + b.cells):
+                x = centres[i]
+                reg = next((r for r in b.regions if r.r0 <= x < r.r1), None)
+                if reg is None:
+                    reg = min(b.regions, key=lambda r: min(abs(x - r.r0), abs(x - r.r1)))
+                st = reg.state
+                self.W[i] = st.vector(b.material)
+                self.stt[i] = -0.5 * st.s  # uniaxial initial deviator: s_tt = -s_rr/2
+            c0 += b.cells
+        self.wf = np.zeros(n + 1)
+        self.cons = np.zeros((n, 5))
+        G.conservative_from_primitive(self.nu, self.rf, self.W, self.stt, self.cons)
+        self.FO = np.zeros((n + 1, Q.NOUT))
+        self.flux = np.zeros((n + 1, 6))
+        self.diag = np.zeros(2, dtype=np.int64)
+        self.bc_kind = np.array([BOUNDARIES[self.left.kind], BOUNDARIES[self.right.kind]], dtype=np.int64)
+        self.bc_value = np.zeros(2)
+        self.kind = PREDICTORS[self.predictor]
+        self.t = 0.0
+        self.step = 0
+        self.dt_first: float | None = None
+
+    # ----------------------------------------------------------------- running
+    @property
+    def cells(self) -> int:
+        return self.W.shape[0]
+
+    def stable_dt(self) -> float:
+        return G.stable_dt(self.cfl, self.rf, self.wf, self.mid, self.mats, self.W)
+
+    def advance(self, dt: float) -> None:
+        """One step of length dt; raises SimulationError if the state goes bad."""
+        self.bc_value[0] = -self.left.pressure(self.t + 0.5 * dt)
+        self.bc_value[1] = -self.right.pressure(self.t + 0.5 * dt)
+        status = G.godunov_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.rf, self.wf,
+                                self.fmode, self.flo, self.fhi, self.mid, self.mats, self.W, self.stt,
+                                self.cons, self.bc_kind, self.bc_value, self.FO, self.flux, self.diag)
+        self.t += dt
+        self.step += 1
+        if status != G.OK:
+            idx = int(self.diag[1])
+            what = "face" if status in (G.ERR_DECAY,) else "cell"
+            where = self.rf[idx] if what == "face" else 0.5 * (self.rf[idx] + self.rf[min(idx + 1, self.cells)])
+            raise SimulationError(f"{G.STATUS_TEXT[status]} at {what} {idx} (r = {where:.6g} m), step "
+                                  f"{self.step}, t = {self.t:.6g} s", step=self.step, time=self.t, index=idx)
+
+    def run(self, t_end: float, *, stop_times: Sequence[float] = (), on_step: Callable | None = None,
+            on_stop_time: Callable | None = None, dt_collapse: float = 1e-6, max_steps: int = 10**9) -> None:
+        """Advance to t_end, landing exactly on each of ``stop_times``.
+
+        The run stops with a SimulationError if dt falls below ``dt_collapse``
+        times the first step's dt (a collapsing time step).
+        """
+        stops = sorted(t for t in stop_times if self.t < t <= t_end)
+        while self.t < t_end * (1 - 1e-14):
+            dt = self.stable_dt()
+            if self.dt_first is None:
+                self.dt_first = dt
+            if not (dt > dt_collapse * self.dt_first) or not math.isfinite(dt):
+                raise SimulationError(f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) "
+                                      f"at step {self.step}, t = {self.t:.6g} s", step=self.step, time=self.t,
+                                      index=-1)
+            target = stops[0] if stops else t_end
+            landing = False
+            if self.t + dt >= target * (1 - 1e-14):
+                dt = target - self.t
+                landing = True
+            elif self.t + 2 * dt > target:  # two even steps instead of a sliver
+                dt = 0.5 * (target - self.t)
+            self.advance(dt)
+            if landing:
+                self.t = target
+            if on_step is not None:
+                on_step(self)
+            if landing and stops:
+                stops.pop(0)
+                if on_stop_time is not None:
+                    on_stop_time(self)
+            if self.step >= max_steps:
+                break
+
+    # ------------------------------------------------------------------ output
+    def pressures(self) -> np.ndarray:
+        p = np.empty(self.cells)
+        from ..materials.eos import pressure
+
+        for k, m in enumerate(self.materials):
+            sel = self.mid == k
+            p[sel] = [pressure(m.params, r, rs) for r, rs in zip(self.W[sel, Q.RHO], self.W[sel, Q.RHO_STAR])]
+        return p
+
+    def profile(self) -> dict[str, np.ndarray]:
+        """Cell-centre columns x, rho, u, p, s, sigma (SI), as ``soilshock riemann`` writes."""
+        p = self.pressures()
+        s = self.W[:, Q.S].copy()
+        return {"x": 0.5 * (self.rf[:-1] + self.rf[1:]), "rho": self.W[:, Q.RHO].copy(),
+                "u": self.W[:, Q.U].copy(), "p": p, "s": s, "sigma": s - p}
+
+    def totals(self) -> tuple[float, float]:
+        """Total mass and momentum (per unit area / radian / steradian)."""
+        return float(self.cons[:, 0].sum()), float(self.cons[:, 1].sum())
+
+    def volumes(self) -> np.ndarray:
+        return np.array([cell_volume(self.nu, a, b) for a, b in zip(self.rf[:-1], self.rf[1:])])
