@@ -146,9 +146,27 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+#: options whose values may start with '-' (``--points -1:1:2001``), which argparse
+#: would otherwise take for an option
+_VALUE_OPTIONS = ("--points", "--time", "--set")
+
+
+def _join_values(argv: list[str]) -> list[str]:
+    out, i = [], 0
+    while i < len(argv):
+        tok = argv[i]
+        if tok in _VALUE_OPTIONS and i + 1 < len(argv):
+            out.append(f"{tok}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_values(list(sys.argv[1:] if argv is None else argv)))
     try:
         return args.func(args)
     except InputError as exc:

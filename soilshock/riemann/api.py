@@ -63,7 +63,7 @@ def _fan_profile(mat, st: SideState, sign: float, R_end: float):
 
     def speed(R):
         f = wave_function(mat.params, st.rho, st.s, rs, R)[0]
-        u = st.u - sign * f if sign < 0 else st.u + f
+        u = st.u - f if sign < 0 else st.u + f  # (2.10): left U = u1 - f, right U = u2 + f
         a = math.sqrt(path_stress(mat.params, st.rho, st.s, rs, R)[1])
         return u, u + sign * a
 

@@ -31,6 +31,8 @@ CASES = {
     "products-sand": (SideState(1600.0), SideState(1760.0), TNT, SAND),
     "gas-tube": (SideState(1.0), SideState(0.125), GAS, GAS),
     "unloaded-sand": (SideState(1950.0, rho_star=2000.0, u=30.0), SideState(1900.0, rho_star=2050.0), SAND, SAND),
+    "sand-unloading": (SideState(1900.0, u=-20.0, rho_star=1950.0), SideState(1900.0, u=20.0, rho_star=1950.0),
+                       SAND, SAND),
 }
 
 
@@ -214,3 +216,22 @@ def test_random_states_give_finite_consistent_answers(a, b, solver):
                 assert abs(s_path - sig) <= 1e-7 * sc or int(out[Q.OUT_FLAG]) == Q.FLAG_SEPARATED
             if int(out[Q.OUT_FLAG]) == Q.FLAG_OK:
                 assert abs((st_.u + sign * f) - Uc) <= 1e-7 * (abs(st_.u) + abs(f) + 1.0)
+
+
+@pytest.mark.parametrize("name", ["table1", "gas-tube", "sand-unloading"])
+def test_sampled_fans_lie_on_their_characteristics(name):
+    """Inside a fan of the nonlinear decay xi = u -/+ a, and the fan joins its plateaus."""
+    left, right, ml, mr = CASES[name]
+    sol = solve(left, right, ml, mr, "nonlinear")
+    fans = [w for w in sol.waves if w.kind == "fan"]
+    assert fans
+    for w in fans:
+        sign, st_, m = (-1, left, ml) if w.side == "left" else (1, right, mr)
+        for xi in np.linspace(w.xi_min, w.xi_max, 9):
+            pt = sol.sample(float(xi))
+            a = m.longitudinal_speed(pt.rho, st_.memory(m))
+            assert pt.u + sign * a == pytest.approx(xi, rel=1e-9, abs=1e-6)
+        inner = sol.sample(w.xi_max if sign < 0 else w.xi_min)
+        star = sol.plateaus[1] if sign < 0 else sol.plateaus[2]
+        assert inner.u == pytest.approx(star.u, rel=1e-9, abs=1e-9)
+        assert inner.sigma == pytest.approx(star.sigma, rel=1e-9, abs=1e-3)
