@@ -19,6 +19,9 @@ Layout of a case (see ``docs/case-files.md``, generated from these models by
     [problem]               type = "riemann" (registry PROBLEM_TYPES), ...
     [problem.left/right]    StateSpec
     [riemann]               RiemannOptions (defaults for `soilshock riemann`)
+    [solver]                SolverOptions (scheme, predictor, cells, cfl, grid motion)
+    [boundaries]            BoundaryOptions (left, right: wall/free/pressure/transmitting/symmetry)
+    [output]                OutputOptions (snapshot times, gauges, checkpoints)
 
 New sections (solver, grid, output) are new optional fields of :class:`Case`
 with their own :class:`Section` model; new problem types are new entries of
@@ -51,6 +54,7 @@ from ..materials.presets import PRESETS, preset_names
 
 __all__ = [
     "Case", "CaseError", "Issue", "Section", "RiemannProblem", "StateSpec", "RiemannOptions",
+    "SolverOptions", "BoundarySpec", "BoundaryOptions", "GaugeSpec", "OutputOptions",
     "PROBLEM_TYPES", "SolverName", "load_case", "read_case_dict", "apply_overrides",
     "validate_case", "case_to_dict", "expand_preset", "field_dimension", "format_path",
 ]
@@ -407,6 +411,101 @@ class RiemannOptions(Section):
     points: int = Field(2001, ge=2, le=10_000_000, strict=True, description="number of sample points of a profile")
 
 
+# --------------------------------------------------------------------------
+# run sections: [solver], [boundaries], [output]
+# --------------------------------------------------------------------------
+class SolverOptions(Section):
+    """How a run is computed (``soilshock run``)."""
+
+    scheme: Literal["godunov", "cross"] = Field(
+        "godunov", description="Godunov's scheme in Euler variables, or the Lagrangian 'cross' (Wilkins) scheme")
+    predictor: Literal["linearized", "nonlinear", "adaptive"] = Field(
+        "nonlinear", description="decay solver of the predictor; adaptive: nonlinear only where the jump "
+        "exceeds adaptive_tolerance")
+    adaptive_tolerance: float = Field(0.01, gt=0, description="relative jump above which the adaptive "
+                                      "predictor uses the nonlinear decay [-]")
+    cells: int = Field(400, ge=2, le=100_000_000, strict=True, description="number of cells of the domain")
+    cfl: float | None = Field(None, gt=0, le=1, description="Courant number (default 0.5 for godunov, "
+                              "1 for cross, as in the paper)")
+    motion: Literal["euler", "lagrange", "redistribute"] = Field(
+        "euler", description="motion of the faces inside a block: fixed, with the material, or spread "
+        "evenly between the Lagrangian block ends (the paper's combined approach)")
+    order: Literal[1, 2] = Field(1, description="order in space and time: 1 (the paper) or 2 (MUSCL-Hancock)")
+    viscosity: float = Field(0.0, ge=0, description="cross scheme: quadratic artificial viscosity "
+                             "coefficient (0: none, as in the paper)")
+    end_time: Time | None = Field(None, gt=0, description="end of the run (default: problem.time)")
+    max_steps: int = Field(100_000_000, ge=1, strict=True, description="stop after this many steps")
+
+
+class BoundarySpec(Section):
+    """One end of the domain."""
+
+    kind: Literal["wall", "free", "pressure", "transmitting", "symmetry"] = Field(
+        "transmitting", description="rigid wall, free surface, pressure history, transmitting, or the "
+        "symmetry centre r = 0")
+    times: list[Time] = Field(default_factory=list, description="pressure history: times (increasing)")
+    pressures: list[Pressure] = Field(default_factory=list, description="pressure history: pressures "
+                                      "(held constant beyond the ends)")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.kind == "pressure":
+            if len(self.times) < 1 or len(self.times) != len(self.pressures):
+                _raise([_err(("pressures",), "a pressure boundary needs times and pressures of equal, "
+                             "non-zero length", list(self.pressures))])
+            if any(b <= a for a, b in zip(self.times, self.times[1:])):
+                _raise([_err(("times",), "must increase", list(self.times))])
+        elif self.times or self.pressures:
+            _raise([_err(("times",), f"times/pressures are only for kind = 'pressure', not {self.kind!r}",
+                         list(self.times))])
+        return self
+
+
+def _boundary_shorthand(v: Any) -> Any:
+    return {"kind": v} if isinstance(v, str) else v
+
+
+BoundaryInput = Annotated[BoundarySpec, BeforeValidator(_boundary_shorthand)]
+
+
+class BoundaryOptions(Section):
+    """The two ends of a 1D domain (a kind name, or a table with kind and a history)."""
+
+    left: BoundaryInput = Field(default_factory=BoundarySpec, description="left end")
+    right: BoundaryInput = Field(default_factory=BoundarySpec, description="right end")
+
+
+class GaugeSpec(Section):
+    """A point where histories are recorded."""
+
+    name: str = Field(..., min_length=1, description="name of the gauge (a CSV column prefix)")
+    position: Length = Field(..., description="initial position r")
+    lagrangian: bool = Field(False, strict=True, description="follow the material (a tracer) instead of "
+                             "staying at a fixed point")
+
+
+class OutputOptions(Section):
+    """What a run writes."""
+
+    times: list[Time] = Field(default_factory=list, description="snapshot times (the end is always one)")
+    snapshots: int = Field(0, ge=0, le=100_000, strict=True, description="also this many evenly spaced "
+                           "snapshots")
+    gauges: list[GaugeSpec] = Field(default_factory=list, description="gauges: [[output.gauges]]")
+    gauge_every: int = Field(1, ge=1, strict=True, description="record gauges every this many steps")
+    checkpoint_every_steps: int = Field(0, ge=0, strict=True, description="write a checkpoint every this "
+                                        "many steps (0: never)")
+    checkpoint_every_seconds: float = Field(0.0, ge=0, description="write a checkpoint every this many "
+                                            "seconds of wall time (0: never)")
+
+    @model_validator(mode="after")
+    def _check(self):
+        names = [g.name for g in self.gauges]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            _raise([_err(("gauges",), f"gauge names must be unique, repeated: {', '.join(dup)}", names)])
+        return self
+
+
 class _MaterialCache(dict):
     """Built materials; ignored by comparisons of cases."""
 
@@ -427,6 +526,9 @@ class Case(Section):
     problem: Problem = Field(..., description="the problem to solve; its keys depend on type")
     riemann: RiemannOptions = Field(default_factory=RiemannOptions,
                                     description="defaults of `soilshock riemann`")
+    solver: SolverOptions = Field(default_factory=SolverOptions, description="how `soilshock run` computes")
+    boundaries: BoundaryOptions = Field(default_factory=BoundaryOptions, description="ends of the domain")
+    output: OutputOptions = Field(default_factory=OutputOptions, description="what a run writes")
 
     _built: _MaterialCache = PrivateAttr(default_factory=_MaterialCache)
 

@@ -270,6 +270,10 @@ def render() -> str:
               *_table(C.StateSpec), ""]
     lines += ["## `[riemann]`", "", (C.RiemannOptions.__doc__ or "").strip(), "",
               *_table(C.RiemannOptions), ""]
+    for title, model in (("`[solver]`", C.SolverOptions), ("`[boundaries]`", C.BoundaryOptions),
+                         ("`[boundaries.left]`, `[boundaries.right]`", C.BoundarySpec),
+                         ("`[output]`", C.OutputOptions), ("`[[output.gauges]]`", C.GaugeSpec)):
+        lines += [f"## {title}", "", (model.__doc__ or "").strip(), "", *_table(model), ""]
     lines += ["## `[materials.NAME]`", "",
               "Either `preset = NAME` with any of the parameters below as overrides, or the full "
               "parameter set. The parameters a material takes depend on its kinds (`eos`, "

@@ -426,7 +426,7 @@ def test_override_creates_tables_and_inline_tables():
 
 @pytest.mark.parametrize("override, path", [
     ("problem.tme=2ms", "problem.tme"), ("problem.time=2 kg", "problem.time"),
-    ("problem.left.density=3 MPa", "problem.left.density"), ("solver.cfl=0.5", "solver"),
+    ("problem.left.density=3 MPa", "problem.left.density"), ("solver.cfl=1.5", "solver.cfl"), ("solver.cells=2.5", "solver.cells"),
     ("problem.left.density.value=1", "problem.left.density"),
 ])
 def test_bad_overrides_name_the_path(override, path):
