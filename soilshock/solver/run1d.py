@@ -84,8 +84,13 @@ class Simulation1D:
     predictor: str = "nonlinear"
     cfl: float = 0.5
     adaptive_tolerance: float = 0.01
+    order: int = 1
 
     def __post_init__(self):
+        if self.order not in (1, 2):
+            raise ValueError(f"order must be 1 or 2, got {self.order!r}")
+        if self.order == 2:
+            raise ValueError("order = 2 (MUSCL-Hancock) is not available yet; use order = 1")
         if self.geometry not in GEOMETRIES:
             raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES)}, got {self.geometry!r}")
         if self.predictor not in PREDICTORS:
