@@ -111,11 +111,20 @@ def _table_hermite(mat, off, n, rho):
 @njit(cache=True)
 def loading(mat, rho):
     """Loading (virgin compression) curve: returns (p_L, c_L^2) at density rho."""
+    # The linear curve is taken here, the others in a separate function: a
+    # small function is inlined into the kernels that call it, and a numba
+    # call that is not inlined costs more than the linear EOS itself.
+    if mat[L.EOS_KIND] == L.EOS_LINEAR:
+        K = mat[L.P1]
+        rho0 = mat[L.RHO0]
+        return K * (rho / rho0 - 1.0), K / rho0
+    return _loading_curve(mat, rho)
+
+
+@njit(cache=True)
+def _loading_curve(mat, rho):
     kind = int(mat[L.EOS_KIND])
     rho0 = mat[L.RHO0]
-    if kind == L.EOS_LINEAR:
-        K = mat[L.P1]
-        return K * (rho / rho0 - 1.0), K / rho0
     if kind == L.EOS_POWER:
         K = mat[L.P1]
         n = mat[L.P2]
@@ -182,17 +191,26 @@ def pressure_c2(mat, rho, rho_star):
     ukind = int(mat[L.UNLOAD_KIND])
     if ukind == L.UNLOAD_REVERSIBLE or rho >= rho_star:
         p, c2 = loading(mat, rho)
+        pc = mat[L.P_CUT]
+        if p < pc:
+            return pc, 0.0
+        return p, c2
+    return _unloading(mat, rho, rho_star, ukind)
+
+
+@njit(cache=True)
+def _unloading(mat, rho, rho_star, ukind):
+    """The unloading branch below rho* (with the cut-off)."""
+    ps = loading(mat, rho_star)[0]
+    cu2 = unloading_speed2(mat, rho_star)
+    if ukind == L.UNLOAD_LINEAR:
+        p = ps + cu2 * (rho - rho_star)
+        c2 = cu2
     else:
-        ps = loading(mat, rho_star)[0]
-        cu2 = unloading_speed2(mat, rho_star)
-        if ukind == L.UNLOAD_LINEAR:
-            p = ps + cu2 * (rho - rho_star)
-            c2 = cu2
-        else:
-            g = mat[L.UNLOAD_GAMMA]
-            x = rho / rho_star
-            p = ps + rho_star * cu2 / g * (x**g - 1.0)
-            c2 = cu2 * x ** (g - 1.0)
+        g = mat[L.UNLOAD_GAMMA]
+        x = rho / rho_star
+        p = ps + rho_star * cu2 / g * (x**g - 1.0)
+        c2 = cu2 * x ** (g - 1.0)
     pc = mat[L.P_CUT]
     if p < pc:
         return pc, 0.0

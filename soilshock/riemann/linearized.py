@@ -28,14 +28,58 @@ from .shear import shear_decay, shear_impedance
 
 
 @njit(cache=True)
-def contact_tension_limit(matl, matr):
-    """Largest normal stress the contact carries (the tension cut-off), Pa."""
+def tension_limit(pcut_l, pcut_r):
+    """Largest normal stress a contact carries: -p_cut of the weaker side (no cut-off: +inf)."""
     lim = L.NO_BOUND
-    for mat in (matl, matr):
-        pc = mat[L.P_CUT]
-        if pc > -L.NO_BOUND and -pc < lim:
-            lim = -pc
+    if pcut_l > -L.NO_BOUND and -pcut_l < lim:
+        lim = -pcut_l
+    if pcut_r > -L.NO_BOUND and -pcut_r < lim:
+        lim = -pcut_r
     return lim
+
+
+@njit(cache=True)
+def contact_tension_limit(matl, matr):
+    """Largest normal stress the contact of two materials carries (the tension cut-off), Pa."""
+    return tension_limit(matl[L.P_CUT], matr[L.P_CUT])
+
+
+@njit(cache=True, inline="always")
+def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur, lim):
+    """The acoustic decay from scalars: (U, Sigma, V, T, R_L, R_R, U_R, flag).
+
+    ``a2`` are the squared longitudinal speeds at the initial states, ``mu``
+    the shear moduli, ``lim`` the tension limit of the contact.  This is the
+    whole solver; :func:`linearized` and the 1D kernel both call it.
+    """
+    al = math.sqrt(a2l)
+    ar = math.sqrt(a2r)
+    zl = rl * al
+    zr = rr * ar
+    z = zl + zr
+    if z > 0.0:
+        sig = (zl * sigr + zr * sigl + zl * zr * (ur - ul)) / z
+        U = (zl * ul + zr * ur + sigr - sigl) / z
+    else:  # two media without stiffness: nothing propagates
+        sig = 0.5 * (sigl + sigr)
+        U = 0.5 * (ul + ur)
+    UR = U
+    flag = Q.FLAG_OK
+    if sig > lim:
+        sig = lim
+        U = ul + (sig - sigl) / zl if zl > 0.0 else ul
+        UR = ur - (sig - sigr) / zr if zr > 0.0 else ur
+        flag = Q.FLAG_SEPARATED
+    # acoustic density change d rho = -d sigma / a^2, integrated as d ln rho so
+    # that a strong rarefaction cannot give a negative density
+    RL = rl * math.exp((sigl - sig) / (rl * a2l)) if a2l > 0.0 else rl
+    RR = rr * math.exp((sigr - sig) / (rr * a2r)) if a2r > 0.0 else rr
+    if flag == Q.FLAG_SEPARATED:
+        V = vl
+        T = 0.0
+    else:
+        V, T = shear_decay(shear_impedance(mul, rl), shear_impedance(mur, rr), vl, vr, taul, taur)
+    return U, sig, V, T, RL, RR, UR, flag
 
 
 @njit(cache=True)
@@ -57,40 +101,10 @@ def linearized(ql, qr, matl, matr, out):
     pr, c2r = pressure_c2(matr, rr, qr[Q.RHO_STAR])
     a2l = longitudinal_speed2(matl, rl, c2l)
     a2r = longitudinal_speed2(matr, rr, c2r)
-    al = math.sqrt(a2l)
-    ar = math.sqrt(a2r)
-    zl = rl * al
-    zr = rr * ar
-    sigl = ql[Q.S] - pl
-    sigr = qr[Q.S] - pr
-    ul = ql[Q.U]
-    ur = qr[Q.U]
-    z = zl + zr
-    if z > 0.0:
-        sig = (zl * sigr + zr * sigl + zl * zr * (ur - ul)) / z
-        U = (zl * ul + zr * ur + sigr - sigl) / z
-    else:  # two media without stiffness: nothing propagates
-        sig = 0.5 * (sigl + sigr)
-        U = 0.5 * (ul + ur)
-    UR = U
-    flag = Q.FLAG_OK
-    lim = contact_tension_limit(matl, matr)
-    if sig > lim:
-        sig = lim
-        U = ul + (sig - sigl) / zl if zl > 0.0 else ul
-        UR = ur - (sig - sigr) / zr if zr > 0.0 else ur
-        flag = Q.FLAG_SEPARATED
-    # acoustic density change d rho = -d sigma / a^2, integrated as d ln rho so
-    # that a strong rarefaction cannot give a negative density
-    RL = rl * math.exp((sigl - sig) / (rl * a2l)) if a2l > 0.0 else rl
-    RR = rr * math.exp((sigr - sig) / (rr * a2r)) if a2r > 0.0 else rr
-    if flag == Q.FLAG_SEPARATED:
-        V = ql[Q.V]
-        T = 0.0
-    else:
-        V, T = shear_decay(shear_impedance(matl[L.SHEAR_MODULUS], rl),
-                           shear_impedance(matr[L.SHEAR_MODULUS], rr),
-                           ql[Q.V], qr[Q.V], ql[Q.TAU], qr[Q.TAU])
+    U, sig, V, T, RL, RR, UR, flag = acoustic(
+        rl, ql[Q.U], ql[Q.V], ql[Q.S] - pl, ql[Q.TAU], a2l, matl[L.SHEAR_MODULUS],
+        rr, qr[Q.U], qr[Q.V], qr[Q.S] - pr, qr[Q.TAU], a2r, matr[L.SHEAR_MODULUS],
+        contact_tension_limit(matl, matr))
     out[Q.OUT_U] = U
     out[Q.OUT_SIGMA] = sig
     out[Q.OUT_V] = V
@@ -98,9 +112,9 @@ def linearized(ql, qr, matl, matr, out):
     out[Q.OUT_RL] = RL
     out[Q.OUT_RR] = RR
     out[Q.OUT_UR] = UR
-    out[Q.OUT_WL_HEAD] = ul - al
-    out[Q.OUT_WL_TAIL] = ul - al
-    out[Q.OUT_WR_HEAD] = ur + ar
-    out[Q.OUT_WR_TAIL] = ur + ar
+    out[Q.OUT_WL_HEAD] = ql[Q.U] - math.sqrt(a2l)
+    out[Q.OUT_WL_TAIL] = ql[Q.U] - math.sqrt(a2l)
+    out[Q.OUT_WR_HEAD] = qr[Q.U] + math.sqrt(a2r)
+    out[Q.OUT_WR_TAIL] = qr[Q.U] + math.sqrt(a2r)
     out[Q.OUT_FLAG] = flag
     out[Q.OUT_ITER] = 0

@@ -39,7 +39,9 @@ from ..materials.eos import pressure_c2
 from ..materials.strength import longitudinal_speed2
 from ..riemann import state as Q
 from ..riemann.boundary import stress_boundary, wall_boundary
-from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
+from ..riemann.dispatch import LINEARIZED, NONLINEAR
+from ..riemann.linearized import acoustic, tension_limit
+from ..riemann.nonlinear import nonlinear
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, sample_decay
 from .geometry import cell_volume, swept_area
 from .plasticity import radial_return_1d
@@ -76,70 +78,110 @@ STATUS_TEXT = {
 }
 
 
+# per-cell derived quantities kept between steps (aux[i, k])
+AUX_P = 0    # pressure
+AUX_A2 = 1   # longitudinal speed squared a^2 = c^2 + 4 mu/(3 rho)
+NAUX = 2
+
+
 @njit(cache=True)
-def stable_dt(cfl, rf, wf, mid, mats, W):
+def refresh_aux(mid, mats, W, aux):
+    """p and a^2 of every cell from its state (after set-up or a restart)."""
+    n = W.shape[0]
+    cur = -1
+    mat = mats[0]
+    for i in range(n):
+        if mid[i] != cur:
+            cur = mid[i]
+            mat = mats[cur]
+        rho = W[i, Q.RHO]
+        p, c2 = pressure_c2(mat, rho, W[i, Q.RHO_STAR])
+        aux[i, AUX_P] = p
+        aux[i, AUX_A2] = longitudinal_speed2(mat, rho, c2)
+
+
+@njit(cache=True)
+def stable_dt(cfl, rf, wf, W, aux):
     """CFL time step: cfl * min dr / (|u - w| + a), a^2 = c^2 + 4 mu/(3 rho)."""
     n = W.shape[0]
     dt = 1e300
     for i in range(n):
-        mat = mats[mid[i]]
-        rho = W[i, Q.RHO]
-        c2 = pressure_c2(mat, rho, W[i, Q.RHO_STAR])[1]
-        a = math.sqrt(longitudinal_speed2(mat, rho, c2))
+        a = math.sqrt(aux[i, AUX_A2])
         u = W[i, Q.U]
         v = max(abs(u - wf[i]), abs(u - wf[i + 1]))
-        dr = rf[i + 1] - rf[i]
-        d = cfl * dr / (v + a) if v + a > 0.0 else 1e300
+        d = cfl * (rf[i + 1] - rf[i]) / (v + a) if v + a > 0.0 else 1e300
         if d < dt:
             dt = d
     return dt
 
 
-@njit(cache=True)
-def _jump_is_small(mat_l, mat_r, ql, qr, tol):
-    """Adaptive predictor: is the acoustic decay good enough here?"""
-    rl = ql[Q.RHO]
-    rr = qr[Q.RHO]
-    pl, c2l = pressure_c2(mat_l, rl, ql[Q.RHO_STAR])
-    pr, c2r = pressure_c2(mat_r, rr, qr[Q.RHO_STAR])
-    a2 = min(longitudinal_speed2(mat_l, rl, c2l), longitudinal_speed2(mat_r, rr, c2r))
-    rho = min(rl, rr)
+@njit(cache=True, inline="always")
+def _jump_is_small(W, aux, l, r, tol):
+    """Adaptive predictor: is the acoustic decay good enough between cells l and r?"""
+    a2 = min(aux[l, AUX_A2], aux[r, AUX_A2])
+    rho = min(W[l, Q.RHO], W[r, Q.RHO])
     if a2 <= 0.0:
         return False
-    dsig = abs((qr[Q.S] - pr) - (ql[Q.S] - pl)) / (rho * a2)
-    du = abs(qr[Q.U] - ql[Q.U]) / math.sqrt(a2)
-    drs = abs(qr[Q.RHO_STAR] - ql[Q.RHO_STAR]) / rho
+    dsig = abs((W[r, Q.S] - aux[r, AUX_P]) - (W[l, Q.S] - aux[l, AUX_P])) / (rho * a2)
+    du = abs(W[r, Q.U] - W[l, Q.U]) / math.sqrt(a2)
+    drs = abs(W[r, Q.RHO_STAR] - W[l, Q.RHO_STAR]) / rho
     return dsig < tol and du < tol and drs < tol
 
 
+@njit(cache=True, inline="always")
+def _acoustic_face(W, aux, mats, mid, l, r, FO, f):
+    """Linearized decay between cells l and r from the cached p and a^2, into FO[f]."""
+    ml = mid[l]
+    mr = mid[r]
+    a2l = aux[l, AUX_A2]
+    a2r = aux[r, AUX_A2]
+    U, sig, V, T, RL, RR, UR, flag = acoustic(
+        W[l, Q.RHO], W[l, Q.U], W[l, Q.V], W[l, Q.S] - aux[l, AUX_P], W[l, Q.TAU], a2l,
+        mats[ml, L.SHEAR_MODULUS],
+        W[r, Q.RHO], W[r, Q.U], W[r, Q.V], W[r, Q.S] - aux[r, AUX_P], W[r, Q.TAU], a2r,
+        mats[mr, L.SHEAR_MODULUS], tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]))
+    al = math.sqrt(a2l)
+    ar = math.sqrt(a2r)
+    FO[f, Q.OUT_U] = U
+    FO[f, Q.OUT_SIGMA] = sig
+    FO[f, Q.OUT_V] = V
+    FO[f, Q.OUT_T] = T
+    FO[f, Q.OUT_RL] = RL
+    FO[f, Q.OUT_RR] = RR
+    FO[f, Q.OUT_UR] = UR
+    FO[f, Q.OUT_WL_HEAD] = W[l, Q.U] - al
+    FO[f, Q.OUT_WL_TAIL] = W[l, Q.U] - al
+    FO[f, Q.OUT_WR_HEAD] = W[r, Q.U] + ar
+    FO[f, Q.OUT_WR_TAIL] = W[r, Q.U] + ar
+    FO[f, Q.OUT_FLAG] = flag
+    FO[f, Q.OUT_ITER] = 0
+
+
 @njit(cache=True)
-def predictor(kind, tol, mid, mats, W, bc_kind, bc_value, FO):
+def predictor(kind, tol, mid, mats, W, aux, bc_kind, bc_value, FO):
     """Decay at every face (FO[f] has the layout of riemann/state.py)."""
     n = W.shape[0]
-    nf = n + 1
-    for f in range(nf):
+    nk = kind if kind != ADAPTIVE else NONLINEAR  # boundary faces: few, take the nonlinear form
+    for f in (0, n):
+        side = -1 if f == 0 else 1
+        c = 0 if f == 0 else n - 1
+        b = 0 if f == 0 else 1
+        mat = mats[mid[c]]
         out = FO[f]
-        if f == 0 or f == n:
-            side = -1 if f == 0 else 1
-            c = 0 if f == 0 else n - 1
-            b = 0 if f == 0 else 1
-            mat = mats[mid[c]]
-            k = bc_kind[b]
-            if k == BC_WALL or k == BC_SYMMETRY:
-                wall_boundary(kind if kind != ADAPTIVE else NONLINEAR, W[c], mat, side, out)
-            elif k == BC_FREE:
-                stress_boundary(kind if kind != ADAPTIVE else NONLINEAR, W[c], mat, side, 0.0, out)
-            elif k == BC_STRESS:
-                stress_boundary(kind if kind != ADAPTIVE else NONLINEAR, W[c], mat, side, bc_value[b], out)
-            else:  # transmitting: the decay with a copy of the cell
-                decay(LINEARIZED, W[c], W[c], mat, mat, out)
-            continue
-        ml = mats[mid[f - 1]]
-        mr = mats[mid[f]]
-        k = kind
-        if kind == ADAPTIVE:
-            k = LINEARIZED if _jump_is_small(ml, mr, W[f - 1], W[f], tol) else NONLINEAR
-        decay(k, W[f - 1], W[f], ml, mr, out)
+        k = bc_kind[b]
+        if k == BC_WALL or k == BC_SYMMETRY:
+            wall_boundary(nk, W[c], mat, side, out)
+        elif k == BC_FREE:
+            stress_boundary(nk, W[c], mat, side, 0.0, out)
+        elif k == BC_STRESS:
+            stress_boundary(nk, W[c], mat, side, bc_value[b], out)
+        else:  # transmitting: the decay with a copy of the cell
+            _acoustic_face(W, aux, mats, mid, c, c, FO, f)
+    for f in range(1, n):
+        if kind == LINEARIZED or (kind == ADAPTIVE and _jump_is_small(W, aux, f - 1, f, tol)):
+            _acoustic_face(W, aux, mats, mid, f - 1, f, FO, f)
+        else:
+            nonlinear(W[f - 1], W[f], mats[mid[f - 1]], mats[mid[f]], FO[f])
 
 
 @njit(cache=True)
@@ -159,42 +201,65 @@ def face_velocities(rf, fmode, flo, fhi, FO, wf):
             wf[f] = wf[a] + x * (wf[b] - wf[a])
 
 
+@njit(cache=True, inline="always")
+def _face_state(W, aux, mats, mid, l, r, FO, f, w, res):
+    """(rho, u, sigma) seen by face f moving at w: the decay sampled at xi = w."""
+    U = FO[f, Q.OUT_U]
+    if w <= U:
+        if w < FO[f, Q.OUT_WL_HEAD]:
+            return W[l, Q.RHO], W[l, Q.U], W[l, Q.S] - aux[l, AUX_P]
+        if w < FO[f, Q.OUT_WL_TAIL] and FO[f, Q.OUT_RL] < W[l, Q.RHO]:
+            sample_decay(W[l], W[r], mats[mid[l]], mats[mid[r]], FO[f], w, res)
+            return res[FACE_RHO], res[FACE_U], res[FACE_SIGMA]
+        return FO[f, Q.OUT_RL], U, FO[f, Q.OUT_SIGMA]
+    UR = FO[f, Q.OUT_UR]
+    if w < UR:  # inside a gap: void
+        return 0.0, w, FO[f, Q.OUT_SIGMA]
+    if w > FO[f, Q.OUT_WR_HEAD]:
+        return W[r, Q.RHO], W[r, Q.U], W[r, Q.S] - aux[r, AUX_P]
+    if w > FO[f, Q.OUT_WR_TAIL] and FO[f, Q.OUT_RR] < W[r, Q.RHO]:
+        sample_decay(W[l], W[r], mats[mid[l]], mats[mid[r]], FO[f], w, res)
+        return res[FACE_RHO], res[FACE_U], res[FACE_SIGMA]
+    return FO[f, Q.OUT_RR], UR, FO[f, Q.OUT_SIGMA]
+
+
 @njit(cache=True)
-def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, cons,
+def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, cons, aux,
                  bc_kind, bc_value, FO, flux, diag):
     """Advance the state by one step of length dt (arrays updated in place).
 
-    cons[i] = (M, P, M s_rr, M s_tt, M rho*) per cell; flux[f] = (F_m, F_p,
-    donor s_rr, donor s_tt, donor rho*, A_swept).  Returns the status code
-    (also in diag[0]) and the offending index in diag[1].
+    cons[i] = (M, P, M s_rr, M s_tt, M rho*) per cell; aux[i] = (p, a^2) is
+    kept current; flux[f] = (F_m, F_p, donor s_rr, donor s_tt, donor rho*,
+    A_swept).  Returns the status code (also in diag[0]) and the offending
+    index in diag[1].
     """
     n = W.shape[0]
     nf = n + 1
-    predictor(kind, tol, mid, mats, W, bc_kind, bc_value, FO)
+    predictor(kind, tol, mid, mats, W, aux, bc_kind, bc_value, FO)
     for f in range(nf):
-        if int(FO[f, Q.OUT_FLAG]) == Q.FLAG_FAILED or not math.isfinite(FO[f, Q.OUT_SIGMA]):
+        if FO[f, Q.OUT_FLAG] == Q.FLAG_FAILED or not math.isfinite(FO[f, Q.OUT_SIGMA]):
             diag[0] = ERR_DECAY
             diag[1] = f
             return ERR_DECAY
     face_velocities(rf, fmode, flo, fhi, FO, wf)
     res = np.empty(NFACE)
+    wall_l = bc_kind[0] != BC_TRANSMIT
+    wall_r = bc_kind[1] != BC_TRANSMIT
     for f in range(nf):
-        rn = rf[f] + dt * wf[f]
-        A = swept_area(nu, rf[f], rn)
-        flux[f, 5] = A
         w = wf[f]
-        if fmode[f] == LAGRANGE or (f == 0 and bc_kind[0] != BC_TRANSMIT) or \
-                (f == n and bc_kind[1] != BC_TRANSMIT):
+        A = swept_area(nu, rf[f], rf[f] + dt * w)
+        flux[f, 5] = A
+        if fmode[f] == LAGRANGE or (f == 0 and wall_l) or (f == n and wall_r):
             # a material surface: no mass crosses it, only the stress acts
             flux[f, 0] = 0.0
             flux[f, 1] = -A * FO[f, Q.OUT_SIGMA]
             continue
         cl = f - 1 if f > 0 else 0
         cr = f if f < n else n - 1
-        sample_decay(W[cl], W[cr], mats[mid[cl]], mats[mid[cr]], FO[f], w, res)
-        fm = A * res[FACE_RHO] * (res[FACE_U] - w)
+        rho_f, u_f, sig_f = _face_state(W, aux, mats, mid, cl, cr, FO, f, w, res)
+        fm = A * rho_f * (u_f - w)
         flux[f, 0] = fm
-        flux[f, 1] = fm * res[FACE_U] - A * res[FACE_SIGMA]
+        flux[f, 1] = fm * u_f - A * sig_f
         d = cl if fm > 0.0 else cr
         flux[f, 2] = W[d, Q.S]
         flux[f, 3] = stt[d]
@@ -207,31 +272,35 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
             diag[0] = ERR_TANGLED
             diag[1] = f
             return ERR_TANGLED
+    cur = -1
+    mat = mats[0]
     for i in range(n):
-        mat = mats[mid[i]]
+        if mid[i] != cur:
+            cur = mid[i]
+            mat = mats[cur]
         r0o = rf[i] - dt * wf[i]
         r1o = rf[i + 1] - dt * wf[i + 1]
         v_old = cell_volume(nu, r0o, r1o)
         v_new = cell_volume(nu, rf[i], rf[i + 1])
         M0 = cons[i, 0]
-        fl = flux[i]
-        fr = flux[i + 1]
-        M1 = M0 - dt * (fr[0] - fl[0])
-        p_old = pressure_c2(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])[0]
-        s_tt_old = stt[i]
-        P1 = cons[i, 1] - dt * (fr[1] - fl[1]) - dt * (s_tt_old - p_old) * (fr[5] - fl[5])
+        fl0 = flux[i, 0]
+        fr0 = flux[i + 1, 0]
+        Al = flux[i, 5]
+        Ar = flux[i + 1, 5]
+        M1 = M0 - dt * (fr0 - fl0)
+        P1 = cons[i, 1] - dt * (flux[i + 1, 1] - flux[i, 1]) - dt * (stt[i] - aux[i, AUX_P]) * (Ar - Al)
         # deviator rate (1.2) from the face velocities seen by this cell
         Ul = FO[i, Q.OUT_UR]
         Ur = FO[i + 1, Q.OUT_U]
         vh = 0.5 * (v_old + v_new)
         drh = 0.5 * ((rf[i + 1] - rf[i]) + (r1o - r0o))
-        theta = (fr[5] * Ur - fl[5] * Ul) / vh
+        theta = (Ar * Ur - Al * Ul) / vh
         err = (Ur - Ul) / drh
         ett = (theta - err) / nu if nu > 0 else 0.0
-        mu2 = 2.0 * mat[L.SHEAR_MODULUS]
-        MS = cons[i, 2] - dt * (fr[0] * fr[2] - fl[0] * fl[2]) + dt * M0 * mu2 * (err - theta / 3.0)
-        MT = cons[i, 3] - dt * (fr[0] * fr[3] - fl[0] * fl[3]) + dt * M0 * mu2 * (ett - theta / 3.0)
-        MR = cons[i, 4] - dt * (fr[0] * fr[4] - fl[0] * fl[4])
+        mu2dt = 2.0 * mat[L.SHEAR_MODULUS] * dt * M0
+        MS = cons[i, 2] - dt * (fr0 * flux[i + 1, 2] - fl0 * flux[i, 2]) + mu2dt * (err - theta / 3.0)
+        MT = cons[i, 3] - dt * (fr0 * flux[i + 1, 3] - fl0 * flux[i, 3]) + mu2dt * (ett - theta / 3.0)
+        MR = cons[i, 4] - dt * (fr0 * flux[i + 1, 4] - fl0 * flux[i, 4])
         if not (M1 > 0.0):
             diag[0] = ERR_DENSITY if math.isfinite(M1) else ERR_NAN
             diag[1] = i
@@ -244,7 +313,7 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
         rs = MR / M1
         if rs < rho:
             rs = rho
-        p = pressure_c2(mat, rho, rs)[0]
+        p, c2 = pressure_c2(mat, rho, rs)
         srr, s_tt, _ = radial_return_1d(mat, nu, p, MS / M1, MT / M1)
         u = P1 / M1
         if not (math.isfinite(u) and math.isfinite(srr) and math.isfinite(s_tt) and math.isfinite(p)):
@@ -256,6 +325,8 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
         W[i, Q.S] = srr
         W[i, Q.RHO_STAR] = rs
         stt[i] = s_tt
+        aux[i, AUX_P] = p
+        aux[i, AUX_A2] = longitudinal_speed2(mat, rho, c2)
         cons[i, 0] = M1
         cons[i, 1] = P1
         cons[i, 2] = M1 * srr

@@ -167,6 +167,7 @@ class Simulation1D:
                 self.stt[i] = -0.5 * st.s  # uniaxial initial deviator: s_tt = -s_rr/2
             c0 += b.cells
         self.wf = np.zeros(n + 1)
+        self.aux = np.zeros((n, G.NAUX))
         self.cons = np.zeros((n, 5))
         G.conservative_from_primitive(self.nu, self.rf, self.W, self.stt, self.cons)
         self.FO = np.zeros((n + 1, Q.NOUT))
@@ -178,6 +179,11 @@ class Simulation1D:
         self.t = 0.0
         self.step = 0
         self.dt_first: float | None = None
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Recompute the cached per-cell p and a^2 from W (after changing W by hand)."""
+        G.refresh_aux(self.mid, self.mats, self.W, self.aux)
 
     # ----------------------------------------------------------------- running
     @property
@@ -185,7 +191,7 @@ class Simulation1D:
         return self.W.shape[0]
 
     def stable_dt(self) -> float:
-        return G.stable_dt(self.cfl, self.rf, self.wf, self.mid, self.mats, self.W)
+        return G.stable_dt(self.cfl, self.rf, self.wf, self.W, self.aux)
 
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
@@ -193,7 +199,8 @@ class Simulation1D:
         self.bc_value[1] = -self.right.pressure(self.t + 0.5 * dt)
         status = G.godunov_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.rf, self.wf,
                                 self.fmode, self.flo, self.fhi, self.mid, self.mats, self.W, self.stt,
-                                self.cons, self.bc_kind, self.bc_value, self.FO, self.flux, self.diag)
+                                self.cons, self.aux, self.bc_kind, self.bc_value, self.FO, self.flux,
+                                self.diag)
         self.t += dt
         self.step += 1
         if status != G.OK:
@@ -240,13 +247,7 @@ class Simulation1D:
 
     # ------------------------------------------------------------------ output
     def pressures(self) -> np.ndarray:
-        p = np.empty(self.cells)
-        from ..materials.eos import pressure
-
-        for k, m in enumerate(self.materials):
-            sel = self.mid == k
-            p[sel] = [pressure(m.params, r, rs) for r, rs in zip(self.W[sel, Q.RHO], self.W[sel, Q.RHO_STAR])]
-        return p
+        return self.aux[:, G.AUX_P].copy()
 
     def profile(self) -> dict[str, np.ndarray]:
         """Cell-centre columns x, rho, u, p, s, sigma (SI), as ``soilshock riemann`` writes."""
