@@ -129,16 +129,20 @@ def _jump_is_small(W, aux, l, r, tol):
 
 
 @njit(cache=True, inline="always")
-def _acoustic_face(W, aux, mats, mid, l, r, FO, f):
-    """Linearized decay between cells l and r from the cached p and a^2, into FO[f]."""
+def _acoustic_face(W, aux, mats, mid, l, r, dsl, dsr, FO, f):
+    """Linearized decay between cells l and r from the cached p and a^2, into FO[f].
+
+    dsl, dsr: shifts of the two normal stresses to the face (equilibrium
+    reconstruction, see :func:`equilibrium_shift`).
+    """
     ml = mid[l]
     mr = mid[r]
     a2l = aux[l, AUX_A2]
     a2r = aux[r, AUX_A2]
     U, sig, V, T, RL, RR, UR, flag = acoustic(
-        W[l, Q.RHO], W[l, Q.U], W[l, Q.V], W[l, Q.S] - aux[l, AUX_P], W[l, Q.TAU], a2l,
+        W[l, Q.RHO], W[l, Q.U], W[l, Q.V], W[l, Q.S] - aux[l, AUX_P] + dsl, W[l, Q.TAU], a2l,
         mats[ml, L.SHEAR_MODULUS],
-        W[r, Q.RHO], W[r, Q.U], W[r, Q.V], W[r, Q.S] - aux[r, AUX_P], W[r, Q.TAU], a2r,
+        W[r, Q.RHO], W[r, Q.U], W[r, Q.V], W[r, Q.S] - aux[r, AUX_P] + dsr, W[r, Q.TAU], a2r,
         mats[mr, L.SHEAR_MODULUS], tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]))
     al = math.sqrt(a2l)
     ar = math.sqrt(a2r)
@@ -157,11 +161,39 @@ def _acoustic_face(W, aux, mats, mid, l, r, FO, f):
     FO[f, Q.OUT_ITER] = 0
 
 
+@njit(cache=True, inline="always")
+def equilibrium_shift(nu, rf, W, stt, i, r_face):
+    """Change of sigma_rr from the centre of cell i to the face at r_face in static equilibrium.
+
+    At rest, d sigma_rr / dr = nu (sigma_thth - sigma_rr) / r (the momentum
+    equation of (1.1) with erratum 4).  A decay that saw the raw cell values
+    would turn this equilibrium jump between neighbours into a face velocity
+    Delta sigma / (Z_l + Z_r) that never stops: the faces creep and the
+    deviators drift.  Extrapolating sigma_rr to the face along the
+    equilibrium gradient removes that (exactly for a piecewise-constant
+    gradient); in planar geometry the shift is zero.
+    """
+    if nu == 0:
+        return 0.0
+    rc = 0.5 * (rf[i] + rf[i + 1])
+    return nu * (stt[i] - W[i, Q.S]) / rc * (r_face - rc)
+
+
 @njit(cache=True)
-def predictor(kind, tol, mid, mats, W, aux, bc_kind, bc_value, FO):
+def _shifted(q, ds, work):
+    for k in range(Q.NQ):
+        work[k] = q[k]
+    work[Q.S] = q[Q.S] + ds
+    return work
+
+
+@njit(cache=True)
+def predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, bc_kind, bc_value, FO):
     """Decay at every face (FO[f] has the layout of riemann/state.py)."""
     n = W.shape[0]
     nk = kind if kind != ADAPTIVE else NONLINEAR  # boundary faces: few, take the nonlinear form
+    wl = np.empty(Q.NQ)
+    wr = np.empty(Q.NQ)
     for f in (0, n):
         side = -1 if f == 0 else 1
         c = 0 if f == 0 else n - 1
@@ -169,19 +201,22 @@ def predictor(kind, tol, mid, mats, W, aux, bc_kind, bc_value, FO):
         mat = mats[mid[c]]
         out = FO[f]
         k = bc_kind[b]
+        q = _shifted(W[c], equilibrium_shift(nu, rf, W, stt, c, rf[f]), wl)
         if k == BC_WALL or k == BC_SYMMETRY:
-            wall_boundary(nk, W[c], mat, side, out)
+            wall_boundary(nk, q, mat, side, out)
         elif k == BC_FREE:
-            stress_boundary(nk, W[c], mat, side, 0.0, out)
+            stress_boundary(nk, q, mat, side, 0.0, out)
         elif k == BC_STRESS:
-            stress_boundary(nk, W[c], mat, side, bc_value[b], out)
+            stress_boundary(nk, q, mat, side, bc_value[b], out)
         else:  # transmitting: the decay with a copy of the cell
-            _acoustic_face(W, aux, mats, mid, c, c, FO, f)
+            _acoustic_face(W, aux, mats, mid, c, c, 0.0, 0.0, FO, f)
     for f in range(1, n):
+        dsl = equilibrium_shift(nu, rf, W, stt, f - 1, rf[f])
+        dsr = equilibrium_shift(nu, rf, W, stt, f, rf[f])
         if kind == LINEARIZED or (kind == ADAPTIVE and _jump_is_small(W, aux, f - 1, f, tol)):
-            _acoustic_face(W, aux, mats, mid, f - 1, f, FO, f)
+            _acoustic_face(W, aux, mats, mid, f - 1, f, dsl, dsr, FO, f)
         else:
-            nonlinear(W[f - 1], W[f], mats[mid[f - 1]], mats[mid[f]], FO[f])
+            nonlinear(_shifted(W[f - 1], dsl, wl), _shifted(W[f], dsr, wr), mats[mid[f - 1]], mats[mid[f]], FO[f])
 
 
 @njit(cache=True)
@@ -235,7 +270,7 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
     """
     n = W.shape[0]
     nf = n + 1
-    predictor(kind, tol, mid, mats, W, aux, bc_kind, bc_value, FO)
+    predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, bc_kind, bc_value, FO)
     for f in range(nf):
         if FO[f, Q.OUT_FLAG] == Q.FLAG_FAILED or not math.isfinite(FO[f, Q.OUT_SIGMA]):
             diag[0] = ERR_DECAY

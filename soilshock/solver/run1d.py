@@ -223,9 +223,14 @@ class Simulation1D:
             if self.dt_first is None:
                 self.dt_first = dt
             if not (dt > dt_collapse * self.dt_first) or not math.isfinite(dt):
-                raise SimulationError(f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) "
-                                      f"at step {self.step}, t = {self.t:.6g} s", step=self.step, time=self.t,
-                                      index=-1)
+                widths = np.diff(self.rf)
+                i = int(np.argmin(widths))
+                raise SimulationError(
+                    f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) at step {self.step}, "
+                    f"t = {self.t:.6g} s; narrowest cell {i} (r = {0.5 * (self.rf[i] + self.rf[i + 1]):.6g} m, "
+                    f"width {widths[i]:.3g} m). A cell between a moving face (interface, free or loaded "
+                    f"surface) and fixed ones is squeezed with motion = 'euler'; 'redistribute' keeps the "
+                    f"cells of a block in proportion", step=self.step, time=self.t, index=i)
             target = stops[0] if stops else t_end
             landing = False
             if self.t + dt >= target * (1 - 1e-14):

@@ -1,0 +1,215 @@
+"""The 1D Godunov solver against independent truth.
+
+Exact elastoplastic decay (Table 1), conservation, geometric conservation,
+well-balancing, static Lame solutions, and the fluid limit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from soilshock.materials import MaterialSpec, build_material, preset
+from soilshock.riemann import SideState, solve
+from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D, SimulationError
+
+TABLE1 = preset("table1")
+LEFT = SideState.from_stress(TABLE1, 1360.0, -100e6)
+RIGHT = SideState(1000.0)
+EXACT = solve(LEFT, RIGHT, TABLE1, TABLE1, "exact")
+GAS = build_material(MaterialSpec(reference_density=1.0, eos="polytropic", state_pressure=1e5, gamma=1.4), "gas")
+
+
+def table1_run(n, predictor, motion="euler", t=1e-3):
+    sim = Simulation1D("planar", [Block(TABLE1, -1.0, 1.0, n, [Region(-1, 0, LEFT), Region(0, 1, RIGHT)],
+                                        motion=motion)], predictor=predictor)
+    sim.run(t)
+    return sim
+
+
+def l1_errors(sim, exact, t):
+    pr = sim.profile()
+    ex = exact.profile(pr["x"], t)
+    dx = np.diff(sim.rf)
+    return {q: float(np.sum(np.abs(pr[q] - ex[q]) * dx)) for q in ("u", "sigma", "p")}
+
+
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear", "adaptive"])
+def test_table1_converges_to_the_exact_elastoplastic_solution(predictor):
+    errs = [l1_errors(table1_run(n, predictor), EXACT, 1e-3) for n in (100, 200, 400)]
+    for q in ("u", "sigma"):
+        e = [x[q] for x in errs]
+        assert e[0] > e[1] > e[2], (q, e)
+        order = math.log2(e[1] / e[2])
+        assert order > 0.5, (q, e)  # first-order scheme with discontinuities: ~1/2 .. 1
+    # the contact plateau is that of the exact solution, not of the predictor's elastic decay
+    sim = table1_run(400, predictor)
+    pr = sim.profile()
+    sel = (pr["x"] > -0.3) & (pr["x"] < -0.05)
+    assert np.allclose(pr["u"][sel], EXACT.U, rtol=2e-3)
+    assert np.allclose(pr["sigma"][sel], EXACT.Sigma, rtol=2e-3)
+
+
+@pytest.mark.parametrize("motion", ["lagrange", "redistribute"])
+def test_table1_on_moving_grids(motion):
+    sim = table1_run(400, "nonlinear", motion=motion)
+    pr = sim.profile()
+    sel = (pr["x"] > -0.3) & (pr["x"] < -0.05)
+    assert np.allclose(pr["u"][sel], EXACT.U, rtol=3e-3)
+    e = l1_errors(sim, EXACT, 1e-3)
+    e_euler = l1_errors(table1_run(400, "nonlinear"), EXACT, 1e-3)
+    for q in ("u", "sigma"):
+        assert e[q] < 1.1 * e_euler[q], (q, e, e_euler)
+
+
+def _impulse_tracker(sim):
+    """Accumulate the momentum that enters through the two boundary faces."""
+    acc = {"impulse": 0.0, "mass": 0.0, "t": sim.t}
+
+    def on_step(s):
+        dt = s.t - acc["t"]
+        acc["t"] = s.t
+        acc["impulse"] += -dt * (s.flux[-1, 1] - s.flux[0, 1])
+        acc["mass"] += -dt * (s.flux[-1, 0] - s.flux[0, 0])
+
+    return acc, on_step
+
+
+@pytest.mark.parametrize("geometry,bcs", [("planar", ("wall", "wall")), ("planar", ("transmitting", "free")),
+                                          ("spherical", ("wall", "transmitting")),
+                                          ("cylindrical", ("symmetry", "wall"))])
+def test_mass_and_momentum_balance(geometry, bcs):
+    """Mass and momentum change only by what crosses the ends (planar: to round-off)."""
+    r0 = 0.0 if geometry != "planar" else -1.0
+    blocks = [Block(TABLE1, r0, 1.0, 200, [Region(r0, 0.3, SideState.from_stress(TABLE1, 1200.0, -50e6, u=20.0)),
+                                           Region(0.3, 1.0, SideState(1000.0, u=-10.0))])]
+    sim = Simulation1D(geometry, blocks, Boundary(bcs[0]), Boundary(bcs[1]), predictor="nonlinear")
+    m0, p0 = sim.totals()
+    acc, on_step = _impulse_tracker(sim)
+    sim.run(3e-3, on_step=on_step)  # waves reach and leave through the ends
+    m1, p1 = sim.totals()
+    assert abs(m1 - (m0 + acc["mass"])) <= 1e-12 * m0
+    if geometry == "planar":
+        scale = abs(p0) + abs(acc["impulse"]) + m0 * 10.0
+        assert abs(p1 - (p0 + acc["impulse"])) <= 1e-12 * scale
+
+
+def test_uniform_translation_stays_uniform_on_moving_grids():
+    """Geometric conservation: a uniform state on any face motion stays uniform to round-off."""
+    st = SideState(1000.0, u=37.0)  # p = 0, sigma = 0: free ends move with the material
+    # euler: fixed interior faces, so the end cells are squeezed/stretched (the first one is
+    # gone after dr/u = 0.54 ms); lagrange and redistribute may run on
+    for motion, t in (("euler", 4e-4), ("lagrange", 2e-3), ("redistribute", 2e-3)):
+        sim = Simulation1D("planar", [Block(TABLE1, 0.0, 1.0, 50, [Region(0, 1, st)], motion=motion)],
+                           Boundary("free"), Boundary("free"), predictor="nonlinear")
+        sim.run(t)
+        assert np.allclose(sim.W[:, 0], 1000.0, rtol=1e-13, atol=0), motion
+        assert np.allclose(sim.W[:, 1], 37.0, rtol=1e-12, atol=0), motion
+        assert sim.rf[0] == pytest.approx(37.0 * t, rel=1e-12)
+
+
+@pytest.mark.parametrize("geometry", ["planar", "cylindrical", "spherical"])
+def test_hydrostatic_state_stays_at_rest(geometry):
+    """Well-balanced hoop source: uniform pressure at rest stays so (pressure on both ends)."""
+    st = SideState(1100.0)
+    p = TABLE1.pressure(1100.0)
+    sim = Simulation1D(geometry, [Block(TABLE1, 0.5, 1.5, 60, [Region(0.5, 1.5, st)], motion="redistribute")],
+                       Boundary("pressure", (0.0,), (p,)), Boundary("pressure", (0.0,), (p,)))
+    sim.run(1e-3)
+    assert np.max(np.abs(sim.W[:, 1])) < 1e-9
+    assert np.allclose(sim.W[:, 0], 1100.0, rtol=1e-12)
+
+
+def _lame_run(geometry, n=40):
+    """Thick shell a = 1 .. b = 2 under a slowly applied internal pressure.
+
+    Returns the time averages of sigma_rr and sigma_thth over 200 transit
+    times after the load is on: the first-order scheme damps the smooth
+    breathing mode of the shell only slowly (its jumps between cells are
+    tiny), and the static state is the mean of that free oscillation.
+    """
+    a, b, p = 1.0, 2.0, 1e5
+    mat = build_material(MaterialSpec(reference_density=1000.0, eos="linear", bulk_modulus=250e6,
+                                      strength="elastic", shear_modulus=150e6), "elastic")
+    transit = (b - a) / mat.longitudinal_speed(1000.0)
+    ramp = 20 * transit
+    times = np.linspace(0, ramp, 41)
+    pressures = p * 0.5 * (1 - np.cos(np.pi * times / ramp))  # smooth: little ringing
+    sim = Simulation1D(geometry, [Block(mat, a, b, n, [Region(a, b, SideState(1000.0))], motion="lagrange")],
+                       Boundary("pressure", tuple(times), tuple(pressures)), Boundary("free"),
+                       predictor="linearized", cfl=0.9)
+    sim.run(ramp + 20 * transit)
+    acc = {"t": sim.t, "rr": 0.0, "tt": 0.0, "T": 0.0}
+
+    def on_step(s):
+        dt = s.t - acc["t"]
+        acc["t"] = s.t
+        pr = s.pressures()
+        acc["rr"] = acc["rr"] + dt * (s.W[:, 3] - pr)
+        acc["tt"] = acc["tt"] + dt * (s.stt - pr)
+        acc["T"] += dt
+
+    sim.run(ramp + 220 * transit, on_step=on_step)
+    r = 0.5 * (sim.rf[1:] + sim.rf[:-1])
+    return r, acc["rr"] / acc["T"], acc["tt"] / acc["T"], a, b, p
+
+
+@pytest.mark.parametrize("geometry", ["cylindrical", "spherical"])
+def test_static_lame_solution(geometry):
+    r, sigma_rr, sigma_tt, a, b, p = _lame_run(geometry)
+    if geometry == "spherical":
+        k = p * a**3 / (b**3 - a**3)
+        srr, stt = k * (1 - b**3 / r**3), k * (1 + b**3 / (2 * r**3))
+    else:
+        k = p * a**2 / (b**2 - a**2)
+        srr, stt = k * (1 - b**2 / r**2), k * (1 + b**2 / r**2)
+    assert np.max(np.abs(sigma_rr - srr)) < 0.01 * p
+    assert np.max(np.abs(sigma_tt - stt)) < 0.01 * p
+
+
+def test_fluid_limit_converges_to_gas_dynamics():
+    """mu = 0: a barotropic shock tube converges to its exact solution (verified independently)."""
+    left, right = SideState(1.0), SideState(0.125)
+    exact = solve(left, right, GAS, GAS, "exact")
+    t = 0.15 * 1.0 / GAS.sound_speed(1.0)
+    errs = []
+    for n in (100, 200, 400):
+        sim = Simulation1D("planar", [Block(GAS, -0.5, 0.5, n, [Region(-0.5, 0, left), Region(0, 0.5, right)])],
+                           predictor="nonlinear")
+        sim.run(t)
+        pr = sim.profile()
+        ex = exact.profile(pr["x"], t)
+        errs.append(float(np.sum(np.abs(pr["rho"] - ex["rho"]) * np.diff(sim.rf))))
+    assert errs[0] > errs[1] > errs[2] and math.log2(errs[1] / errs[2]) > 0.5, errs
+
+
+def test_two_materials_with_a_lagrangian_interface():
+    """Steel striking sand: the interface face moves with the contact; mass stays in each block."""
+    steel, sand = preset("steel"), preset("sand")
+    blocks = [Block(steel, -0.2, 0.0, 100, [Region(-0.2, 0.0, SideState(7800.0, u=100.0))], name="rod",
+                    motion="redistribute"),
+              Block(sand, 0.0, 0.4, 200, [Region(0.0, 0.4, SideState(1760.0))], name="sand", motion="redistribute")]
+    sim = Simulation1D("planar", blocks, Boundary("free"), Boundary("transmitting"), predictor="nonlinear")
+    m_rod = sim.cons[:100, 0].sum()
+    sim.run(2e-5)
+    assert sim.cons[:100, 0].sum() == pytest.approx(m_rod, rel=1e-13)
+    x_if = sim.rf[100]
+    assert 0.0 < x_if < 100.0 * 2e-5  # the interface moved into the sand, slower than the rod
+    # contact stress of the decay at t = 0 against the exact oracle (nonlinear predictor)
+    ex = solve(SideState(7800.0, u=100.0), SideState(1760.0), steel, sand, "exact")
+    assert sim.FO[100, 1] == pytest.approx(ex.Sigma, rel=0.1)
+
+
+def test_a_run_that_goes_bad_names_cell_step_and_time():
+    st = SideState(1000.0, u=-3000.0)  # hurled against a wall far beyond any admissible compression
+    sand = preset("sand")
+    sim = Simulation1D("planar", [Block(sand, 0.0, 1.0, 50, [Region(0, 1, SideState(1760.0, u=-4000.0))])],
+                       Boundary("wall"), Boundary("transmitting"))
+    with pytest.raises(SimulationError) as exc:
+        sim.run(1e-3)
+    msg = str(exc.value)
+    assert "cell" in msg or "face" in msg
+    assert "step" in msg and "t =" in msg
+    assert exc.value.step >= 1
