@@ -53,7 +53,8 @@ from ..materials.model import (ALWAYS, EOS_PARAMETERS, STRENGTH_PARAMETERS, UNLO
 from ..materials.presets import PRESETS, preset_names
 
 __all__ = [
-    "Case", "CaseError", "Issue", "Section", "RiemannProblem", "StateSpec", "RiemannOptions",
+    "Case", "CaseError", "Issue", "Section", "RiemannProblem", "LayersProblem", "LayerSpec", "StateSpec",
+    "RiemannOptions",
     "SolverOptions", "BoundarySpec", "BoundaryOptions", "GaugeSpec", "OutputOptions",
     "PROBLEM_TYPES", "SolverName", "load_case", "read_case_dict", "apply_overrides",
     "validate_case", "case_to_dict", "expand_preset", "field_dimension", "format_path",
@@ -380,8 +381,38 @@ class RiemannProblem(Section):
         return self
 
 
+class LayerSpec(StateSpec):
+    """One layer of a layered (1D) problem: a material state from the previous layer's outer radius."""
+
+    outer: Length = Field(..., description="outer coordinate of the layer (its inner one is the previous "
+                          "layer's outer, or problem.inner)")
+    cells: int = Field(..., ge=1, le=100_000_000, strict=True, description="number of cells of the layer")
+
+
+class LayersProblem(Section):
+    """Concentric (or stacked) layers of materials, e.g. a charge inside soil (Fig. 3)."""
+
+    type: Literal["layers"] = Field(..., description="problem type")
+    geometry: Literal["planar", "cylindrical", "spherical"] = Field("spherical", description="1D geometry")
+    inner: Length = Field(0.0, description="inner end of the first layer (0: the centre)")
+    time: Time = Field(..., gt=0, description="end time of the run")
+    layers: list[LayerSpec] = Field(..., min_length=1, description="layers from the inside out: [[problem.layers]]")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.geometry != "planar" and self.inner < 0:
+            _raise([_err(("inner",), f"must be >= 0 in {self.geometry} geometry", self.inner)])
+        prev = self.inner
+        for k, layer in enumerate(self.layers):
+            if not layer.outer > prev:
+                _raise([_err(("layers", k, "outer"), f"must exceed the inner end of the layer ({prev:g} m)",
+                             layer.outer)])
+            prev = layer.outer
+        return self
+
+
 #: Problem types by the value of ``problem.type``.
-PROBLEM_TYPES: dict[str, type[Section]] = {"riemann": RiemannProblem}
+PROBLEM_TYPES: dict[str, type[Section]] = {"riemann": RiemannProblem, "layers": LayersProblem}
 
 
 def _validate_problem(value: Any):
@@ -400,7 +431,7 @@ def _validate_problem(value: Any):
 
 
 # Later problem types join the Union (and PROBLEM_TYPES).
-Problem = Annotated[Union[RiemannProblem], PlainValidator(_validate_problem),
+Problem = Annotated[Union[RiemannProblem, LayersProblem], PlainValidator(_validate_problem),
                     Field(json_schema_extra={"kind": "problem"})]
 
 
@@ -546,14 +577,21 @@ class Case(Section):
                 mat = self._state_material(side, errors)
                 if mat is not None:
                     errors += _check_state(getattr(self.problem, side), mat, ("problem", side))
+        elif isinstance(self.problem, LayersProblem):
+            for k, layer in enumerate(self.problem.layers):
+                mat = self._resolve(layer.material, ("problem", "layers", k, "material"), _layer_key(k), errors)
+                if mat is not None:
+                    errors += _check_state(layer, mat, ("problem", "layers", k))
         if errors:
             _raise(errors)
         return self
 
     def _state_material(self, side: str, errors: list) -> Material | None:
-        ref = getattr(self.problem, side).material
-        loc = ("problem", side, "material")
-        key = _inline_key(side)
+        return self._resolve(getattr(self.problem, side).material, ("problem", side, "material"),
+                             _inline_key(side), errors)
+
+    def _resolve(self, ref, loc: tuple, key: str, errors: list) -> Material | None:
+        """Build the material a state refers to (inline, [materials] name or preset)."""
         if isinstance(ref, MaterialSpec):
             try:
                 self._built[key] = build_material(ref, format_path(loc))
@@ -607,12 +645,35 @@ class Case(Section):
             return SideState.from_stress(mat, st.density, st.stress, **kw), mat
         return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
 
+    def layer_state(self, k: int):
+        """``(SideState, Material)`` of layer ``k`` of a layered problem (SI)."""
+        from ..riemann.solution import SideState
+
+        if not isinstance(self.problem, LayersProblem):
+            raise TypeError(f"problem type {self.problem.type!r} has no layers")
+        st = self.problem.layers[k]
+        if isinstance(st.material, MaterialSpec):
+            key = _layer_key(k)
+            if key not in self._built:
+                self._built[key] = build_material(st.material, f"problem.layers.{k}.material")
+            mat = self._built[key]
+        else:
+            mat = self.material(st.material)
+        kw = dict(u=st.velocity, v=st.tangential_velocity, tau=st.shear_stress, rho_star=st.max_density)
+        if st.stress is not None:
+            return SideState.from_stress(mat, st.density, st.stress, **kw), mat
+        return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
+
     def _state(self, side: str) -> StateSpec:
         if not isinstance(self.problem, RiemannProblem):
             raise TypeError(f"problem type {self.problem.type!r} has no left/right states")
         if side not in ("left", "right"):
             raise ValueError(f"side must be 'left' or 'right', got {side!r}")
         return getattr(self.problem, side)
+
+
+def _layer_key(k: int) -> str:
+    return f"<inline problem.layers.{k}.material>"
 
 
 def _inline_key(side: str) -> str:
@@ -891,22 +952,31 @@ def case_to_dict(case: Case) -> dict[str, Any]:
     """
     mats = {name: _spec_dict(spec) for name, spec in case.materials.items()}
     out: dict[str, Any] = {"title": case.title, "description": case.description, "materials": mats}
+
+    def state_dict(st: StateSpec) -> dict[str, Any]:
+        sd = st.model_dump(exclude={"material"}, exclude_none=True)
+        if st.stress is None and st.deviator is None:
+            sd["deviator"] = 0.0
+        if isinstance(st.material, MaterialSpec):
+            return {"material": _spec_dict(st.material), **sd}
+        if st.material not in mats:
+            mats[st.material] = _spec_dict(MaterialSpec.model_validate(PRESETS[st.material]))
+        return {"material": st.material, **sd}
+
     prob = case.problem
-    pd = prob.model_dump(exclude={"left", "right"} if isinstance(prob, RiemannProblem) else set())
     if isinstance(prob, RiemannProblem):
+        pd = prob.model_dump(exclude={"left", "right"})
         pd["domain"] = list(prob.domain)
         for side in ("left", "right"):
-            st: StateSpec = getattr(prob, side)
-            sd = st.model_dump(exclude={"material"}, exclude_none=True)
-            if st.stress is None and st.deviator is None:
-                sd["deviator"] = 0.0
-            if isinstance(st.material, MaterialSpec):
-                sd = {"material": _spec_dict(st.material), **sd}
-            else:
-                if st.material not in mats:
-                    mats[st.material] = _spec_dict(MaterialSpec.model_validate(PRESETS[st.material]))
-                sd = {"material": st.material, **sd}
-            pd[side] = sd
+            pd[side] = state_dict(getattr(prob, side))
+    elif isinstance(prob, LayersProblem):
+        pd = prob.model_dump(exclude={"layers"})
+        pd["layers"] = [state_dict(layer) for layer in prob.layers]
+    else:
+        pd = prob.model_dump()
     out["problem"] = pd
     out["riemann"] = case.riemann.model_dump()
+    out["solver"] = case.solver.model_dump(exclude_none=True)
+    out["boundaries"] = case.boundaries.model_dump()
+    out["output"] = case.output.model_dump()
     return out

@@ -268,6 +268,10 @@ def render() -> str:
     lines += ["## `[problem.left]`, `[problem.right]`", "", (C.StateSpec.__doc__ or "").strip(),
               "Give at most one of `stress` and `deviator`; with neither, the deviator is 0.", "",
               *_table(C.StateSpec), ""]
+    lines += ["## `[[problem.layers]]`", "", (C.LayerSpec.__doc__ or "").strip(),
+              "The state keys are those of `[problem.left]` above, plus:", "",
+              *[row for row in _table(C.LayerSpec) if row.startswith(("| key", "|---", "| `outer`", "| `cells`"))],
+              ""]
     lines += ["## `[riemann]`", "", (C.RiemannOptions.__doc__ or "").strip(), "",
               *_table(C.RiemannOptions), ""]
     for title, model in (("`[solver]`", C.SolverOptions), ("`[boundaries]`", C.BoundaryOptions),

@@ -19,6 +19,9 @@ Model (paper, section 1: "barotropic equation p = f(rho)"; Grigoryan soil):
   initial state, seed-notes "the sand"), or C_u from a table of (rho*, C_u)
   (linear in between, never below c_L(rho*)).
 * tension cut-off: p is never below ``p_cut`` (soil separates, c^2 = 0).
+
+Detonation products: the polytropic isentrope p_H (rho/rho0)^gamma, or the
+JWL isentrope through the same initial state (stiffer at low density).
 """
 
 from __future__ import annotations
@@ -139,6 +142,20 @@ def _loading_curve(mat, rho):
         return p, g * p / rho
     if kind == L.EOS_TABLE:
         return _table_hermite(mat, int(mat[L.TAB_LOAD_OFF]), int(mat[L.TAB_LOAD_N]), rho)
+    if kind == L.EOS_JWL:
+        # JWL isentrope p = A e^(-R1 V) + B e^(-R2 V) + C V^-(omega+1), V = rho0/rho
+        A = mat[L.P1]
+        B = mat[L.P2]
+        R1 = mat[L.P3]
+        R2 = mat[L.P4]
+        w1 = mat[L.P5] + 1.0
+        C = mat[L.P6]
+        V = rho0 / rho
+        e1 = A * math.exp(-R1 * V)
+        e2 = B * math.exp(-R2 * V)
+        e3 = C * V ** (-w1)
+        dp_dV = -R1 * e1 - R2 * e2 - w1 * e3 / V
+        return e1 + e2 + e3, -dp_dV * V / rho
     # EOS_SAND: power law to rho1, C1 cubic bridge, shock adiabat from rho4
     M = mat[L.P1]
     n = mat[L.P2]

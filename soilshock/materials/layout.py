@@ -17,6 +17,7 @@ HUGONIOT    A (m/s)            B (-)
 POLYTROPIC  p_H (Pa)           gamma (-)
 TABLE       (table in TAB_*)
 SAND        M (Pa)             n (-)              A (m/s)    B (-)      rho1     rho4
+JWL         A (Pa)             B (Pa)             R1 (-)     R2 (-)     omega    C (Pa)
 =========== ================== ================== ========== ========== ======== ========
 
 For SAND the cubic Hermite bridge between rho1 and rho4 is rebuilt from the
@@ -57,6 +58,7 @@ EOS_HUGONIOT = 2
 EOS_POLYTROPIC = 3
 EOS_TABLE = 4
 EOS_SAND = 5
+EOS_JWL = 6
 
 EOS_KINDS = {
     "linear": EOS_LINEAR,
@@ -65,6 +67,7 @@ EOS_KINDS = {
     "polytropic": EOS_POLYTROPIC,
     "table": EOS_TABLE,
     "sand": EOS_SAND,
+    "jwl": EOS_JWL,
 }
 
 UNLOAD_REVERSIBLE = 0  # unloading follows the loading curve

@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from ..units import Density, Dimensionless, Pressure, Velocity, quantity_list
 from . import eos, layout as L, strength
 
-EosKind = Literal["linear", "power", "hugoniot", "polytropic", "table", "sand"]
+EosKind = Literal["linear", "power", "hugoniot", "polytropic", "table", "sand", "jwl"]
 UnloadingKind = Literal["reversible", "linear", "murnaghan"]
 StrengthKind = Literal["none", "elastic", "mises", "grigoryan"]
 
@@ -32,6 +32,7 @@ EOS_PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "hugoniot": (("hugoniot_c0", "hugoniot_slope"), ()),
     "polytropic": (("state_pressure", "gamma"), ()),
     "table": (("loading_density", "loading_pressure"), ()),
+    "jwl": (("jwl_a", "jwl_b", "jwl_r1", "jwl_r2", "jwl_omega", "state_pressure"), ()),
     "sand": (("power_modulus", "power_exponent", "hugoniot_c0", "hugoniot_slope",
               "compaction_density", "hugoniot_density"),
              ("grain_density", "interpolation_alpha", "interpolation_beta", "gamma_c", "gamma_p")),
@@ -68,8 +69,14 @@ class MaterialSpec(BaseModel):
     hugoniot_c0: Velocity | None = Field(None, gt=0, description="A of the shock adiabat D = A + B u [m/s]")
     hugoniot_slope: Dimensionless | None = Field(None, gt=0, description="B of the shock adiabat D = A + B u [-]")
     # polytropic
-    state_pressure: Pressure | None = Field(None, gt=0, description="p_H at rho = reference_density: p = p_H (rho/rho0)^gamma [Pa]")
+    state_pressure: Pressure | None = Field(None, gt=0, description="pressure at rho = reference_density of a products isentrope (polytropic p = p_H (rho/rho0)^gamma; jwl: fixes C) [Pa]")
     gamma: Dimensionless | None = Field(None, gt=1, description="isentrope exponent gamma [-]")
+    # jwl
+    jwl_a: Pressure | None = Field(None, gt=0, description="A of the JWL isentrope [Pa]")
+    jwl_b: Pressure | None = Field(None, ge=0, description="B of the JWL isentrope [Pa]")
+    jwl_r1: Dimensionless | None = Field(None, gt=0, description="R1 of the JWL isentrope [-]")
+    jwl_r2: Dimensionless | None = Field(None, gt=0, description="R2 of the JWL isentrope [-]")
+    jwl_omega: Dimensionless | None = Field(None, gt=0, description="omega (Grueneisen) of the JWL isentrope [-]")
     # table
     loading_density: quantity_list("density") | None = Field(None, description="densities of the loading table, increasing [kg/m^3]")
     loading_pressure: quantity_list("pressure") | None = Field(None, description="pressures of the loading table, non-decreasing [Pa]")
@@ -281,6 +288,14 @@ def build_material(spec: MaterialSpec, name: str = "material") -> Material:
             head[L.RHO_MAX] = spec.reference_density / (1 - 1 / spec.hugoniot_slope)
     elif spec.eos == "polytropic":
         head[L.P1], head[L.P2] = spec.state_pressure, spec.gamma
+    elif spec.eos == "jwl":
+        # the isentrope of the JWL family through (rho0, p_H): C from p(V = 1) = p_H
+        a, b, r1, r2, w = spec.jwl_a, spec.jwl_b, spec.jwl_r1, spec.jwl_r2, spec.jwl_omega
+        c = spec.state_pressure - a * math.exp(-r1) - b * math.exp(-r2)
+        if c <= 0:
+            raise ValueError(f"state_pressure {spec.state_pressure:g} Pa is below A e^-R1 + B e^-R2 = "
+                             f"{spec.state_pressure - c:g} Pa: no JWL isentrope of positive C passes through it")
+        head[L.P1], head[L.P2], head[L.P3], head[L.P4], head[L.P5], head[L.P6] = a, b, r1, r2, w, c
     elif spec.eos == "table":
         d = np.asarray(spec.loading_density)
         p = np.asarray(spec.loading_pressure)

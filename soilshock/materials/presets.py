@@ -73,6 +73,22 @@ PRESETS: dict[str, dict[str, Any]] = {
         gamma=3.0,
         strength="none",
     ),
+    "tnt-products-jwl": dict(
+        description=("Detonation products of TNT after an instantaneous detonation at 1.6 g/cm^3: the JWL "
+                     "isentrope p = A e^(-R1 V) + B e^(-R2 V) + C V^-(omega+1), V = rho0/rho, with the TNT "
+                     "constants of Dobratz & Crawford, LLNL Explosives Handbook (1985): A = 371.2 GPa, "
+                     "B = 3.231 GPa, R1 = 4.15, R2 = 0.95, omega = 0.30, and C set so that p = 12 GPa at "
+                     "V = 1 (the paper's initial state). Stiffer than gamma = 3 below about 0.3 g/cm^3."),
+        reference_density=1600.0,
+        eos="jwl",
+        jwl_a=371.2e9,
+        jwl_b=3.231e9,
+        jwl_r1=4.15,
+        jwl_r2=0.95,
+        jwl_omega=0.30,
+        state_pressure=12e9,
+        strength="none",
+    ),
 }
 
 

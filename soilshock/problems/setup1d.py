@@ -8,7 +8,7 @@ length.
 
 from __future__ import annotations
 
-from ..io.case import BoundarySpec, Case, RiemannProblem
+from ..io.case import BoundarySpec, Case, LayersProblem, RiemannProblem
 from ..solver.run1d import Block, Boundary, Region, Simulation1D
 
 DEFAULT_CFL = {"godunov": 0.5, "cross": 1.0}
@@ -33,11 +33,26 @@ def blocks_from_riemann(case: Case) -> list[Block]:
             Block(mat_r, x0, b, max(1, n - n_left), [Region(x0, b, right)], motion=motion, name="right")]
 
 
+def blocks_from_layers(case: Case) -> list[Block]:
+    prob: LayersProblem = case.problem
+    blocks = []
+    r0 = prob.inner
+    for k, layer in enumerate(prob.layers):
+        st, mat = case.layer_state(k)
+        blocks.append(Block(mat, r0, layer.outer, layer.cells, [Region(r0, layer.outer, st)],
+                            motion=case.solver.motion, name=f"layer {k} ({mat.name})"))
+        r0 = layer.outer
+    return blocks
+
+
 def simulation_from_case(case: Case):
     """The simulation object for ``case`` (Godunov or cross scheme)."""
-    if not isinstance(case.problem, RiemannProblem):
-        raise ValueError(f"problem type {case.problem.type!r} has no 1D set-up yet")
-    blocks = blocks_from_riemann(case)
+    if isinstance(case.problem, RiemannProblem):
+        blocks, geometry = blocks_from_riemann(case), "planar"
+    elif isinstance(case.problem, LayersProblem):
+        blocks, geometry = blocks_from_layers(case), case.problem.geometry
+    else:
+        raise ValueError(f"problem type {case.problem.type!r} has no 1D set-up")
     opts = case.solver
     cfl = opts.cfl if opts.cfl is not None else DEFAULT_CFL[opts.scheme]
     left = boundary_from_spec(case.boundaries.left)
@@ -45,8 +60,8 @@ def simulation_from_case(case: Case):
     if opts.scheme == "cross":
         from ..solver.cross1d import CrossSimulation1D
 
-        return CrossSimulation1D("planar", blocks, left, right, cfl=cfl, viscosity=opts.viscosity)
-    return Simulation1D("planar", blocks, left, right, predictor=opts.predictor, cfl=cfl,
+        return CrossSimulation1D(geometry, blocks, left, right, cfl=cfl, viscosity=opts.viscosity)
+    return Simulation1D(geometry, blocks, left, right, predictor=opts.predictor, cfl=cfl,
                         adaptive_tolerance=opts.adaptive_tolerance, order=opts.order)
 
 
