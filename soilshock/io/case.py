@@ -794,13 +794,28 @@ def apply_overrides(raw: dict, overrides: Iterable[str]) -> tuple[dict, list[tup
     for text in overrides:
         path, value = _parse_override(text)
         node = raw
-        for i, k in enumerate(path[:-1]):
+        for i, k in enumerate(path):
+            last = i == len(path) - 1
+            if isinstance(node, list):
+                # an element of an array of tables: problem.layers.0.cells=8
+                if not (k.isdigit() and int(k) < len(node)):
+                    raise CaseError([Issue(format_path(path[: i + 1]),
+                                           f"--set {text!r}: index {k!r} of a list of {len(node)} "
+                                           f"(allowed: 0..{len(node) - 1})", NO_VALUE)])
+                k = int(k)
+                if last:
+                    node[k] = value
+                    break
+                node = node[k]
+                continue
+            if last:
+                node[k] = value
+                break
             nxt = node.setdefault(k, {})
-            if not isinstance(nxt, dict):
+            if not isinstance(nxt, (dict, list)):
                 raise CaseError([Issue(format_path(path[: i + 1]),
                                        f"--set {text!r}: this is a {type(nxt).__name__}, not a table", nxt)])
             node = nxt
-        node[path[-1]] = value
         done.append((path, text))
     return raw, done
 
