@@ -1,7 +1,10 @@
-"""Command line: ``soilshock run | validate | riemann``.
+"""Command line: ``soilshock run | restart | export | plot | validate | riemann``.
 
 Input errors (bad case files, bad options) print one clear message and exit
-with status 2, never a traceback.
+with status 2, never a traceback; a simulation that goes bad prints the cell,
+the step and the time and exits with status 1 (its output so far stays
+readable).  The commands are thin layers on :mod:`soilshock.runner` and
+:mod:`soilshock.io`.
 """
 
 from __future__ import annotations
@@ -12,7 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-EXIT_INPUT = 2
+EXIT_FAILED = 1       # the simulation went bad (SimulationError)
+EXIT_INPUT = 2        # bad input
+EXIT_INTERRUPTED = 130
 
 
 class InputError(Exception):
@@ -30,15 +35,17 @@ def _load(case_path: str | None, overrides: list[str]):
         raise InputError(str(exc)) from None
 
 
-def parse_time(text: str) -> float:
+def parse_time(text: str, *, allow_zero: bool = False) -> float:
     from .units import UnitError, to_si
 
     try:
         t = to_si(text, "time")
     except UnitError as exc:
         raise InputError(f"--time: {exc}") from None
+    if allow_zero and t == 0:
+        return 0.0
     if not t > 0:
-        raise InputError(f"--time must be positive, got {text!r}")
+        raise InputError(f"--time must be {'non-negative' if allow_zero else 'positive'}, got {text!r}")
     return t
 
 
@@ -96,18 +103,119 @@ def cmd_riemann(args) -> int:
     return 0
 
 
-def cmd_run(args) -> int:
-    from .io.case import case_to_dict
-    from .problems.riemann_problem import solve_case, write_runs
+def _load_run_case(case_path: str | None, overrides: list[str]):
+    """The case of ``run`` (the embedded Table 1 case when none is given)."""
+    return _load(case_path, overrides)
 
-    case = _load(args.case, args.set)
-    out = Path(args.out)
-    runs = solve_case(case)
-    files = write_runs(runs, out, case_dict=case_to_dict(case), title=case.title, time=case.problem.time)
+
+def _positive_int(name: str, value) -> int | None:
+    if value is None:
+        return None
+    try:
+        n = int(value)
+    except ValueError:
+        raise InputError(f"{name} must be a whole number, got {value!r}") from None
+    if n < 1:
+        raise InputError(f"{name} must be at least 1, got {n}")
+    return n
+
+
+def _simulate(args, fn, **kw) -> int:
+    """Call the runner; a run that goes bad is exit status 1 with one message."""
+    from .io.case import CaseError
+    from .io.checkpoint import CheckpointError
+    from .io.hdf5 import RESULTS_NAME, snapshot_index
+    from .solver.run1d import SimulationError
+
+    out = Path(kw["out_dir"])
+    try:
+        res = fn(**kw)
+    except SimulationError as exc:
+        print(f"soilshock {args.command}: simulation failed: {exc}", file=sys.stderr)
+        results = (out.parent if out.suffix == ".h5" else out) / RESULTS_NAME
+        if results.is_file():
+            try:
+                k = len(snapshot_index(results))
+                print(f"  output written so far stays readable: {results} ({k} snapshot{'s' if k != 1 else ''})",
+                      file=sys.stderr)
+            except Exception:
+                pass
+        return EXIT_FAILED
+    except KeyboardInterrupt:
+        print(f"\nsoilshock {args.command}: interrupted; output so far is in {out}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except (CaseError, CheckpointError) as exc:
+        raise InputError(str(exc)) from None
     if not args.quiet:
-        print(f"{case.title}: exact solution and both predictor decays at t = {case.problem.time:g} s")
-        print(runs["exact"].solution.describe())
-        print("wrote: " + ", ".join(str(f) for f in files))
+        print(res.summary())
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .runner import run_case
+
+    case = _load_run_case(args.case, args.set)
+    stop = _positive_int("--stop-after", args.stop_after)
+    return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=not args.quiet,
+                     stop_after_steps=stop)
+
+
+def cmd_restart(args) -> int:
+    from .runner import restart
+
+    stop = _positive_int("--stop-after", args.stop_after)
+    return _simulate(args, restart, out_dir=Path(args.output), progress=not args.quiet, stop_after_steps=stop)
+
+
+def _results(path: str) -> Path:
+    from .io.hdf5 import results_path
+
+    try:
+        return results_path(path)
+    except FileNotFoundError as exc:
+        raise InputError(str(exc)) from None
+
+
+def cmd_export(args) -> int:
+    from .io.hdf5 import nearest_snapshot
+    from .io.profiles import write_profile_csv
+
+    results = _results(args.output)
+    t = parse_time(args.time, allow_zero=True) if args.time else None
+    snap = nearest_snapshot(results, t)
+    path = write_profile_csv(args.csv, snap.profile)
+    if not args.quiet:
+        print(f"wrote {path}: snapshot {snap.name} at t = {snap.time:.6g} s (step {snap.step}), "
+              f"{len(snap.profile['x'])} cells, columns x,rho,u,p,s,sigma in SI")
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .io.gauges import gauge_histories
+    from .io.hdf5 import nearest_snapshot, read_meta, read_snapshot, snapshot_index
+    from .plot import plot_run
+
+    results = _results(args.output)
+    meta = read_meta(results)
+    if args.time:
+        snaps = [nearest_snapshot(results, parse_time(args.time, allow_zero=True))]
+    else:
+        snaps = [read_snapshot(results, name) for name, _, _ in snapshot_index(results)]
+    if not snaps:
+        raise InputError(f"{results} holds no snapshots")
+    histories = None
+    csv = results.parent / "gauges.csv"
+    if csv.is_file():
+        try:
+            histories = gauge_histories(csv)
+        except ValueError as exc:
+            raise InputError(f"cannot read {csv}: {exc}") from None
+    out = Path(args.out) if args.out else results.parent / "snapshots.png"
+    path = plot_run([(s.time, s.profile) for s in snaps], out, histories=histories,
+                    title=str(meta.get("title", "")))
+    if not args.quiet:
+        print(f"wrote {path} ({len(snaps)} snapshot{'s' if len(snaps) != 1 else ''}"
+              + (f", {len(histories[1])} gauges" if histories else "") + ")")
     return 0
 
 
@@ -122,12 +230,35 @@ def build_parser() -> argparse.ArgumentParser:
         sp.add_argument("--set", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="override a value of the case (validated like the file); repeatable")
 
-    r = sub.add_parser("run", help="run a case (default: the paper's elastoplastic Riemann problem)")
+    r = sub.add_parser("run", help="run a 1D case (default: the paper's elastoplastic Riemann problem, Table 1)")
     r.add_argument("case", nargs="?", help="case file (TOML); omitted: the embedded Table 1 case")
     r.add_argument("--out", default="soilshock-out", help="output folder (default ./soilshock-out)")
-    r.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    r.add_argument("--quiet", action="store_true", help="no progress bar, no summary: print nothing but errors")
+    r.add_argument("--stop-after", metavar="N", help="stop after N steps and write a checkpoint "
+                   "(continue with `soilshock restart`)")
     add_set(r)
     r.set_defaults(func=cmd_run)
+
+    rs = sub.add_parser("restart", help="continue a run from the checkpoint in its output folder")
+    rs.add_argument("output", metavar="OUT", help="output folder of the run (or its results.h5)")
+    rs.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    rs.add_argument("--stop-after", metavar="N", help="stop after N more steps and write a checkpoint")
+    rs.set_defaults(func=cmd_restart)
+
+    e = sub.add_parser("export", help="write a snapshot as columns x,rho,u,p,s,sigma (SI)")
+    e.add_argument("output", metavar="OUT", help="output folder of a run (or its results.h5)")
+    e.add_argument("--time", help="time of the snapshot (the nearest one is taken), units allowed (1ms); "
+                   "default: the last")
+    e.add_argument("--csv", required=True, help="CSV file to write")
+    e.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    e.set_defaults(func=cmd_export)
+
+    pl = sub.add_parser("plot", help="draw the snapshots' profiles and the gauge histories of a run")
+    pl.add_argument("output", metavar="OUT", help="output folder of a run (or its results.h5)")
+    pl.add_argument("--out", help="PNG file (default OUT/snapshots.png)")
+    pl.add_argument("--time", help="draw only the snapshot nearest to this time (units allowed)")
+    pl.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    pl.set_defaults(func=cmd_plot)
 
     v = sub.add_parser("validate", help="check a case file without running it")
     v.add_argument("case")

@@ -21,6 +21,7 @@ STYLES = {
     "nonlinear": dict(color="tab:red", lw=1.2, ls="-."),
     "linearized": dict(color="tab:blue", lw=1.2, ls="--"),
     "cross": dict(color="tab:green", lw=1.2, ls=":"),
+    "godunov": dict(color="tab:orange", lw=1.4, ls="-"),
 }
 
 
@@ -55,5 +56,56 @@ def plot_profiles(profiles: Mapping[str, Mapping[str, np.ndarray]], path: str | 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_run(snapshots, path: str | Path, *, histories=None, quantities=("p", "sigma", "u", "rho"),
+             title: str = "") -> Path:
+    """Profiles of a run's snapshots and, beside them, its gauge histories.
+
+    ``snapshots``: ``[(t, columns)]`` (columns x, rho, u, p, s, sigma, SI);
+    ``histories``: ``(t, {gauge: {quantity: values}})`` (io/gauges.py) or None.
+    One row per quantity; the left column over x (one curve per snapshot,
+    coloured by time), the right one over t (one curve per gauge).
+    """
+    plt = _pyplot()
+    ncol = 2 if histories else 1
+    fig, axes = plt.subplots(len(quantities), ncol, figsize=(6.5 * ncol, 2.4 * len(quantities)),
+                             squeeze=False, sharex="col")
+    cmap = plt.get_cmap("viridis")
+    n = len(snapshots)
+    t_max = max((t for t, _ in snapshots), default=1.0) or 1.0
+    for row, q in enumerate(quantities):
+        label, k = QUANTITIES[q]
+        ax = axes[row, 0]
+        for j, (t, cols) in enumerate(snapshots):
+            color = "k" if n == 1 else cmap(0.9 * j / max(n - 1, 1))
+            ax.plot(np.asarray(cols["x"]), np.asarray(cols[q]) * k, color=color, lw=1.2,
+                    label=f"t = {t * 1e3:.4g} ms")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        if histories:
+            t_g, gauges = histories
+            ax = axes[row, 1]
+            for name, cols in gauges.items():
+                if q in cols:
+                    ax.plot(np.asarray(t_g) * 1e3, np.asarray(cols[q]) * k, lw=1.2, label=name)
+            ax.grid(alpha=0.3)
+    if n <= 12:
+        axes[0, 0].legend(loc="best", fontsize=7)
+    axes[-1, 0].set_xlabel("x [m]")
+    axes[0, 0].set_title("profiles" + (f" ({n} snapshots, last t = {t_max * 1e3:.4g} ms)" if n > 1 else ""),
+                         fontsize=9)
+    if histories:
+        axes[0, 1].legend(loc="best", fontsize=7)
+        axes[-1, 1].set_xlabel("t [ms]")
+        axes[0, 1].set_title("gauges", fontsize=9)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

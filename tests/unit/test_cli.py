@@ -16,16 +16,6 @@ ROOT = Path(__file__).resolve().parents[2]
 TABLE1 = ROOT / "examples" / "riemann" / "table1.toml"
 
 
-def test_default_run_writes_results_and_figure(tmp_path, monkeypatch, capsys):
-    monkeypatch.chdir(tmp_path)
-    assert main(["run"]) == 0
-    out = tmp_path / "soilshock-out"
-    for name in ("exact.csv", "nonlinear.csv", "linearized.csv", "profiles.png", "summary.txt", "case.json"):
-        assert (out / name).is_file(), name
-    assert (out / "profiles.png").stat().st_size > 10_000
-    assert "elastic precursor" in capsys.readouterr().out
-
-
 def test_riemann_command_reproduces_corrected_table1(tmp_path, capsys):
     csv = tmp_path / "out.csv"
     assert main(["riemann", str(TABLE1), "--solver", "exact", "--time", "1ms", "--points", "-1:1:2001",

@@ -1,0 +1,166 @@
+"""Checkpoints: everything needed to continue a run bit for bit, written atomically.
+
+A checkpoint is one HDF5 file, ``checkpoint.h5`` in the output folder::
+
+    /               attrs: format = "soilshock-checkpoint", format_version, soilshock_version,
+                    written (date), simulation (class name), t [s], step, dt_first [s] (NaN: none
+                    yet), complete (the run reached its end)
+    /case           the resolved case (JSON), as in results.h5
+    /state/NAME     every array of the simulation object (rf, wf, W, stt, cons, and the
+                    constant and scratch arrays: restoring all of them makes the next step
+                    the same computation as in the uninterrupted run)
+    /bookkeeping    JSON: the outputs' state (snapshots done, tracer positions, bytes of
+                    the gauges CSV at this point, wall time used, ...)
+
+It is written to a temporary file in the same folder, fsync'ed and renamed
+over the previous one (``os.replace``), so a run killed at any moment leaves
+either the old or the new checkpoint, never a broken one.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+import h5py
+import numpy as np
+
+from .hdf5 import now_iso
+
+__all__ = ["CHECKPOINT_NAME", "FORMAT", "Checkpoint", "CheckpointError", "simulation_arrays",
+           "write_checkpoint", "read_checkpoint", "restore_simulation", "atomic_replace"]
+
+CHECKPOINT_NAME = "checkpoint.h5"
+FORMAT = "soilshock-checkpoint"
+FORMAT_VERSION = 1
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be read or does not fit the simulation."""
+
+
+@dataclass
+class Checkpoint:
+    path: Path
+    case_text: str
+    t: float
+    step: int
+    dt_first: float | None
+    arrays: dict[str, np.ndarray]
+    bookkeeping: dict[str, Any]
+    attrs: dict[str, Any]
+
+    @property
+    def case_dict(self) -> dict[str, Any]:
+        return json.loads(self.case_text)
+
+    @property
+    def complete(self) -> bool:
+        return bool(self.attrs.get("complete", False))
+
+
+def simulation_arrays(sim) -> dict[str, np.ndarray]:
+    """Every numpy array attribute of a simulation object (its whole numerical state)."""
+    return {k: v for k, v in vars(sim).items() if isinstance(v, np.ndarray)}
+
+
+def _fsync_dir(folder: Path) -> None:
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def atomic_replace(tmp: Path, path: Path) -> None:
+    """fsync ``tmp``, rename it over ``path`` and fsync the folder."""
+    with open(tmp, "rb+") as f:
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    _fsync_dir(path.parent)
+
+
+def write_checkpoint(path: str | Path, sim, *, case_text: str, bookkeeping: Mapping[str, Any],
+                     complete: bool = False, version: str = "") -> Path:
+    """Write the checkpoint of ``sim`` atomically; returns its path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with h5py.File(tmp, "w") as f:
+            f.attrs["format"] = FORMAT
+            f.attrs["format_version"] = FORMAT_VERSION
+            f.attrs["soilshock_version"] = version
+            f.attrs["written"] = now_iso()
+            f.attrs["simulation"] = type(sim).__name__
+            f.attrs["t"] = float(sim.t)
+            f.attrs["step"] = int(sim.step)
+            f.attrs["dt_first"] = math.nan if sim.dt_first is None else float(sim.dt_first)
+            f.attrs["complete"] = bool(complete)
+            f.create_dataset("case", data=case_text, dtype=h5py.string_dtype())
+            g = f.create_group("state")
+            for name, arr in simulation_arrays(sim).items():
+                g.create_dataset(name, data=arr)
+            f.create_dataset("bookkeeping", data=json.dumps(dict(bookkeeping)), dtype=h5py.string_dtype())
+        atomic_replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def _text(v) -> str:
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def read_checkpoint(path: str | Path) -> Checkpoint:
+    """Read a checkpoint file (``path`` may be the output folder)."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / CHECKPOINT_NAME
+    if not path.is_file():
+        raise FileNotFoundError(f"no checkpoint at {path}: write one with output.checkpoint_every_steps, "
+                                "output.checkpoint_every_seconds or --stop-after")
+    try:
+        with h5py.File(path, "r") as f:
+            if _text(f.attrs.get("format", "")) != FORMAT:
+                raise CheckpointError(f"{path} is not a soilshock checkpoint")
+            attrs = {k: (_text(v) if isinstance(v, (bytes, str)) else v) for k, v in f.attrs.items()}
+            arrays = {k: np.array(v) for k, v in f["state"].items()}
+            case_text = _text(f["case"][()])
+            book = json.loads(_text(f["bookkeeping"][()]))
+    except CheckpointError:
+        raise
+    except (OSError, KeyError, ValueError) as exc:
+        raise CheckpointError(f"cannot read checkpoint {path}: {exc}") from None
+    dt_first = float(attrs["dt_first"])
+    return Checkpoint(path, case_text, float(attrs["t"]), int(attrs["step"]),
+                      None if math.isnan(dt_first) else dt_first, arrays, book, attrs)
+
+
+def restore_simulation(sim, ckpt: Checkpoint) -> None:
+    """Put the state of ``ckpt`` into ``sim`` (built from the same case)."""
+    if ckpt.attrs.get("simulation") not in (None, type(sim).__name__):
+        raise CheckpointError(f"checkpoint of a {ckpt.attrs['simulation']}, not a {type(sim).__name__}")
+    current = simulation_arrays(sim)
+    missing = sorted(set(current) - set(ckpt.arrays))
+    if missing:
+        raise CheckpointError(f"checkpoint {ckpt.path} lacks the arrays {', '.join(missing)}")
+    for name, arr in current.items():
+        saved = ckpt.arrays[name]
+        if saved.shape != arr.shape or saved.dtype != arr.dtype:
+            raise CheckpointError(f"checkpoint {ckpt.path}: array {name} is {saved.dtype}{list(saved.shape)}, "
+                                  f"the simulation has {arr.dtype}{list(arr.shape)}")
+        arr[...] = saved  # in place: views and kernels keep pointing at the same memory
+    sim.t = ckpt.t
+    sim.step = ckpt.step
+    sim.dt_first = ckpt.dt_first
