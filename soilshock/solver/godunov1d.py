@@ -35,7 +35,7 @@ import numpy as np
 from numba import njit
 
 from ..materials import layout as L
-from ..materials.eos import pressure_c2
+from ..materials.eos import pressure_c2, unloading_speed2
 from ..materials.strength import longitudinal_speed2
 from ..riemann import state as Q
 from ..riemann.boundary import stress_boundary, wall_boundary
@@ -78,10 +78,27 @@ STATUS_TEXT = {
 }
 
 
+#: below this fraction of its reference density a cell counts as void (see the corrector)
+VOID_FRACTION = 1e-3
+
 # per-cell derived quantities kept between steps (aux[i, k])
 AUX_P = 0    # pressure
 AUX_A2 = 1   # longitudinal speed squared a^2 = c^2 + 4 mu/(3 rho)
 NAUX = 2
+
+
+@njit(cache=True, inline="always")
+def separated(mat, p, rho, rho_star):
+    """Has the material come apart (tension cut-off reached below its largest density)?
+
+    Soil unloaded below the density at which its branch reaches the cut-off
+    is a loose aggregate: no pressure beyond p_cut and no shear strength.  Its
+    wave speed (time step, impedance) is the speed it regains when it is
+    pushed together again, C_u(rho*) at the top of its unloading branch, not
+    sqrt(4 mu/(3 rho)), which would grow without bound as a void opens.
+    Soil at rest on its loading curve (rho = rho*) is not separated.
+    """
+    return p <= mat[L.P_CUT] and rho < rho_star
 
 
 @njit(cache=True)
@@ -97,7 +114,8 @@ def refresh_aux(mid, mats, W, aux):
         rho = W[i, Q.RHO]
         p, c2 = pressure_c2(mat, rho, W[i, Q.RHO_STAR])
         aux[i, AUX_P] = p
-        aux[i, AUX_A2] = longitudinal_speed2(mat, rho, c2)
+        rs = W[i, Q.RHO_STAR]
+        aux[i, AUX_A2] = unloading_speed2(mat, rs) if separated(mat, p, rho, rs) else longitudinal_speed2(mat, rho, c2)
 
 
 @njit(cache=True)
@@ -349,8 +367,19 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
         if rs < rho:
             rs = rho
         p, c2 = pressure_c2(mat, rho, rs)
-        srr, s_tt, _ = radial_return_1d(mat, nu, p, MS / M1, MT / M1)
+        sep = separated(mat, p, rho, rs)
+        if sep:  # fractured: no shear strength, no shear stiffness
+            srr = 0.0
+            s_tt = 0.0
+        else:
+            srr, s_tt, _ = radial_return_1d(mat, nu, p, MS / M1, MT / M1)
         u = P1 / M1
+        if rho < VOID_FRACTION * mat[L.RHO0]:
+            # a nearly empty cell (a void opening in an Euler grid): its velocity is the
+            # ratio of two vanishing numbers; give it the mean of its faces' (the momentum
+            # so changed is of the order of its vanishing mass)
+            u = 0.5 * (Ul + Ur)
+            P1 = M1 * u
         if not (math.isfinite(u) and math.isfinite(srr) and math.isfinite(s_tt) and math.isfinite(p)):
             diag[0] = ERR_NAN
             diag[1] = i
@@ -361,7 +390,7 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
         W[i, Q.RHO_STAR] = rs
         stt[i] = s_tt
         aux[i, AUX_P] = p
-        aux[i, AUX_A2] = longitudinal_speed2(mat, rho, c2)
+        aux[i, AUX_A2] = unloading_speed2(mat, rs) if sep else longitudinal_speed2(mat, rho, c2)
         cons[i, 0] = M1
         cons[i, 1] = P1
         cons[i, 2] = M1 * srr

@@ -213,3 +213,18 @@ def test_a_run_that_goes_bad_names_cell_step_and_time():
     assert "cell" in msg or "face" in msg
     assert "step" in msg and "t =" in msg
     assert exc.value.step >= 1
+
+
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_sand_pulled_apart_opens_a_void_and_the_run_goes_on(predictor):
+    """No tension: a void opens; separated sand has no shear stiffness, empty cells stay tame."""
+    sand = preset("sand")
+    sim = Simulation1D("planar", [Block(sand, -1.0, 1.0, 100, [Region(-1, 0, SideState(1500.0, u=-1000.0)),
+                                                             Region(0, 1, SideState(1500.0, u=1000.0))])],
+                       predictor=predictor)
+    sim.run(1e-3, max_steps=1000)
+    assert sim.t == pytest.approx(1e-3) and sim.step < 300
+    assert np.all(sim.W[45:55, 0] < 1e-6) and np.all(sim.aux[:, 0] == 0.0)  # the void, no tension
+    full = sim.W[:, 0] > 1.0
+    assert np.all(np.abs(sim.W[full, 1]) <= 1000.0 * (1 + 1e-9))
+    assert np.all(np.abs(sim.W[~full, 1]) <= 1000.0 * (1 + 1e-3))  # void cells: the mean of their faces
