@@ -214,7 +214,7 @@ def test_random_states_give_finite_consistent_answers(a, b, solver):
             # the inversion's tolerance is relative to the side's stiffness rho a^2 (steel: 1e11 Pa)
             sc = abs(sig) + abs(st_.s) + abs(m.pressure(st_.rho, rs)) + st_.rho * m.longitudinal_speed(st_.rho, rs) ** 2
             if int(out[Q.OUT_FLAG]) == Q.FLAG_OK or s_path <= sig + 1e-6 * sc:
-                assert abs(s_path - sig) <= 1e-7 * sc or int(out[Q.OUT_FLAG]) == Q.FLAG_SEPARATED
+                assert abs(s_path - sig) <= 1e-10 * sc or int(out[Q.OUT_FLAG]) == Q.FLAG_SEPARATED
             if int(out[Q.OUT_FLAG]) == Q.FLAG_OK:
                 assert abs((st_.u + sign * f) - Uc) <= 1e-7 * (abs(st_.u) + abs(f) + 1.0)
 
