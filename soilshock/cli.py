@@ -219,6 +219,28 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_material(args) -> int:
+    """Show a material (a preset, or a material of a case) and optionally draw its curves."""
+    from .material_report import describe, plot_material
+    from .materials import preset, preset_names
+
+    if args.case:
+        case = _load(args.case, args.set)
+        try:
+            mat = case.material(args.name)
+        except KeyError as exc:
+            raise InputError(str(exc).strip('"')) from None
+    else:
+        if args.name not in preset_names():
+            raise InputError(f"unknown material preset {args.name!r}; presets: {', '.join(preset_names())} "
+                             "(or give --case CASE to name a material of a case)")
+        mat = preset(args.name)
+    print(describe(mat))
+    if args.plot:
+        print(f"wrote {plot_material(mat, args.plot)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="soilshock", description=__doc__.splitlines()[0])
     from . import __version__
@@ -259,6 +281,13 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--time", help="draw only the snapshot nearest to this time (units allowed)")
     pl.add_argument("--quiet", action="store_true", help="print nothing but errors")
     pl.set_defaults(func=cmd_plot)
+
+    mt = sub.add_parser("material", help="show a material's parameters and draw its curves")
+    mt.add_argument("name", help="a preset name, or with --case the name of a material of that case")
+    mt.add_argument("--case", help="case file whose [materials] table holds the material")
+    mt.add_argument("--plot", help="draw loading/unloading curves, yield limit and wave speeds to this PNG")
+    add_set(mt)
+    mt.set_defaults(func=cmd_material)
 
     v = sub.add_parser("validate", help="check a case file without running it")
     v.add_argument("case")

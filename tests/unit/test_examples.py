@@ -37,3 +37,23 @@ def test_fig2_example_draws_the_four_methods(tmp_path, capsys):
     e = res["errors"]
     assert abs(e["linearized"]["u"] - e["nonlinear"]["u"]) < 0.05 * e["nonlinear"]["u"]
     assert all(np.isfinite(v) for m in e.values() for v in m.values())
+
+
+def test_fig3_example_writes_its_figures(tmp_path, capsys):
+    fig3 = _module(ROOT / "examples" / "explosion" / "fig3.py")
+    assert fig3.main(["--scale", "0.2", "--time", "0.05ms", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "front at" in out and "linearized:" in out and "nonlinear:" in out
+    for name in ("fig3a.png", "fig3b.png", "peak_pressure.png"):
+        assert (tmp_path / name).stat().st_size > 10_000
+
+
+def test_material_command_shows_and_draws_the_sand(tmp_path, capsys):
+    from soilshock.cli import main
+
+    assert main(["material", "sand", "--plot", str(tmp_path / "sand.png")]) == 0
+    out = capsys.readouterr().out
+    assert "RECONSTRUCTION" in out and "a = 275.2" in out
+    assert (tmp_path / "sand.png").stat().st_size > 20_000
+    assert main(["material", "soil", "--case", str(ROOT / "examples" / "explosion" / "sand_sphere.toml")]) == 0
+    assert main(["material", "no-such"]) == 2
