@@ -140,14 +140,14 @@ from typing import Callable, Sequence
 import numpy as np
 from numba import njit
 
-from ..materials import Material, material_table
+from ..materials import material_table
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
 from ..materials.strength import longitudinal_speed2
 from ..riemann import state as Q
-from .geometry import GEOMETRIES, cell_volume
+from .geometry import cell_volume
 from .plasticity import radial_return_1d
-from .run1d import Block, Boundary, SimulationError
+from .run1d import Block, Boundary, SimulationError, check_run_options, initial_cell_states, lay_out_blocks
 
 # boundary kinds (kernel codes)
 BC_WALL = 0
@@ -451,65 +451,23 @@ class CrossSimulation1D:
     linear_viscosity: float = 0.0
 
     def __post_init__(self):
-        if self.geometry not in GEOMETRIES:
-            raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES)}, got {self.geometry!r}")
-        if not (0 < self.cfl <= 1):
-            raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
         for name in ("viscosity", "linear_viscosity"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-        for b in (self.left, self.right):
-            if b.kind not in BOUNDARIES:
-                raise ValueError(f"boundary must be one of {', '.join(BOUNDARIES)}, got {b.kind!r}")
-        self.nu = GEOMETRIES[self.geometry]
+        self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
         self._build()
 
     # ------------------------------------------------------------------ set-up
     def _build(self):
         blocks = self.blocks
-        if not blocks:
-            raise ValueError("a 1D run needs at least one block")
-        mats: list[Material] = []
-        for b in blocks:
-            if b.material not in mats:
-                mats.append(b.material)
-        nodes = [np.array([blocks[0].r0])]
-        mid: list[int] = []
-        for k, b in enumerate(blocks):
-            if b.cells < 1:
-                raise ValueError(f"block {b.name or k}: cells must be >= 1, got {b.cells}")
-            if not b.r1 > b.r0:
-                raise ValueError(f"block {b.name or k}: r1 must exceed r0, got {b.r0} .. {b.r1}")
-            if k > 0 and abs(b.r0 - blocks[k - 1].r1) > 1e-12 * max(1.0, abs(b.r0)):
-                raise ValueError(f"block {b.name or k} starts at {b.r0} but the previous one ends at "
-                                 f"{blocks[k - 1].r1}: blocks must touch")
-            if self.nu > 0 and b.r0 < 0:
-                raise ValueError(f"block {b.name or k}: r must be >= 0 in {self.geometry} geometry")
-            nodes.append(np.linspace(b.r0, b.r1, b.cells + 1)[1:])
-            mid += [mats.index(b.material)] * b.cells
-        self.rf = np.ascontiguousarray(np.concatenate(nodes), dtype=np.float64)
+        self.materials, self.rf, self.mid = lay_out_blocks(blocks, self.geometry)
         if self.nu > 0 and self.rf[0] == 0.0 and self.left.kind not in ("wall", "symmetry"):
             raise ValueError(f"a {self.geometry} domain starting at r = 0 needs a 'symmetry' (or 'wall') "
                              f"left boundary, got {self.left.kind!r}")
-        n = len(mid)
-        self.mid = np.array(mid, dtype=np.int64)
-        self.materials = mats
-        self.mats = np.ascontiguousarray(material_table(mats), dtype=np.float64)
-        self.W = np.zeros((n, Q.NQ))
-        self.stt = np.zeros(n)
-        centres = 0.5 * (self.rf[:-1] + self.rf[1:])
-        c0 = 0
-        for b in blocks:
-            for i in range(c0, c0 + b.cells):
-                x = centres[i]
-                reg = next((rg for rg in b.regions if rg.r0 <= x < rg.r1), None)
-                if reg is None:
-                    reg = min(b.regions, key=lambda rg: min(abs(x - rg.r0), abs(x - rg.r1)))
-                st = reg.state
-                self.W[i] = st.vector(b.material)
-                self.stt[i] = -0.5 * st.s  # uniaxial initial deviator: s_tt = -s_rr/2
-            c0 += b.cells
+        n = len(self.mid)
+        self.mats = np.ascontiguousarray(material_table(self.materials), dtype=np.float64)
+        self.W, self.stt = initial_cell_states(blocks, self.rf)
         # the cross scheme carries no tangential motion in 1D
         self.W[:, Q.V] = 0.0
         self.W[:, Q.TAU] = 0.0

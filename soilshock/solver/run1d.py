@@ -73,6 +73,64 @@ class Boundary:
         return float(np.interp(t, self.times, self.pressures))
 
 
+def check_run_options(geometry: str, cfl: float, left: Boundary, right: Boundary) -> int:
+    """Checks shared by the 1D schemes; returns the geometry index nu."""
+    if geometry not in GEOMETRIES:
+        raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
+    if not (0 < cfl <= 1):
+        raise ValueError(f"cfl must be in (0, 1], got {cfl}")
+    for b in (left, right):
+        if b.kind not in BOUNDARIES:
+            raise ValueError(f"boundary must be one of {', '.join(BOUNDARIES)}, got {b.kind!r}")
+    return GEOMETRIES[geometry]
+
+
+def lay_out_blocks(blocks: list[Block], geometry: str) -> tuple[list[Material], np.ndarray, np.ndarray]:
+    """Check the blocks and lay out their faces: (materials, face positions, material index per cell)."""
+    if not blocks:
+        raise ValueError("a 1D run needs at least one block")
+    nu = GEOMETRIES[geometry]
+    mats: list[Material] = []
+    faces = [np.array([blocks[0].r0])]
+    mid: list[int] = []
+    for k, b in enumerate(blocks):
+        if b.material not in mats:
+            mats.append(b.material)
+        if b.cells < 1:
+            raise ValueError(f"block {b.name or k}: cells must be >= 1, got {b.cells}")
+        if not b.r1 > b.r0:
+            raise ValueError(f"block {b.name or k}: r1 must exceed r0, got {b.r0} .. {b.r1}")
+        if k > 0 and abs(b.r0 - blocks[k - 1].r1) > 1e-12 * max(1.0, abs(b.r0)):
+            raise ValueError(f"block {b.name or k} starts at {b.r0} but the previous one ends at "
+                             f"{blocks[k - 1].r1}: blocks must touch")
+        if b.motion not in MOTIONS:
+            raise ValueError(f"block {b.name or k}: motion must be one of {', '.join(MOTIONS)}, got {b.motion!r}")
+        if nu > 0 and b.r0 < 0:
+            raise ValueError(f"block {b.name or k}: r must be >= 0 in {geometry} geometry")
+        faces.append(np.linspace(b.r0, b.r1, b.cells + 1)[1:])
+        mid += [mats.index(b.material)] * b.cells
+    return mats, np.ascontiguousarray(np.concatenate(faces), dtype=np.float64), np.array(mid, dtype=np.int64)
+
+
+def initial_cell_states(blocks: list[Block], rf: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cell states W (layout riemann/state.py) and hoop deviators from the blocks' regions."""
+    n = len(rf) - 1
+    W = np.zeros((n, Q.NQ))
+    stt = np.zeros(n)
+    centres = 0.5 * (rf[:-1] + rf[1:])
+    c0 = 0
+    for b in blocks:
+        for i in range(c0, c0 + b.cells):
+            x = centres[i]
+            reg = next((r for r in b.regions if r.r0 <= x < r.r1), None)
+            if reg is None:
+                reg = min(b.regions, key=lambda r: min(abs(x - r.r0), abs(x - r.r1)))
+            W[i] = reg.state.vector(b.material)
+            stt[i] = -0.5 * reg.state.s  # uniaxial initial deviator: s_tt = -s_rr/2
+        c0 += b.cells
+    return W, stt
+
+
 @dataclass
 class Simulation1D:
     """State and driver of a 1D Godunov run."""
@@ -91,81 +149,37 @@ class Simulation1D:
             raise ValueError(f"order must be 1 or 2, got {self.order!r}")
         if self.order == 2:
             raise ValueError("order = 2 (MUSCL-Hancock) is not available yet; use order = 1")
-        if self.geometry not in GEOMETRIES:
-            raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES)}, got {self.geometry!r}")
         if self.predictor not in PREDICTORS:
             raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
-        if not (0 < self.cfl <= 1):
-            raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
-        for b in (self.left, self.right):
-            if b.kind not in BOUNDARIES:
-                raise ValueError(f"boundary must be one of {', '.join(BOUNDARIES)}, got {b.kind!r}")
-        self.nu = GEOMETRIES[self.geometry]
+        self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
         self._build()
 
     # ------------------------------------------------------------------ set-up
     def _build(self):
         blocks = self.blocks
-        if not blocks:
-            raise ValueError("a 1D run needs at least one block")
-        mats: list[Material] = []
-        for b in blocks:
-            if b.material not in mats:
-                mats.append(b.material)
-        faces = [np.array([blocks[0].r0])]
-        mid, fmode, flo, fhi = [], [], [], []
+        self.materials, self.rf, self.mid = lay_out_blocks(blocks, self.geometry)
+        n = len(self.mid)
+        # face motion: a block's own mode inside it, Lagrangian at block ends (interfaces),
+        # redistributed faces anchored at their block's ends
+        fmode, flo, fhi = [], [], []
         start = 0
-        for k, b in enumerate(blocks):
-            if b.cells < 1:
-                raise ValueError(f"block {b.name or k}: cells must be >= 1, got {b.cells}")
-            if not b.r1 > b.r0:
-                raise ValueError(f"block {b.name or k}: r1 must exceed r0, got {b.r0} .. {b.r1}")
-            if k > 0 and abs(b.r0 - blocks[k - 1].r1) > 1e-12 * max(1.0, abs(b.r0)):
-                raise ValueError(f"block {b.name or k} starts at {b.r0} but the previous one ends at "
-                                 f"{blocks[k - 1].r1}: blocks must touch")
-            if b.motion not in MOTIONS:
-                raise ValueError(f"block {b.name or k}: motion must be one of {', '.join(MOTIONS)}, "
-                                 f"got {b.motion!r}")
-            if self.nu > 0 and b.r0 < 0:
-                raise ValueError(f"block {b.name or k}: r must be >= 0 in {self.geometry} geometry")
-            faces.append(np.linspace(b.r0, b.r1, b.cells + 1)[1:])
-            mid += [mats.index(b.material)] * b.cells
+        for b in blocks:
             end = start + b.cells
             for f in range(start, end + 1):
-                interior = start < f < end
-                mode = MOTIONS[b.motion] if interior else G.LAGRANGE
                 if len(fmode) > f:  # the shared face between two blocks: an interface
                     fmode[f], flo[f], fhi[f] = G.LAGRANGE, f, f
                     continue
-                fmode.append(mode)
+                fmode.append(MOTIONS[b.motion] if start < f < end else G.LAGRANGE)
                 flo.append(start)
                 fhi.append(end)
             start = end
-        self.rf = np.ascontiguousarray(np.concatenate(faces))
-        n = len(mid)
         for side, f in ((self.left, 0), (self.right, n)):
-            lagrangian = side.kind in ("free", "pressure")
-            fmode[f] = G.LAGRANGE if lagrangian else G.FIXED
+            fmode[f] = G.LAGRANGE if side.kind in ("free", "pressure") else G.FIXED
         self.fmode = np.array(fmode, dtype=np.int64)
         self.flo = np.array(flo, dtype=np.int64)
         self.fhi = np.array(fhi, dtype=np.int64)
-        self.mid = np.array(mid, dtype=np.int64)
-        self.materials = mats
-        self.mats = material_table(mats)
-        self.W = np.zeros((n, Q.NQ))
-        self.stt = np.zeros(n)
-        centres = 0.5 * (self.rf[:-1] + self.rf[1:])
-        c0 = 0
-        for b in blocks:
-            for i in range(c0, c0 + b.cells):
-                x = centres[i]
-                reg = next((r for r in b.regions if r.r0 <= x < r.r1), None)
-                if reg is None:
-                    reg = min(b.regions, key=lambda r: min(abs(x - r.r0), abs(x - r.r1)))
-                st = reg.state
-                self.W[i] = st.vector(b.material)
-                self.stt[i] = -0.5 * st.s  # uniaxial initial deviator: s_tt = -s_rr/2
-            c0 += b.cells
+        self.mats = material_table(self.materials)
+        self.W, self.stt = initial_cell_states(blocks, self.rf)
         self.wf = np.zeros(n + 1)
         self.aux = np.zeros((n, G.NAUX))
         self.cons = np.zeros((n, 5))

@@ -203,8 +203,7 @@ def test_two_materials_with_a_lagrangian_interface():
 
 
 def test_a_run_that_goes_bad_names_cell_step_and_time():
-    st = SideState(1000.0, u=-3000.0)  # hurled against a wall far beyond any admissible compression
-    sand = preset("sand")
+    sand = preset("sand")  # hurled against a wall far beyond any admissible compression
     sim = Simulation1D("planar", [Block(sand, 0.0, 1.0, 50, [Region(0, 1, SideState(1760.0, u=-4000.0))])],
                        Boundary("wall"), Boundary("transmitting"))
     with pytest.raises(SimulationError) as exc:
