@@ -1,19 +1,15 @@
 """A decay (Riemann) problem from a case: solve it with each solver and sample it.
 
-Until the Godunov solver exists, ``soilshock run`` on a Riemann case computes
-the exact solution and the two predictor (decay) solutions, writes them as
-profile CSVs and draws them together.
+``soilshock riemann`` prints and writes these profiles; ``soilshock run`` on a
+Riemann case compares its Godunov result with the exact one from here.
 """
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from ..io.profiles import write_profile_csv
 from ..riemann import RiemannSolution, solve
 
 
@@ -39,21 +35,3 @@ def solve_case(case, solvers=("exact", "nonlinear", "linearized"), *, time: floa
         sol = solve(left, right, mat_l, mat_r, solver=name)
         runs[name] = RiemannRun(name, sol, sol.profile(points, t, x0=prob.interface))
     return runs
-
-
-def write_runs(runs: dict[str, RiemannRun], out: Path, *, case_dict: dict, title: str, time: float) -> list[Path]:
-    """Profile CSVs, the figure, the wave lists and the resolved case into ``out``."""
-    from ..plot import plot_profiles
-
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, run in runs.items():
-        written.append(write_profile_csv(out / f"{name}.csv", run.profile))
-    written.append(plot_profiles({k: r.profile for k, r in runs.items()}, out / "profiles.png",
-                                 title=f"{title} -- t = {time * 1e3:g} ms"))
-    summary = "\n\n".join(r.solution.describe() for r in runs.values())
-    (out / "summary.txt").write_text(summary + "\n")
-    written.append(out / "summary.txt")
-    (out / "case.json").write_text(json.dumps(case_dict, indent=2, default=float) + "\n")
-    written.append(out / "case.json")
-    return written
