@@ -135,7 +135,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
 import numpy as np
 from numba import njit
@@ -147,7 +146,8 @@ from ..materials.strength import longitudinal_speed2
 from ..riemann import state as Q
 from .geometry import cell_volume
 from .plasticity import radial_return_1d
-from .run1d import Block, Boundary, SimulationError, check_run_options, initial_cell_states, lay_out_blocks
+from .run1d import (Block, Boundary, SimulationError, StepLoop, check_run_options, initial_cell_states,
+                    lay_out_blocks)
 
 # boundary kinds (kernel codes)
 BC_WALL = 0
@@ -403,7 +403,7 @@ def stable_dt_kernel(cfl, cq, cl, r, u, acell):
 # driver
 # --------------------------------------------------------------------------
 @dataclass
-class CrossSimulation1D:
+class CrossSimulation1D(StepLoop):
     """State and driver of a 1D run by the Lagrangian "cross" scheme.
 
     The same public interface as :class:`~soilshock.solver.run1d.Simulation1D`
@@ -545,63 +545,25 @@ class CrossSimulation1D:
             raise SimulationError(f"{STATUS_TEXT[status]} at cell {idx} (r = {where:.6g} m), step "
                                   f"{self.step}, t = {self.t:.6g} s", step=self.step, time=self.t, index=idx)
 
-    def run(self, t_end: float, *, stop_times: Sequence[float] = (), on_step: Callable | None = None,
-            on_stop_time: Callable | None = None, dt_collapse: float = 1e-6, max_steps: int = 10**9) -> None:
-        """Advance to t_end, landing exactly on each of ``stop_times``.
+    def _landing_dt(self, dt: float, target: float) -> tuple[float, bool]:
+        """Equal steps up to the target: dt changes gradually, never abruptly.
 
-        Same semantics as :meth:`Simulation1D.run`: ``on_step(sim)`` after
-        every step, ``on_stop_time(sim)`` on landing on a stop time; a
-        SimulationError if dt falls below ``dt_collapse`` times the first
-        step's dt; at most ``max_steps`` steps (counted from step 0).  The
-        steps up to each stop time (or ``t_end``) are of equal length,
-        ``remaining / ceil(remaining / stable_dt())``, re-evaluated every step
-        (so never above the stable step, and no short last step).
+        An abrupt change pumps the undamped grid modes of the leapfrog near
+        Courant 1 (see the module docstring); the steps are
+        ``remaining / ceil(remaining / stable_dt())``, re-evaluated every step,
+        so never above the stable step and with no short last step.
         """
-        stops = sorted(t for t in stop_times if self.t < t <= t_end)
-        while self.t < t_end * (1 - 1e-14):
-            dt = self.stable_dt()
-            if self.dt_first is None:
-                self.dt_first = dt
-            if not (dt > dt_collapse * self.dt_first) or not math.isfinite(dt):
-                raise SimulationError(f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) "
-                                      f"at step {self.step}, t = {self.t:.6g} s", step=self.step, time=self.t,
-                                      index=-1)
-            target = stops[0] if stops else t_end
-            # equal steps up to the target: dt changes gradually, never abruptly
-            # (an abrupt change pumps the undamped grid modes of the leapfrog
-            # near Courant 1; see the module docstring)
-            remaining = target - self.t
-            nsteps = max(1, math.ceil(remaining / dt * (1.0 - 1e-12)))
-            landing = nsteps == 1
-            dt = remaining / nsteps
-            self.advance(dt)
-            if landing:
-                self.t = target
-            if on_step is not None:
-                on_step(self)
-            if landing and stops:
-                stops.pop(0)
-                if on_stop_time is not None:
-                    on_stop_time(self)
-            if self.step >= max_steps:
-                break
+        remaining = target - self.t
+        nsteps = max(1, math.ceil(remaining / dt * (1.0 - 1e-12)))
+        return remaining / nsteps, nsteps == 1
 
     # ------------------------------------------------------------------ output
     def pressures(self) -> np.ndarray:
         """Cell pressures p(rho, rho*) (without the artificial viscosity)."""
         return self.p.copy()
 
-    def profile(self) -> dict[str, np.ndarray]:
-        """Cell-centre columns x, rho, u, p, s, sigma (SI), as Simulation1D.profile."""
-        s = self.W[:, Q.S].copy()
-        p = self.p.copy()
-        return {"x": 0.5 * (self.rf[:-1] + self.rf[1:]), "rho": self.W[:, Q.RHO].copy(),
-                "u": self.W[:, Q.U].copy(), "p": p, "s": s, "sigma": s - p}
 
     def totals(self) -> tuple[float, float]:
         """Total mass (cells) and momentum (nodes), per unit area / radian / steradian."""
         return float(self.mass.sum()), float(np.dot(self.mnode, self.u))
 
-    def volumes(self) -> np.ndarray:
-        """Cell volumes (per unit area / radian / steradian)."""
-        return np.array([cell_volume(self.nu, a, b) for a, b in zip(self.rf[:-1], self.rf[1:])])

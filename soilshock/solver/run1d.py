@@ -131,8 +131,67 @@ def initial_cell_states(blocks: list[Block], rf: np.ndarray) -> tuple[np.ndarray
     return W, stt
 
 
+class StepLoop:
+    """The driving loop and outputs shared by the 1D schemes.
+
+    A scheme provides ``t``, ``step``, ``dt_first``, ``rf``, ``W``, ``nu``,
+    ``stable_dt()``, ``advance(dt)``, ``pressures()`` and ``_landing_dt(dt, target)``.
+    """
+
+    def run(self, t_end: float, *, stop_times: Sequence[float] = (), on_step: Callable | None = None,
+            on_stop_time: Callable | None = None, dt_collapse: float = 1e-6, max_steps: int = 10**9) -> None:
+        """Advance to t_end, landing exactly on each of ``stop_times``.
+
+        ``on_step(sim)`` runs after every step, ``on_stop_time(sim)`` on landing
+        on a stop time.  The run stops with a SimulationError if dt falls below
+        ``dt_collapse`` times the first step's dt (a collapsing time step), and
+        after ``max_steps`` steps (counted from step 0).
+        """
+        stops = sorted(t for t in stop_times if self.t < t <= t_end)
+        while self.t < t_end * (1 - 1e-14):
+            dt = self.stable_dt()
+            if self.dt_first is None:
+                self.dt_first = dt
+            if not (dt > dt_collapse * self.dt_first) or not math.isfinite(dt):
+                raise self._collapse(dt)
+            dt, landing = self._landing_dt(dt, stops[0] if stops else t_end)
+            target = stops[0] if stops else t_end
+            self.advance(dt)
+            if landing:
+                self.t = target
+            if on_step is not None:
+                on_step(self)
+            if landing and stops:
+                stops.pop(0)
+                if on_stop_time is not None:
+                    on_stop_time(self)
+            if self.step >= max_steps:
+                break
+
+    def _collapse(self, dt: float) -> "SimulationError":
+        widths = np.diff(self.rf)
+        i = int(np.argmin(widths))
+        return SimulationError(
+            f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) at step {self.step}, "
+            f"t = {self.t:.6g} s; narrowest cell {i} (r = {0.5 * (self.rf[i] + self.rf[i + 1]):.6g} m, "
+            f"width {widths[i]:.3g} m). A cell between a moving face (interface, free or loaded "
+            f"surface) and fixed ones is squeezed with motion = 'euler'; 'redistribute' keeps the "
+            f"cells of a block in proportion", step=self.step, time=self.t, index=i)
+
+    def profile(self) -> dict[str, np.ndarray]:
+        """Cell-centre columns x, rho, u, p, s, sigma (SI), as ``soilshock riemann`` writes."""
+        p = self.pressures()
+        s = self.W[:, Q.S].copy()
+        return {"x": 0.5 * (self.rf[:-1] + self.rf[1:]), "rho": self.W[:, Q.RHO].copy(),
+                "u": self.W[:, Q.U].copy(), "p": p, "s": s, "sigma": s - p}
+
+    def volumes(self) -> np.ndarray:
+        """Cell volumes (per unit area / radian / steradian)."""
+        return np.array([cell_volume(self.nu, a, b) for a, b in zip(self.rf[:-1], self.rf[1:])])
+
+
 @dataclass
-class Simulation1D:
+class Simulation1D(StepLoop):
     """State and driver of a 1D Godunov run."""
 
     geometry: str
@@ -224,60 +283,19 @@ class Simulation1D:
             raise SimulationError(f"{G.STATUS_TEXT[status]} at {what} {idx} (r = {where:.6g} m), step "
                                   f"{self.step}, t = {self.t:.6g} s", step=self.step, time=self.t, index=idx)
 
-    def run(self, t_end: float, *, stop_times: Sequence[float] = (), on_step: Callable | None = None,
-            on_stop_time: Callable | None = None, dt_collapse: float = 1e-6, max_steps: int = 10**9) -> None:
-        """Advance to t_end, landing exactly on each of ``stop_times``.
-
-        The run stops with a SimulationError if dt falls below ``dt_collapse``
-        times the first step's dt (a collapsing time step).
-        """
-        stops = sorted(t for t in stop_times if self.t < t <= t_end)
-        while self.t < t_end * (1 - 1e-14):
-            dt = self.stable_dt()
-            if self.dt_first is None:
-                self.dt_first = dt
-            if not (dt > dt_collapse * self.dt_first) or not math.isfinite(dt):
-                widths = np.diff(self.rf)
-                i = int(np.argmin(widths))
-                raise SimulationError(
-                    f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) at step {self.step}, "
-                    f"t = {self.t:.6g} s; narrowest cell {i} (r = {0.5 * (self.rf[i] + self.rf[i + 1]):.6g} m, "
-                    f"width {widths[i]:.3g} m). A cell between a moving face (interface, free or loaded "
-                    f"surface) and fixed ones is squeezed with motion = 'euler'; 'redistribute' keeps the "
-                    f"cells of a block in proportion", step=self.step, time=self.t, index=i)
-            target = stops[0] if stops else t_end
-            landing = False
-            if self.t + dt >= target * (1 - 1e-14):
-                dt = target - self.t
-                landing = True
-            elif self.t + 2 * dt > target:  # two even steps instead of a sliver
-                dt = 0.5 * (target - self.t)
-            self.advance(dt)
-            if landing:
-                self.t = target
-            if on_step is not None:
-                on_step(self)
-            if landing and stops:
-                stops.pop(0)
-                if on_stop_time is not None:
-                    on_stop_time(self)
-            if self.step >= max_steps:
-                break
+    def _landing_dt(self, dt: float, target: float) -> tuple[float, bool]:
+        """The step toward ``target``: the stable one, the rest if it lands, two even halves for a sliver."""
+        if self.t + dt >= target * (1 - 1e-14):
+            return target - self.t, True
+        if self.t + 2 * dt > target:
+            return 0.5 * (target - self.t), False
+        return dt, False
 
     # ------------------------------------------------------------------ output
     def pressures(self) -> np.ndarray:
         return self.aux[:, G.AUX_P].copy()
 
-    def profile(self) -> dict[str, np.ndarray]:
-        """Cell-centre columns x, rho, u, p, s, sigma (SI), as ``soilshock riemann`` writes."""
-        p = self.pressures()
-        s = self.W[:, Q.S].copy()
-        return {"x": 0.5 * (self.rf[:-1] + self.rf[1:]), "rho": self.W[:, Q.RHO].copy(),
-                "u": self.W[:, Q.U].copy(), "p": p, "s": s, "sigma": s - p}
-
     def totals(self) -> tuple[float, float]:
         """Total mass and momentum (per unit area / radian / steradian)."""
         return float(self.cons[:, 0].sum()), float(self.cons[:, 1].sum())
 
-    def volumes(self) -> np.ndarray:
-        return np.array([cell_volume(self.nu, a, b) for a, b in zip(self.rf[:-1], self.rf[1:])])
