@@ -78,7 +78,8 @@ PRESETS: dict[str, dict[str, Any]] = {
                      "isentrope p = A e^(-R1 V) + B e^(-R2 V) + C V^-(omega+1), V = rho0/rho, with the TNT "
                      "constants of Dobratz & Crawford, LLNL Explosives Handbook (1985): A = 371.2 GPa, "
                      "B = 3.231 GPa, R1 = 4.15, R2 = 0.95, omega = 0.30, and C set so that p = 12 GPa at "
-                     "V = 1 (the paper's initial state). Stiffer than gamma = 3 below about 0.3 g/cm^3."),
+                     "V = 1 (the paper's initial state). Its pressure is above the gamma = 3 isentrope's at every "
+                     "lower density (0.88 against 0.19 GPa at 0.4 g/cm^3)."),
         reference_density=1600.0,
         eos="jwl",
         jwl_a=371.2e9,

@@ -43,7 +43,10 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
     if kind == LINEARIZED:
         z = rho * math.sqrt(a2)
         U = q[Q.U] + side * (sigma_b - sig0) / z if z > 0.0 else q[Q.U]
-        R = rho * math.exp((sig0 - sigma_b) / (rho * a2)) if a2 > 0.0 else rho
+        R = rho * math.exp(min((sig0 - sigma_b) / (rho * a2), 700.0)) if a2 > 0.0 else rho
+        rmax = mat[L.RHO_MAX]
+        if rmax > rho:
+            R = min(R, rho + (rmax - rho) * (1.0 - 1e-6))
         head = q[Q.U] - side * math.sqrt(a2)
         tail = head
     else:

@@ -45,11 +45,14 @@ def contact_tension_limit(matl, matr):
 
 
 @njit(cache=True, inline="always")
-def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur, lim):
+def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur, lim, rmax_l, rmax_r):
     """The acoustic decay from scalars: (U, Sigma, V, T, R_L, R_R, U_R, flag).
 
     ``a2`` are the squared longitudinal speeds at the initial states, ``mu``
-    the shear moduli, ``lim`` the tension limit of the contact.  This is the
+    the shear moduli, ``lim`` the tension limit of the contact, ``rmax`` the
+    limit densities of the two materials (the acoustic density estimate is
+    kept below them: for sand at rest, a = 275 m/s, a strong load would
+    otherwise give densities far beyond any the soil can reach).  This is the
     whole solver; :func:`linearized` and the 1D kernel both call it.
     """
     al = math.sqrt(a2l)
@@ -72,8 +75,10 @@ def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur,
         flag = Q.FLAG_SEPARATED
     # acoustic density change d rho = -d sigma / a^2, integrated as d ln rho so
     # that a strong rarefaction cannot give a negative density
-    RL = rl * math.exp((sigl - sig) / (rl * a2l)) if a2l > 0.0 else rl
-    RR = rr * math.exp((sigr - sig) / (rr * a2r)) if a2r > 0.0 else rr
+    RL = rl * math.exp(min((sigl - sig) / (rl * a2l), 700.0)) if a2l > 0.0 else rl
+    RR = rr * math.exp(min((sigr - sig) / (rr * a2r), 700.0)) if a2r > 0.0 else rr
+    RL = min(RL, rl + (rmax_l - rl) * (1.0 - 1e-6)) if rmax_l > rl else RL
+    RR = min(RR, rr + (rmax_r - rr) * (1.0 - 1e-6)) if rmax_r > rr else RR
     if flag == Q.FLAG_SEPARATED:
         V = vl
         T = 0.0
@@ -104,7 +109,7 @@ def linearized(ql, qr, matl, matr, out):
     U, sig, V, T, RL, RR, UR, flag = acoustic(
         rl, ql[Q.U], ql[Q.V], ql[Q.S] - pl, ql[Q.TAU], a2l, matl[L.SHEAR_MODULUS],
         rr, qr[Q.U], qr[Q.V], qr[Q.S] - pr, qr[Q.TAU], a2r, matr[L.SHEAR_MODULUS],
-        contact_tension_limit(matl, matr))
+        contact_tension_limit(matl, matr), matl[L.RHO_MAX], matr[L.RHO_MAX])
     out[Q.OUT_U] = U
     out[Q.OUT_SIGMA] = sig
     out[Q.OUT_V] = V

@@ -53,9 +53,12 @@ def linearized_ref(left: SideState, right: SideState, mat_left, mat_right) -> di
         Sigma = lim
         U = sl.u + (Sigma - sigl) / zl
         UR = sr.u - (Sigma - sigr) / zr
+    def density(st, m, sig0, a):
+        R = st.rho * math.exp(min((sig0 - Sigma) / (st.rho * a**2), 700.0))
+        return min(R, st.rho + (m.max_density - st.rho) * (1 - 1e-6)) if m.max_density < math.inf else R
+
     out.update(U=U, Sigma=Sigma, U_right=UR, separated=separated,
-               R_left=sl.rho * math.exp((sigl - Sigma) / (sl.rho * al**2)),
-               R_right=sr.rho * math.exp((sigr - Sigma) / (sr.rho * ar**2)))
+               R_left=density(sl, ml, sigl, al), R_right=density(sr, mr, sigr, ar))
     if separated:
         out.update(V=sl.v, T=0.0)
     else:

@@ -161,7 +161,8 @@ def _acoustic_face(W, aux, mats, mid, l, r, dsl, dsr, FO, f):
         W[l, Q.RHO], W[l, Q.U], W[l, Q.V], W[l, Q.S] - aux[l, AUX_P] + dsl, W[l, Q.TAU], a2l,
         mats[ml, L.SHEAR_MODULUS],
         W[r, Q.RHO], W[r, Q.U], W[r, Q.V], W[r, Q.S] - aux[r, AUX_P] + dsr, W[r, Q.TAU], a2r,
-        mats[mr, L.SHEAR_MODULUS], tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]))
+        mats[mr, L.SHEAR_MODULUS], tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]),
+        mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
     al = math.sqrt(a2l)
     ar = math.sqrt(a2r)
     FO[f, Q.OUT_U] = U

@@ -236,3 +236,10 @@ def test_sampled_fans_lie_on_their_characteristics(name):
         star = sol.plateaus[1] if sign < 0 else sol.plateaus[2]
         assert inner.u == pytest.approx(star.u, rel=1e-9, abs=1e-9)
         assert inner.sigma == pytest.approx(star.sigma, rel=1e-9, abs=1e-3)
+
+
+@pytest.mark.parametrize("solver", ["linearized", "nonlinear"])
+def test_contact_densities_stay_below_the_limit_of_the_shock_adiabat(solver):
+    """Products at 12 GPa against sand at rest (a = 275 m/s): the acoustic estimate is kept physical."""
+    sol = solve(SideState(1600.0), SideState(1760.0), TNT, SAND, solver)
+    assert 1760.0 < sol.R_right < SAND.max_density
