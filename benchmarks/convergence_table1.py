@@ -35,6 +35,7 @@ def main() -> None:
     left, right = SideState.from_stress(m, 1360.0, -100e6), SideState(1000.0)
     exact = solve(left, right, m, m, "exact")
     schemes = [("godunov", p) for p in ("linearized", "nonlinear", "adaptive")]
+    schemes += [("godunov2", p) for p in ("linearized", "nonlinear")]  # MUSCL-Hancock, order 2
     try:
         from soilshock.solver.cross1d import CrossSimulation1D  # noqa: F401
         schemes.append(("cross", "-"))
@@ -51,7 +52,7 @@ def main() -> None:
 
                 sim = CrossSimulation1D("planar", blocks)
             else:
-                sim = Simulation1D("planar", blocks, predictor=pred)
+                sim = Simulation1D("planar", blocks, predictor=pred, order=2 if scheme == "godunov2" else 1)
             t0 = time.perf_counter()
             sim.run(1e-3)
             el = time.perf_counter() - t0

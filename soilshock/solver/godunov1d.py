@@ -134,33 +134,33 @@ def stable_dt(cfl, rf, wf, W, aux):
 
 
 @njit(cache=True, inline="always")
-def _jump_is_small(W, aux, l, r, tol):
-    """Adaptive predictor: is the acoustic decay good enough between cells l and r?"""
-    a2 = min(aux[l, AUX_A2], aux[r, AUX_A2])
-    rho = min(W[l, Q.RHO], W[r, Q.RHO])
+def _jump_is_small(Wa, auxa, ia, Wb, auxb, ib, tol):
+    """Adaptive predictor: is the acoustic decay good enough between states Wa[ia] and Wb[ib]?"""
+    a2 = min(auxa[ia, AUX_A2], auxb[ib, AUX_A2])
+    rho = min(Wa[ia, Q.RHO], Wb[ib, Q.RHO])
     if a2 <= 0.0:
         return False
-    dsig = abs((W[r, Q.S] - aux[r, AUX_P]) - (W[l, Q.S] - aux[l, AUX_P])) / (rho * a2)
-    du = abs(W[r, Q.U] - W[l, Q.U]) / math.sqrt(a2)
-    drs = abs(W[r, Q.RHO_STAR] - W[l, Q.RHO_STAR]) / rho
+    dsig = abs((Wb[ib, Q.S] - auxb[ib, AUX_P]) - (Wa[ia, Q.S] - auxa[ia, AUX_P])) / (rho * a2)
+    du = abs(Wb[ib, Q.U] - Wa[ia, Q.U]) / math.sqrt(a2)
+    drs = abs(Wb[ib, Q.RHO_STAR] - Wa[ia, Q.RHO_STAR]) / rho
     return dsig < tol and du < tol and drs < tol
 
 
 @njit(cache=True, inline="always")
-def _acoustic_face(W, aux, mats, mid, l, r, dsl, dsr, FO, f):
-    """Linearized decay between cells l and r from the cached p and a^2, into FO[f].
+def _acoustic_face(Wa, auxa, ia, Wb, auxb, ib, ml, mr, mats, dsl, dsr, FO, f):
+    """Linearized decay between the states Wa[ia] (left) and Wb[ib] (right) into FO[f].
 
-    dsl, dsr: shifts of the two normal stresses to the face (equilibrium
-    reconstruction, see :func:`equilibrium_shift`).
+    The states carry their p and a^2 in auxa, auxb (cells, or with order 2
+    the reconstructed face states); ml, mr are the material rows; dsl, dsr
+    shift the two normal stresses to the face (equilibrium reconstruction, see
+    :func:`equilibrium_shift`).
     """
-    ml = mid[l]
-    mr = mid[r]
-    a2l = aux[l, AUX_A2]
-    a2r = aux[r, AUX_A2]
+    a2l = auxa[ia, AUX_A2]
+    a2r = auxb[ib, AUX_A2]
     U, sig, V, T, RL, RR, UR, flag = acoustic(
-        W[l, Q.RHO], W[l, Q.U], W[l, Q.V], W[l, Q.S] - aux[l, AUX_P] + dsl, W[l, Q.TAU], a2l,
+        Wa[ia, Q.RHO], Wa[ia, Q.U], Wa[ia, Q.V], Wa[ia, Q.S] - auxa[ia, AUX_P] + dsl, Wa[ia, Q.TAU], a2l,
         mats[ml, L.SHEAR_MODULUS],
-        W[r, Q.RHO], W[r, Q.U], W[r, Q.V], W[r, Q.S] - aux[r, AUX_P] + dsr, W[r, Q.TAU], a2r,
+        Wb[ib, Q.RHO], Wb[ib, Q.U], Wb[ib, Q.V], Wb[ib, Q.S] - auxb[ib, AUX_P] + dsr, Wb[ib, Q.TAU], a2r,
         mats[mr, L.SHEAR_MODULUS], tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]),
         mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
     al = math.sqrt(a2l)
@@ -172,10 +172,10 @@ def _acoustic_face(W, aux, mats, mid, l, r, dsl, dsr, FO, f):
     FO[f, Q.OUT_RL] = RL
     FO[f, Q.OUT_RR] = RR
     FO[f, Q.OUT_UR] = UR
-    FO[f, Q.OUT_WL_HEAD] = W[l, Q.U] - al
-    FO[f, Q.OUT_WL_TAIL] = W[l, Q.U] - al
-    FO[f, Q.OUT_WR_HEAD] = W[r, Q.U] + ar
-    FO[f, Q.OUT_WR_TAIL] = W[r, Q.U] + ar
+    FO[f, Q.OUT_WL_HEAD] = Wa[ia, Q.U] - al
+    FO[f, Q.OUT_WL_TAIL] = Wa[ia, Q.U] - al
+    FO[f, Q.OUT_WR_HEAD] = Wb[ib, Q.U] + ar
+    FO[f, Q.OUT_WR_TAIL] = Wb[ib, Q.U] + ar
     FO[f, Q.OUT_FLAG] = flag
     FO[f, Q.OUT_ITER] = 0
 
@@ -207,8 +207,13 @@ def _shifted(q, ds, work):
 
 
 @njit(cache=True)
-def predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, bc_kind, bc_value, FO):
-    """Decay at every face (FO[f] has the layout of riemann/state.py)."""
+def predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, order, bc_kind, bc_value, FO):
+    """Decay at every face (FO[f] has the layout of riemann/state.py).
+
+    Order 1: the states of the two neighbouring cells (with the equilibrium
+    shift in curvilinear geometry).  Order 2: the reconstructed and
+    half-step evolved face states SL[f] (left of face f), SR[f] (right).
+    """
     n = W.shape[0]
     nk = kind if kind != ADAPTIVE else NONLINEAR  # boundary faces: few, take the nonlinear form
     wl = np.empty(Q.NQ)
@@ -220,22 +225,121 @@ def predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, bc_kind, bc_value, FO):
         mat = mats[mid[c]]
         out = FO[f]
         k = bc_kind[b]
-        q = _shifted(W[c], equilibrium_shift(nu, rf, W, stt, c, rf[f]), wl)
+        if order == 2:
+            q = SR[0] if f == 0 else SL[n]
+        else:
+            q = _shifted(W[c], equilibrium_shift(nu, rf, W, stt, c, rf[f]), wl)
         if k == BC_WALL or k == BC_SYMMETRY:
             wall_boundary(nk, q, mat, side, out)
         elif k == BC_FREE:
             stress_boundary(nk, q, mat, side, 0.0, out)
         elif k == BC_STRESS:
             stress_boundary(nk, q, mat, side, bc_value[b], out)
-        else:  # transmitting: the decay with a copy of the cell
-            _acoustic_face(W, aux, mats, mid, c, c, 0.0, 0.0, FO, f)
+        elif order == 2:  # transmitting: the decay with a copy of the face state
+            if f == 0:
+                _acoustic_face(SR, AR, 0, SR, AR, 0, mid[c], mid[c], mats, 0.0, 0.0, FO, f)
+            else:
+                _acoustic_face(SL, AL, n, SL, AL, n, mid[c], mid[c], mats, 0.0, 0.0, FO, f)
+        else:
+            _acoustic_face(W, aux, c, W, aux, c, mid[c], mid[c], mats, 0.0, 0.0, FO, f)
     for f in range(1, n):
+        ml = mid[f - 1]
+        mr = mid[f]
+        if order == 2:
+            small = kind == LINEARIZED or (kind == ADAPTIVE and _jump_is_small(SL, AL, f, SR, AR, f, tol))
+            if small:
+                _acoustic_face(SL, AL, f, SR, AR, f, ml, mr, mats, 0.0, 0.0, FO, f)
+            else:
+                nonlinear(SL[f], SR[f], mats[ml], mats[mr], FO[f])
+            continue
         dsl = equilibrium_shift(nu, rf, W, stt, f - 1, rf[f])
         dsr = equilibrium_shift(nu, rf, W, stt, f, rf[f])
-        if kind == LINEARIZED or (kind == ADAPTIVE and _jump_is_small(W, aux, f - 1, f, tol)):
-            _acoustic_face(W, aux, mats, mid, f - 1, f, dsl, dsr, FO, f)
+        if kind == LINEARIZED or (kind == ADAPTIVE and _jump_is_small(W, aux, f - 1, W, aux, f, tol)):
+            _acoustic_face(W, aux, f - 1, W, aux, f, ml, mr, mats, dsl, dsr, FO, f)
         else:
-            nonlinear(_shifted(W[f - 1], dsl, wl), _shifted(W[f], dsr, wr), mats[mid[f - 1]], mats[mid[f]], FO[f])
+            nonlinear(_shifted(W[f - 1], dsl, wl), _shifted(W[f], dsr, wr), mats[ml], mats[mr], FO[f])
+
+
+@njit(cache=True, inline="always")
+def _minmod(a, b):
+    if a * b <= 0.0:
+        return 0.0
+    return a if abs(a) < abs(b) else b
+
+
+@njit(cache=True)
+def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
+    """Second-order face states: limited linear reconstruction and a half-step (Hancock).
+
+    Density, velocity and the normal deviator are reconstructed with minmod
+    slopes (zero at domain ends and next to another material); each cell's
+    two face values are advanced by dt/2 with the primitive form of (1.1),
+    (1.2) in 1D, evaluated with the slopes, and moved with their face
+    (w dt/2).  SL[i + 1] is the right-face state of cell i, SR[i] its left.
+    A cell whose face states would leave the admissible densities falls back
+    to first order.  The compaction memory, shear components and hoop
+    deviator stay piecewise constant.
+    """
+    n = W.shape[0]
+    cur = -1
+    mat = mats[0]
+    for i in range(n):
+        if mid[i] != cur:
+            cur = mid[i]
+            mat = mats[cur]
+        rc = 0.5 * (rf[i] + rf[i + 1])
+        dr = rf[i + 1] - rf[i]
+        rho = W[i, Q.RHO]
+        u = W[i, Q.U]
+        sv = W[i, Q.S]
+        g_rho = 0.0
+        g_u = 0.0
+        g_s = 0.0
+        if 0 < i < n - 1 and mid[i - 1] == cur and mid[i + 1] == cur:
+            rl = 0.5 * (rf[i - 1] + rf[i])
+            rr = 0.5 * (rf[i + 1] + rf[i + 2])
+            g_rho = _minmod((rho - W[i - 1, Q.RHO]) / (rc - rl), (W[i + 1, Q.RHO] - rho) / (rr - rc))
+            g_u = _minmod((u - W[i - 1, Q.U]) / (rc - rl), (W[i + 1, Q.U] - u) / (rr - rc))
+            g_s = _minmod((sv - W[i - 1, Q.S]) / (rc - rl), (W[i + 1, Q.S] - sv) / (rr - rc))
+        mu = mat[L.SHEAR_MODULUS]
+        c2 = aux[i, AUX_A2] - 4.0 * mu / (3.0 * rho)
+        if c2 < 0.0:
+            c2 = 0.0
+        theta = g_u + (nu * u / rc if nu > 0 else 0.0)
+        rho_t = -u * g_rho - rho * theta
+        u_t = -u * g_u + (g_s - c2 * g_rho + (nu * (sv - stt[i]) / rc if nu > 0 else 0.0)) / rho
+        s_t = -u * g_s + 2.0 * mu * (g_u - theta / 3.0)
+        ok = True
+        for side in (0, 1):
+            f = i if side == 0 else i + 1
+            x = (-0.5 * dr if side == 0 else 0.5 * dr) + 0.5 * dt * wf[f]
+            rf_ = rho + g_rho * x + 0.5 * dt * rho_t
+            if not (rf_ > 0.0 and rf_ < mat[L.RHO_MAX]):
+                ok = False
+        for side in (0, 1):
+            f = i if side == 0 else i + 1
+            tgt = SR if side == 0 else SL
+            atg = AR if side == 0 else AL
+            for k in range(Q.NQ):
+                tgt[f, k] = W[i, k]
+            if ok:
+                x = (-0.5 * dr if side == 0 else 0.5 * dr) + 0.5 * dt * wf[f]
+                tgt[f, Q.RHO] = rho + g_rho * x + 0.5 * dt * rho_t
+                tgt[f, Q.U] = u + g_u * x + 0.5 * dt * u_t
+                tgt[f, Q.S] = sv + g_s * x + 0.5 * dt * s_t
+            rs = W[i, Q.RHO_STAR]
+            rho_f = tgt[f, Q.RHO]
+            if rho_f > rs:
+                rs = rho_f
+            tgt[f, Q.RHO_STAR] = rs
+            p, c2f = pressure_c2(mat, rho_f, rs)
+            if separated(mat, p, rho_f, rs):
+                tgt[f, Q.S] = 0.0
+                atg[f, AUX_A2] = unloading_speed2(mat, rs)
+            else:
+                tgt[f, Q.S] = radial_return_1d(mat, nu, p, tgt[f, Q.S], stt[i])[0]
+                atg[f, AUX_A2] = longitudinal_speed2(mat, rho_f, c2f)
+            atg[f, AUX_P] = p
 
 
 @njit(cache=True)
@@ -256,30 +360,30 @@ def face_velocities(rf, fmode, flo, fhi, FO, wf):
 
 
 @njit(cache=True, inline="always")
-def _face_state(W, aux, mats, mid, l, r, FO, f, w, res):
+def _face_state(Wa, auxa, ia, Wb, auxb, ib, mats, ml, mr, FO, f, w, res):
     """(rho, u, sigma) seen by face f moving at w: the decay sampled at xi = w."""
     U = FO[f, Q.OUT_U]
     if w <= U:
         if w < FO[f, Q.OUT_WL_HEAD]:
-            return W[l, Q.RHO], W[l, Q.U], W[l, Q.S] - aux[l, AUX_P]
-        if w < FO[f, Q.OUT_WL_TAIL] and FO[f, Q.OUT_RL] < W[l, Q.RHO]:
-            sample_decay(W[l], W[r], mats[mid[l]], mats[mid[r]], FO[f], w, res)
+            return Wa[ia, Q.RHO], Wa[ia, Q.U], Wa[ia, Q.S] - auxa[ia, AUX_P]
+        if w < FO[f, Q.OUT_WL_TAIL] and FO[f, Q.OUT_RL] < Wa[ia, Q.RHO]:
+            sample_decay(Wa[ia], Wb[ib], mats[ml], mats[mr], FO[f], w, res)
             return res[FACE_RHO], res[FACE_U], res[FACE_SIGMA]
         return FO[f, Q.OUT_RL], U, FO[f, Q.OUT_SIGMA]
     UR = FO[f, Q.OUT_UR]
     if w < UR:  # inside a gap: void
         return 0.0, w, FO[f, Q.OUT_SIGMA]
     if w > FO[f, Q.OUT_WR_HEAD]:
-        return W[r, Q.RHO], W[r, Q.U], W[r, Q.S] - aux[r, AUX_P]
-    if w > FO[f, Q.OUT_WR_TAIL] and FO[f, Q.OUT_RR] < W[r, Q.RHO]:
-        sample_decay(W[l], W[r], mats[mid[l]], mats[mid[r]], FO[f], w, res)
+        return Wb[ib, Q.RHO], Wb[ib, Q.U], Wb[ib, Q.S] - auxb[ib, AUX_P]
+    if w > FO[f, Q.OUT_WR_TAIL] and FO[f, Q.OUT_RR] < Wb[ib, Q.RHO]:
+        sample_decay(Wa[ia], Wb[ib], mats[ml], mats[mr], FO[f], w, res)
         return res[FACE_RHO], res[FACE_U], res[FACE_SIGMA]
     return FO[f, Q.OUT_RR], UR, FO[f, Q.OUT_SIGMA]
 
 
 @njit(cache=True)
-def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, cons, aux,
-                 bc_kind, bc_value, FO, flux, diag):
+def godunov_step(dt, nu, kind, tol, order, rf, wf, fmode, flo, fhi, mid, mats, W, stt, cons, aux,
+                 SL, AL, SR, AR, bc_kind, bc_value, FO, flux, diag):
     """Advance the state by one step of length dt (arrays updated in place).
 
     cons[i] = (M, P, M s_rr, M s_tt, M rho*) per cell; aux[i] = (p, a^2) is
@@ -289,7 +393,9 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
     """
     n = W.shape[0]
     nf = n + 1
-    predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, bc_kind, bc_value, FO)
+    if order == 2:
+        muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR)
+    predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, order, bc_kind, bc_value, FO)
     for f in range(nf):
         if FO[f, Q.OUT_FLAG] == Q.FLAG_FAILED or not math.isfinite(FO[f, Q.OUT_SIGMA]):
             diag[0] = ERR_DECAY
@@ -310,7 +416,10 @@ def godunov_step(dt, nu, kind, tol, rf, wf, fmode, flo, fhi, mid, mats, W, stt, 
             continue
         cl = f - 1 if f > 0 else 0
         cr = f if f < n else n - 1
-        rho_f, u_f, sig_f = _face_state(W, aux, mats, mid, cl, cr, FO, f, w, res)
+        if order == 2:
+            rho_f, u_f, sig_f = _face_state(SL, AL, f, SR, AR, f, mats, mid[cl], mid[cr], FO, f, w, res)
+        else:
+            rho_f, u_f, sig_f = _face_state(W, aux, cl, W, aux, cr, mats, mid[cl], mid[cr], FO, f, w, res)
         fm = A * rho_f * (u_f - w)
         flux[f, 0] = fm
         flux[f, 1] = fm * u_f - A * sig_f

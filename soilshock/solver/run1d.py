@@ -206,8 +206,7 @@ class Simulation1D(StepLoop):
     def __post_init__(self):
         if self.order not in (1, 2):
             raise ValueError(f"order must be 1 or 2, got {self.order!r}")
-        if self.order == 2:
-            raise ValueError("order = 2 (MUSCL-Hancock) is not available yet; use order = 1")
+
         if self.predictor not in PREDICTORS:
             raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
         self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
@@ -241,6 +240,12 @@ class Simulation1D(StepLoop):
         self.W, self.stt = initial_cell_states(blocks, self.rf)
         self.wf = np.zeros(n + 1)
         self.aux = np.zeros((n, G.NAUX))
+        # face states of the second-order predictor (left and right of each face)
+        m = n + 1 if self.order == 2 else 1
+        self.SL = np.zeros((m, Q.NQ))
+        self.SR = np.zeros((m, Q.NQ))
+        self.AL = np.zeros((m, G.NAUX))
+        self.AR = np.zeros((m, G.NAUX))
         self.cons = np.zeros((n, 5))
         G.conservative_from_primitive(self.nu, self.rf, self.W, self.stt, self.cons)
         self.FO = np.zeros((n + 1, Q.NOUT))
@@ -270,10 +275,10 @@ class Simulation1D(StepLoop):
         """One step of length dt; raises SimulationError if the state goes bad."""
         self.bc_value[0] = -self.left.pressure(self.t + 0.5 * dt)
         self.bc_value[1] = -self.right.pressure(self.t + 0.5 * dt)
-        status = G.godunov_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.rf, self.wf,
+        status = G.godunov_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.order, self.rf, self.wf,
                                 self.fmode, self.flo, self.fhi, self.mid, self.mats, self.W, self.stt,
-                                self.cons, self.aux, self.bc_kind, self.bc_value, self.FO, self.flux,
-                                self.diag)
+                                self.cons, self.aux, self.SL, self.AL, self.SR, self.AR, self.bc_kind,
+                                self.bc_value, self.FO, self.flux, self.diag)
         self.t += dt
         self.step += 1
         if status != G.OK:

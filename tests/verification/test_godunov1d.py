@@ -6,6 +6,7 @@ well-balancing, static Lame solutions, and the fluid limit.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -77,15 +78,16 @@ def _impulse_tracker(sim):
     return acc, on_step
 
 
+@pytest.mark.parametrize("order", [1, 2])
 @pytest.mark.parametrize("geometry,bcs", [("planar", ("wall", "wall")), ("planar", ("transmitting", "free")),
                                           ("spherical", ("wall", "transmitting")),
                                           ("cylindrical", ("symmetry", "wall"))])
-def test_mass_and_momentum_balance(geometry, bcs):
+def test_mass_and_momentum_balance(geometry, bcs, order):
     """Mass and momentum change only by what crosses the ends (planar: to round-off)."""
     r0 = 0.0 if geometry != "planar" else -1.0
     blocks = [Block(TABLE1, r0, 1.0, 200, [Region(r0, 0.3, SideState.from_stress(TABLE1, 1200.0, -50e6, u=20.0)),
                                            Region(0.3, 1.0, SideState(1000.0, u=-10.0))])]
-    sim = Simulation1D(geometry, blocks, Boundary(bcs[0]), Boundary(bcs[1]), predictor="nonlinear")
+    sim = Simulation1D(geometry, blocks, Boundary(bcs[0]), Boundary(bcs[1]), predictor="nonlinear", order=order)
     m0, p0 = sim.totals()
     acc, on_step = _impulse_tracker(sim)
     sim.run(3e-3, on_step=on_step)  # waves reach and leave through the ends
@@ -101,22 +103,24 @@ def test_uniform_translation_stays_uniform_on_moving_grids():
     st = SideState(1000.0, u=37.0)  # p = 0, sigma = 0: free ends move with the material
     # euler: fixed interior faces, so the end cells are squeezed/stretched (the first one is
     # gone after dr/u = 0.54 ms); lagrange and redistribute may run on
-    for motion, t in (("euler", 4e-4), ("lagrange", 2e-3), ("redistribute", 2e-3)):
+    for (motion, t), order in itertools.product((("euler", 4e-4), ("lagrange", 2e-3), ("redistribute", 2e-3)),
+                                                (1, 2)):
         sim = Simulation1D("planar", [Block(TABLE1, 0.0, 1.0, 50, [Region(0, 1, st)], motion=motion)],
-                           Boundary("free"), Boundary("free"), predictor="nonlinear")
+                           Boundary("free"), Boundary("free"), predictor="nonlinear", order=order)
         sim.run(t)
         assert np.allclose(sim.W[:, 0], 1000.0, rtol=1e-13, atol=0), motion
         assert np.allclose(sim.W[:, 1], 37.0, rtol=1e-12, atol=0), motion
         assert sim.rf[0] == pytest.approx(37.0 * t, rel=1e-12)
 
 
+@pytest.mark.parametrize("order", [1, 2])
 @pytest.mark.parametrize("geometry", ["planar", "cylindrical", "spherical"])
-def test_hydrostatic_state_stays_at_rest(geometry):
+def test_hydrostatic_state_stays_at_rest(geometry, order):
     """Well-balanced hoop source: uniform pressure at rest stays so (pressure on both ends)."""
     st = SideState(1100.0)
     p = TABLE1.pressure(1100.0)
     sim = Simulation1D(geometry, [Block(TABLE1, 0.5, 1.5, 60, [Region(0.5, 1.5, st)], motion="redistribute")],
-                       Boundary("pressure", (0.0,), (p,)), Boundary("pressure", (0.0,), (p,)))
+                       Boundary("pressure", (0.0,), (p,)), Boundary("pressure", (0.0,), (p,)), order=order)
     sim.run(1e-3)
     assert np.max(np.abs(sim.W[:, 1])) < 1e-9
     assert np.allclose(sim.W[:, 0], 1100.0, rtol=1e-12)
@@ -227,3 +231,49 @@ def test_sand_pulled_apart_opens_a_void_and_the_run_goes_on(predictor):
     full = sim.W[:, 0] > 1.0
     assert np.all(np.abs(sim.W[full, 1]) <= 1000.0 * (1 + 1e-9))
     assert np.all(np.abs(sim.W[~full, 1]) <= 1000.0 * (1 + 1e-3))  # void cells: the mean of their faces
+
+
+def _acoustic_pulse_error(n, order, predictor="linearized"):
+    """L1 density error of a small Gaussian pulse that splits into two (linear acoustics)."""
+    from soilshock.solver import godunov1d as G
+
+    mat = build_material(MaterialSpec(reference_density=1000.0, eos="linear", bulk_modulus=250e6,
+                                      strength="elastic", shear_modulus=150e6), "elastic")
+    rho0, eps, width = 1000.0, 1e-6, 0.05
+    a = mat.longitudinal_speed(rho0)
+    sim = Simulation1D("planar", [Block(mat, 0.0, 1.0, n, [Region(0, 1, SideState(rho0))])], predictor=predictor,
+                       order=order)
+    xc = 0.5 * (sim.rf[1:] + sim.rf[:-1])
+    # cell averages of the pulse (Gauss-Legendre, 4 points), so the initial error is of high order
+    gx, gw = np.polynomial.legendre.leggauss(4)
+    h = np.diff(sim.rf)
+    delta = sum(w * np.exp(-(((xc + 0.5 * h * x) - 0.5) / width) ** 2) for x, w in zip(gx, gw)) / 2
+    sim.W[:, 0] = rho0 * (1 + eps * delta)
+    sim.W[:, 5] = sim.W[:, 0]
+    sim.W[:, 3] = -(4 * 150e6 / 3) * np.log(sim.W[:, 0] / rho0)  # elastic uniaxial path from rest
+    sim.stt[:] = -0.5 * sim.W[:, 3]
+    G.conservative_from_primitive(sim.nu, sim.rf, sim.W, sim.stt, sim.cons)
+    sim.refresh()
+    t = 0.25 / a
+    sim.run(t)
+    exact = lambda x: 0.5 * (np.exp(-((x - 0.5 - a * t) / width) ** 2) + np.exp(-((x - 0.5 + a * t) / width) ** 2))
+    ex = sum(w * exact(xc + 0.5 * h * x) for x, w in zip(gx, gw)) / 2
+    return float(np.sum(np.abs((sim.W[:, 0] / rho0 - 1) / eps - ex) * h))
+
+
+# measured (100/200/400 cells): order 1 gives 0.77, 0.86 (tending to 1); order 2 gives 1.63, 1.67,
+# below 2 because the minmod limiter clips the pulse's extrema, as for any TVD reconstruction
+@pytest.mark.parametrize("order,expected", [(1, 0.7), (2, 1.5)])
+def test_order_of_accuracy_on_a_smooth_acoustic_pulse(order, expected):
+    e = [_acoustic_pulse_error(n, order) for n in (100, 200, 400)]
+    orders = [math.log2(e[0] / e[1]), math.log2(e[1] / e[2])]
+    assert min(orders) > expected, (e, orders)
+
+
+def test_second_order_is_more_accurate_on_table1():
+    e1 = l1_errors(table1_run(400, "nonlinear"), EXACT, 1e-3)
+    sim = Simulation1D("planar", [Block(TABLE1, -1.0, 1.0, 400, [Region(-1, 0, LEFT), Region(0, 1, RIGHT)])],
+                       predictor="nonlinear", order=2)
+    sim.run(1e-3)
+    e2 = l1_errors(sim, EXACT, 1e-3)
+    assert e2["u"] < 0.5 * e1["u"] and e2["sigma"] < 0.5 * e1["sigma"], (e1, e2)
