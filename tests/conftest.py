@@ -10,7 +10,14 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 @pytest.fixture(autouse=True)
 def _raise_on_float_errors():
-    """Overflow, invalid operations and division by zero fail tests (py-pde's rule)."""
-    old = np.seterr(all="raise", under="ignore")
-    yield
-    np.seterr(**old)
+    """Overflow, underflow, invalid operations and division by zero fail tests (py-pde's rule)."""
+    with np.errstate(all="raise"):
+        yield
+
+
+@pytest.fixture(scope="module")
+def table1():
+    """The paper's linear elastoplastic test medium (Table 1)."""
+    from soilshock.materials import preset
+
+    return preset("table1")

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..io.case import Case, LayersProblem, load_case
+from ..io.case import Case, LayersProblem
 from ..riemann import state as Q
 from ..solver import godunov1d as G
 from .setup1d import end_time, simulation_from_case
@@ -101,7 +101,3 @@ def run_explosion(case: Case, *, t_end: float | None = None, every: int = 1) -> 
     return ExplosionHistory(case.solver.predictor, R0, a["t"], a["r"], a["U"], a["pc"], a["pcell"], a["ucell"],
                             a["front"], peak_r.copy(), peak_p.copy(), wall, sim.step, sim.cells,
                             info={"final_profile": sim.profile(), "mass": sim.totals()[0]})
-
-
-def explosion_case(path, overrides=()) -> Case:
-    return load_case(path, list(overrides))

@@ -55,19 +55,8 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
         U = q[Q.U] - side * f
         head, tail = _wave_speeds(mat, q, R, U, -side)
     zs = shear_impedance(mat[L.SHEAR_MODULUS], R)
-    out[Q.OUT_U] = U
-    out[Q.OUT_SIGMA] = sigma_b
-    out[Q.OUT_V] = q[Q.V] - side * q[Q.TAU] / zs if zs > 0.0 else q[Q.V]
-    out[Q.OUT_T] = 0.0
-    out[Q.OUT_RL] = R
-    out[Q.OUT_RR] = R
-    out[Q.OUT_UR] = U
-    out[Q.OUT_WL_HEAD] = head
-    out[Q.OUT_WL_TAIL] = tail
-    out[Q.OUT_WR_HEAD] = head
-    out[Q.OUT_WR_TAIL] = tail
-    out[Q.OUT_FLAG] = flag
-    out[Q.OUT_ITER] = 0
+    V = q[Q.V] - side * q[Q.TAU] / zs if zs > 0.0 else q[Q.V]
+    Q.store_result(out, U, sigma_b, V, 0.0, R, R, U, head, tail, head, tail, flag, 0)
 
 
 @njit(cache=True)

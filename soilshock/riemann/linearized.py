@@ -110,16 +110,6 @@ def linearized(ql, qr, matl, matr, out):
         rl, ql[Q.U], ql[Q.V], ql[Q.S] - pl, ql[Q.TAU], a2l, matl[L.SHEAR_MODULUS],
         rr, qr[Q.U], qr[Q.V], qr[Q.S] - pr, qr[Q.TAU], a2r, matr[L.SHEAR_MODULUS],
         contact_tension_limit(matl, matr), matl[L.RHO_MAX], matr[L.RHO_MAX])
-    out[Q.OUT_U] = U
-    out[Q.OUT_SIGMA] = sig
-    out[Q.OUT_V] = V
-    out[Q.OUT_T] = T
-    out[Q.OUT_RL] = RL
-    out[Q.OUT_RR] = RR
-    out[Q.OUT_UR] = UR
-    out[Q.OUT_WL_HEAD] = ql[Q.U] - math.sqrt(a2l)
-    out[Q.OUT_WL_TAIL] = ql[Q.U] - math.sqrt(a2l)
-    out[Q.OUT_WR_HEAD] = qr[Q.U] + math.sqrt(a2r)
-    out[Q.OUT_WR_TAIL] = qr[Q.U] + math.sqrt(a2r)
-    out[Q.OUT_FLAG] = flag
-    out[Q.OUT_ITER] = 0
+    wl = ql[Q.U] - math.sqrt(a2l)
+    wr = qr[Q.U] + math.sqrt(a2r)
+    Q.store_result(out, U, sig, V, T, RL, RR, UR, wl, wl, wr, wr, flag, 0)

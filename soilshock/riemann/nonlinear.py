@@ -320,18 +320,6 @@ def _finish(ql, qr, matl, matr, sig, RL, RR, U, UR, flag, it, out):
         V, T = shear_decay(shear_impedance(matl[L.SHEAR_MODULUS], RL),
                            shear_impedance(matr[L.SHEAR_MODULUS], RR),
                            ql[Q.V], qr[Q.V], ql[Q.TAU], qr[Q.TAU])
-    out[Q.OUT_U] = U
-    out[Q.OUT_SIGMA] = sig
-    out[Q.OUT_V] = V
-    out[Q.OUT_T] = T
-    out[Q.OUT_RL] = RL
-    out[Q.OUT_RR] = RR
-    out[Q.OUT_UR] = UR
-    h, t = _wave_speeds(matl, ql, RL, U, -1.0)
-    out[Q.OUT_WL_HEAD] = h
-    out[Q.OUT_WL_TAIL] = t
-    h, t = _wave_speeds(matr, qr, RR, UR, 1.0)
-    out[Q.OUT_WR_HEAD] = h
-    out[Q.OUT_WR_TAIL] = t
-    out[Q.OUT_FLAG] = flag
-    out[Q.OUT_ITER] = it
+    lh, lt = _wave_speeds(matl, ql, RL, U, -1.0)
+    rh, rt = _wave_speeds(matr, qr, RR, UR, 1.0)
+    Q.store_result(out, U, sig, V, T, RL, RR, UR, lh, lt, rh, rt, flag, it)

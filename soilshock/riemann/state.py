@@ -32,6 +32,8 @@ ITER       iterations used
 =========  ==============================================================
 """
 
+from numba import njit
+
 RHO = 0
 U = 1
 V = 2
@@ -58,3 +60,21 @@ NOUT = 13
 FLAG_OK = 0
 FLAG_SEPARATED = 1
 FLAG_FAILED = -1
+
+
+@njit(cache=True)
+def store_result(out, U, sigma, V, T, RL, RR, UR, wl_head, wl_tail, wr_head, wr_tail, flag, iterations):
+    """Write a decay's result into ``out`` (the one place its layout is filled)."""
+    out[OUT_U] = U
+    out[OUT_SIGMA] = sigma
+    out[OUT_V] = V
+    out[OUT_T] = T
+    out[OUT_RL] = RL
+    out[OUT_RR] = RR
+    out[OUT_UR] = UR
+    out[OUT_WL_HEAD] = wl_head
+    out[OUT_WL_TAIL] = wl_tail
+    out[OUT_WR_HEAD] = wr_head
+    out[OUT_WR_TAIL] = wr_tail
+    out[OUT_FLAG] = flag
+    out[OUT_ITER] = iterations

@@ -17,7 +17,6 @@ import math
 import numpy as np
 import pytest
 
-from soilshock.materials import preset
 from soilshock.riemann import SideState, solve
 from soilshock.solver.cross1d import CrossSimulation1D
 from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D, SimulationError
@@ -25,17 +24,6 @@ from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D, Simula
 MPA = 1e6
 T1 = 1e-3                       # Table 1 is at t = 1 ms, x in metres
 U_CONTACT, SIGMA_CONTACT = 70.804, -43.251e6   # seed-notes, Table 1 exact
-
-
-@pytest.fixture(autouse=True)
-def _raise_on_fp_errors():
-    with np.errstate(all="raise"):
-        yield
-
-
-@pytest.fixture(scope="module")
-def table1():
-    return preset("table1")
 
 
 @pytest.fixture(scope="module")

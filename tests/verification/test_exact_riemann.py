@@ -27,17 +27,6 @@ T_MS = 1e-3  # Table 1 is at t = 1 ms, x in metres (r0 = 1 m)
 K, MU, Y0, RHO0 = 250e6, 150e6, 15e6, 1000.0   # the Table 1 medium
 
 
-@pytest.fixture(autouse=True)
-def _raise_on_fp_errors():
-    with np.errstate(all="raise"):
-        yield
-
-
-@pytest.fixture(scope="module")
-def table1():
-    return preset("table1")
-
-
 @pytest.fixture(scope="module")
 def table1_solution(table1):
     left = SideState.from_stress(table1, 1360.0, -100 * MPA)
