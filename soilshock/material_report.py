@@ -15,6 +15,7 @@ import numpy as np
 
 from .materials import Material
 from .materials import eos
+from .plot import save_figure
 from .units import SI_UNITS
 
 
@@ -49,11 +50,9 @@ def density_range(mat: Material) -> tuple[float, float]:
 
 def plot_material(mat: Material, path: str | Path, *, branches: int = 4) -> Path:
     """Loading/unloading curves, yield limit and wave speeds of ``mat`` in one figure."""
-    import matplotlib
+    from .plot import _pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     lo, hi = density_range(mat)
     rho = np.linspace(lo, hi, 400)
     p_load = np.array([eos.loading(mat.params, r)[0] for r in rho])
@@ -101,9 +100,4 @@ def plot_material(mat: Material, path: str | Path, *, branches: int = 4) -> Path
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.suptitle(f"material {mat.name}", fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -25,6 +25,17 @@ STYLES = {
 }
 
 
+def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
+    """Lay out, write (creating the folder) and close a figure; returns its path."""
+    plt = _pyplot()
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 def _pyplot():
     import matplotlib
 
@@ -52,12 +63,7 @@ def plot_profiles(profiles: Mapping[str, Mapping[str, np.ndarray]], path: str | 
     axes[-1].set_xlabel(x_label)
     if title:
         axes[0].set_title(title, fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=120)
 
 
 def plot_run(snapshots, path: str | Path, *, histories=None, quantities=("p", "sigma", "u", "rho"),
@@ -103,9 +109,4 @@ def plot_run(snapshots, path: str | Path, *, histories=None, quantities=("p", "s
         axes[0, 1].set_title("gauges", fontsize=9)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
