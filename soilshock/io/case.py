@@ -463,7 +463,9 @@ class SolverOptions(Section):
         "evenly between the Lagrangian block ends (the paper's combined approach)")
     order: Literal[1, 2] = Field(1, description="order in space and time: 1 (the paper) or 2 (MUSCL-Hancock)")
     viscosity: float = Field(0.0, ge=0, description="cross scheme: quadratic artificial viscosity "
-                             "coefficient (0: none, as in the paper)")
+                             "coefficient c_q (0: none, as in the paper)")
+    linear_viscosity: float = Field(0.0, ge=0, description="cross scheme: linear artificial viscosity "
+                                    "coefficient c_l (0: none)")
     end_time: Time | None = Field(None, gt=0, description="end of the run (default: problem.time)")
     max_steps: int = Field(100_000_000, ge=1, strict=True, description="stop after this many steps")
 

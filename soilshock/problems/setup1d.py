@@ -60,7 +60,8 @@ def simulation_from_case(case: Case):
     if opts.scheme == "cross":
         from ..solver.cross1d import CrossSimulation1D
 
-        return CrossSimulation1D(geometry, blocks, left, right, cfl=cfl, viscosity=opts.viscosity)
+        return CrossSimulation1D(geometry, blocks, left, right, cfl=cfl, viscosity=opts.viscosity,
+                                 linear_viscosity=opts.linear_viscosity)
     return Simulation1D(geometry, blocks, left, right, predictor=opts.predictor, cfl=cfl,
                         adaptive_tolerance=opts.adaptive_tolerance, order=opts.order)
 

@@ -332,3 +332,15 @@ def test_collapse_raises_simulation_error(table1):
     msg = str(err)
     assert f"cell {err.index}" in msg and "step 1" in msg and "t = " in msg
     assert "negative" in msg
+
+
+def test_linear_viscosity_comes_from_the_case_file():
+    from pathlib import Path
+
+    from soilshock.io.case import load_case
+    from soilshock.problems.setup1d import simulation_from_case
+
+    case = load_case(Path(__file__).resolve().parents[2] / "examples" / "riemann" / "table1.toml",
+                     ["solver.scheme=cross", "solver.viscosity=2", "solver.linear_viscosity=0.1", "solver.cells=50"])
+    sim = simulation_from_case(case)
+    assert sim.viscosity == 2.0 and sim.linear_viscosity == 0.1
