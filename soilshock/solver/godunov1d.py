@@ -101,6 +101,19 @@ def separated(mat, p, rho, rho_star):
     return p <= mat[L.P_CUT] and rho < rho_star
 
 
+@njit(cache=True, inline="always")
+def eos_state(mat, rho, rho_star):
+    """(p, a^2, separated) of a material point: the one place the scheme asks its EOS.
+
+    a^2 is the longitudinal speed squared, or for separated soil the
+    reloading speed C_u(rho*)^2 (see :func:`separated`).
+    """
+    p, c2 = pressure_c2(mat, rho, rho_star)
+    if separated(mat, p, rho, rho_star):
+        return p, unloading_speed2(mat, rho_star), True
+    return p, longitudinal_speed2(mat, rho, c2), False
+
+
 @njit(cache=True)
 def refresh_aux(mid, mats, W, aux):
     """p and a^2 of every cell from its state (after set-up or a restart)."""
@@ -111,11 +124,7 @@ def refresh_aux(mid, mats, W, aux):
         if mid[i] != cur:
             cur = mid[i]
             mat = mats[cur]
-        rho = W[i, Q.RHO]
-        p, c2 = pressure_c2(mat, rho, W[i, Q.RHO_STAR])
-        aux[i, AUX_P] = p
-        rs = W[i, Q.RHO_STAR]
-        aux[i, AUX_A2] = unloading_speed2(mat, rs) if separated(mat, p, rho, rs) else longitudinal_speed2(mat, rho, c2)
+        aux[i, AUX_P], aux[i, AUX_A2], _ = eos_state(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])
 
 
 @njit(cache=True)
@@ -332,13 +341,9 @@ def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
             if rho_f > rs:
                 rs = rho_f
             tgt[f, Q.RHO_STAR] = rs
-            p, c2f = pressure_c2(mat, rho_f, rs)
-            if separated(mat, p, rho_f, rs):
-                tgt[f, Q.S] = 0.0
-                atg[f, AUX_A2] = unloading_speed2(mat, rs)
-            else:
-                tgt[f, Q.S] = radial_return_1d(mat, nu, p, tgt[f, Q.S], stt[i])[0]
-                atg[f, AUX_A2] = longitudinal_speed2(mat, rho_f, c2f)
+            p, a2f, sep = eos_state(mat, rho_f, rs)
+            tgt[f, Q.S] = 0.0 if sep else radial_return_1d(mat, nu, p, tgt[f, Q.S], stt[i])[0]
+            atg[f, AUX_A2] = a2f
             atg[f, AUX_P] = p
 
 
@@ -476,8 +481,7 @@ def godunov_step(dt, nu, kind, tol, order, rf, wf, fmode, flo, fhi, mid, mats, W
         rs = MR / M1
         if rs < rho:
             rs = rho
-        p, c2 = pressure_c2(mat, rho, rs)
-        sep = separated(mat, p, rho, rs)
+        p, a2, sep = eos_state(mat, rho, rs)
         if sep:  # fractured: no shear strength, no shear stiffness
             srr = 0.0
             s_tt = 0.0
@@ -500,7 +504,7 @@ def godunov_step(dt, nu, kind, tol, order, rf, wf, fmode, flo, fhi, mid, mats, W
         W[i, Q.RHO_STAR] = rs
         stt[i] = s_tt
         aux[i, AUX_P] = p
-        aux[i, AUX_A2] = unloading_speed2(mat, rs) if sep else longitudinal_speed2(mat, rho, c2)
+        aux[i, AUX_A2] = a2
         cons[i, 0] = M1
         cons[i, 1] = P1
         cons[i, 2] = M1 * srr
