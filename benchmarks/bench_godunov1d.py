@@ -14,15 +14,15 @@ import argparse
 import time
 
 
+from soilshock.io.checkpoint import simulation_arrays
 from soilshock.materials import preset
 from soilshock.riemann import SideState
 from soilshock.solver.run1d import Block, Region, Simulation1D
 
 
 def state_bytes(sim) -> int:
-    arrays = [sim.rf, sim.wf, sim.W, sim.stt, sim.cons, sim.aux, sim.FO, sim.flux, sim.mid, sim.fmode, sim.flo,
-              sim.fhi]
-    return sum(a.nbytes for a in arrays)
+    """Bytes of every array of the simulation (its whole numerical state and work arrays)."""
+    return sum(a.nbytes for a in simulation_arrays(sim).values())
 
 
 def run(n: int, predictor: str, updates: float = 4e6) -> tuple[float, float]:

@@ -164,3 +164,5 @@ def restore_simulation(sim, ckpt: Checkpoint) -> None:
     sim.t = ckpt.t
     sim.step = ckpt.step
     sim.dt_first = ckpt.dt_first
+    if hasattr(sim, "refresh"):  # derived quantities and cached steps follow the restored state
+        sim.refresh()

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ..kernel import unmanaged
 
 from . import layout as L
 
@@ -36,7 +36,7 @@ from . import layout as L
 # --------------------------------------------------------------------------
 # loading curves
 # --------------------------------------------------------------------------
-@njit(cache=True)
+@unmanaged
 def _hugoniot(rho0, A, B, rho):
     """p and dp/drho on the shock adiabat D = A + B u (from rho0, p0 = 0).
 
@@ -58,7 +58,7 @@ def _hugoniot(rho0, A, B, rho):
     return p, dp_deps * rho0 / (rho * rho)
 
 
-@njit(cache=True)
+@unmanaged
 def _power_eps(M, n, rho0, rho):
     """p = M eps^n, eps = 1 - rho0/rho (sand compaction, low pressures)."""
     eps = 1.0 - rho0 / rho
@@ -68,7 +68,7 @@ def _power_eps(M, n, rho0, rho):
     return p, M * n * eps ** (n - 1.0) * rho0 / (rho * rho)
 
 
-@njit(cache=True)
+@unmanaged
 def _hermite(x0, x1, y0, m0, y1, m1, x):
     h = x1 - x0
     t = (x - x0) / h
@@ -87,7 +87,7 @@ def _hermite(x0, x1, y0, m0, y1, m1, x):
     return y, dy
 
 
-@njit(cache=True)
+@unmanaged
 def _table_hermite(mat, off, n, rho):
     """Piecewise cubic Hermite (PCHIP slopes stored) with linear extension."""
     # table stored as rho_0..rho_{n-1}, p_0.., slope_0..
@@ -111,7 +111,7 @@ def _table_hermite(mat, off, n, rho):
                     mat[off + n + hi], mat[off + 2 * n + hi], rho)
 
 
-@njit(cache=True)
+@unmanaged
 def loading(mat, rho):
     """Loading (virgin compression) curve: returns (p_L, c_L^2) at density rho."""
     # The linear curve is taken here, the others in a separate function: a
@@ -124,7 +124,7 @@ def loading(mat, rho):
     return _loading_curve(mat, rho)
 
 
-@njit(cache=True)
+@unmanaged
 def _loading_curve(mat, rho):
     kind = int(mat[L.EOS_KIND])
     rho0 = mat[L.RHO0]
@@ -172,7 +172,7 @@ def _loading_curve(mat, rho):
     return _hermite(rho1, rho4, p1, m1, p4, m4, rho)
 
 
-@njit(cache=True)
+@unmanaged
 def unloading_speed2(mat, rho_star):
     """C_u(rho*)^2, the sound speed squared at the top of an unloading branch."""
     n = int(mat[L.TAB_UNLOAD_N])
@@ -197,7 +197,7 @@ def unloading_speed2(mat, rho_star):
     return C0 * C0 + cl2
 
 
-@njit(cache=True)
+@unmanaged
 def pressure_c2(mat, rho, rho_star):
     """Pressure and sound speed squared c^2 = dp/drho on the branch in use.
 
@@ -215,7 +215,7 @@ def pressure_c2(mat, rho, rho_star):
     return _unloading(mat, rho, rho_star, ukind)
 
 
-@njit(cache=True)
+@unmanaged
 def _unloading(mat, rho, rho_star, ukind):
     """The unloading branch below rho* (with the cut-off)."""
     ps = loading(mat, rho_star)[0]
@@ -234,17 +234,17 @@ def _unloading(mat, rho, rho_star, ukind):
     return p, c2
 
 
-@njit(cache=True)
+@unmanaged
 def pressure(mat, rho, rho_star):
     return pressure_c2(mat, rho, rho_star)[0]
 
 
-@njit(cache=True)
+@unmanaged
 def sound_speed2(mat, rho, rho_star):
     return pressure_c2(mat, rho, rho_star)[1]
 
 
-@njit(cache=True)
+@unmanaged
 def separation_density(mat, rho_star):
     """Density at which the branch from rho_star reaches the tension cut-off.
 

@@ -20,17 +20,17 @@ Kinds:
 
 from __future__ import annotations
 
-from numba import njit
+from ..kernel import unmanaged
 
 from . import layout as L
 
 
-@njit(cache=True)
+@unmanaged
 def shear_modulus(mat):
     return mat[L.SHEAR_MODULUS]
 
 
-@njit(cache=True)
+@unmanaged
 def yield_stress(mat, p):
     """Yield limit Y(p) in terms of the Mises intensity sqrt(3/2 S:S), Pa."""
     kind = int(mat[L.STRENGTH_KIND])
@@ -47,7 +47,7 @@ def yield_stress(mat, p):
     return cap if y > cap else y
 
 
-@njit(cache=True)
+@unmanaged
 def longitudinal_speed2(mat, rho, c2):
     """a^2 = c^2 + 4 mu / (3 rho), eq. (2.3)."""
     return c2 + 4.0 * mat[L.SHEAR_MODULUS] / (3.0 * rho)

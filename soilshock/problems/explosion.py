@@ -88,8 +88,8 @@ def run_explosion(case: Case, *, t_end: float | None = None, every: int = 1) -> 
         hit = np.nonzero(p > FRONT_PRESSURE)[0]
         rec["t"].append(s.t)
         rec["r"].append(s.rf[f])
-        rec["U"].append(s.FO[f, Q.OUT_U])
-        rec["pc"].append(-s.FO[f, Q.OUT_SIGMA])
+        rec["U"].append(s.FR[f, G.FR_U])
+        rec["pc"].append(-s.FR[f, G.FR_SIGMA])
         rec["pcell"].append(p[0])
         rec["ucell"].append(s.W[f, Q.U])
         rec["front"].append(centres[hit[-1]] if len(hit) else s.rf[f])

@@ -149,7 +149,7 @@ def boundary_vector(state: SideState, mat, side: str, boundary: str, solver: str
     out = np.zeros(Q.NOUT)
     q = state.vector(mat)
     if boundary == "wall":
-        wall_boundary(KERNEL_SOLVERS[solver], q, mat.params, sgn, out)
+        wall_boundary(KERNEL_SOLVERS[solver], q, np.empty_like(q), mat.params, sgn, out)
     elif boundary in ("free", "stress"):
         stress_boundary(KERNEL_SOLVERS[solver], q, mat.params, sgn, 0.0 if boundary == "free" else stress, out)
     else:

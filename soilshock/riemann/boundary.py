@@ -60,9 +60,10 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
 
 
 @njit(cache=True)
-def wall_boundary(kind, q, mat, side, out):
-    """Decay at a rigid free-slip wall, by the mirror state."""
-    m = q.copy()
+def wall_boundary(kind, q, m, mat, side, out):
+    """Decay at a rigid free-slip wall, by the mirror state (built in the work vector m)."""
+    for k in range(Q.NQ):
+        m[k] = q[k]
     m[Q.U] = -q[Q.U]
     m[Q.TAU] = -q[Q.TAU]
     if side > 0:

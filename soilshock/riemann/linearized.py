@@ -45,20 +45,13 @@ def contact_tension_limit(matl, matr):
 
 
 @njit(cache=True, inline="always")
-def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur, lim, rmax_l, rmax_r):
-    """The acoustic decay from scalars: (U, Sigma, V, T, R_L, R_R, U_R, flag).
+def acoustic_contact(ul, sigl, zl, ur, sigr, zr, lim):
+    """Contact of the acoustic decay: (U, Sigma, U_R, flag) from velocities, stresses, impedances.
 
-    ``a2`` are the squared longitudinal speeds at the initial states, ``mu``
-    the shear moduli, ``lim`` the tension limit of the contact, ``rmax`` the
-    limit densities of the two materials (the acoustic density estimate is
-    kept below them: for sand at rest, a = 275 m/s, a strong load would
-    otherwise give densities far beyond any the soil can reach).  This is the
-    whole solver; :func:`linearized` and the 1D kernel both call it.
+    Across the left wave Sigma - sigma1 = Z1 (U - u1), across the right one
+    Sigma - sigma2 = -Z2 (U - u2); beyond the tension limit ``lim`` the sides
+    separate (U_R > U, Sigma = lim).
     """
-    al = math.sqrt(a2l)
-    ar = math.sqrt(a2r)
-    zl = rl * al
-    zr = rr * ar
     z = zl + zr
     if z > 0.0:
         sig = (zl * sigr + zr * sigl + zl * zr * (ur - ul)) / z
@@ -66,19 +59,53 @@ def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur,
     else:  # two media without stiffness: nothing propagates
         sig = 0.5 * (sigl + sigr)
         U = 0.5 * (ul + ur)
-    UR = U
-    flag = Q.FLAG_OK
     if sig > lim:
         sig = lim
         U = ul + (sig - sigl) / zl if zl > 0.0 else ul
         UR = ur - (sig - sigr) / zr if zr > 0.0 else ur
-        flag = Q.FLAG_SEPARATED
-    # acoustic density change d rho = -d sigma / a^2, integrated as d ln rho so
-    # that a strong rarefaction cannot give a negative density
-    RL = rl * math.exp(min((sigl - sig) / (rl * a2l), 700.0)) if a2l > 0.0 else rl
-    RR = rr * math.exp(min((sigr - sig) / (rr * a2r), 700.0)) if a2r > 0.0 else rr
-    RL = min(RL, rl + (rmax_l - rl) * (1.0 - 1e-6)) if rmax_l > rl else RL
-    RR = min(RR, rr + (rmax_r - rr) * (1.0 - 1e-6)) if rmax_r > rr else RR
+        return U, sig, UR, Q.FLAG_SEPARATED
+    return U, sig, U, Q.FLAG_OK
+
+
+@njit(cache=True, inline="always")
+def acoustic_density(rho, a2, sig_side, sig, rho_max):
+    """Density next to the contact: d rho = -d sigma / a^2 integrated as d ln rho.
+
+    The log form keeps a strong rarefaction from giving a negative density;
+    the result stays below the material's limit density ``rho_max`` (for sand
+    at rest, a = 275 m/s, a strong load would otherwise give densities far
+    beyond any the soil can reach).
+    """
+    if a2 <= 0.0:
+        return rho
+    x = (sig_side - sig) / (rho * a2)
+    if abs(x) < 1e-3:
+        # the exponential's series to x^4: its remainder x^5/120 < 1e-17 is below
+        # round-off, and most faces of a run see jumps this small (a call of exp
+        # costs as much as the rest of the acoustic decay)
+        R = rho * (1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0)))))
+    else:
+        R = rho * math.exp(min(x, 700.0))
+    if rho_max > rho:
+        R = min(R, rho + (rho_max - rho) * (1.0 - 1e-6))
+    return R
+
+
+@njit(cache=True, inline="always")
+def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur, lim, rmax_l, rmax_r):
+    """The acoustic decay from scalars: (U, Sigma, V, T, R_L, R_R, U_R, flag).
+
+    ``a2`` are the squared longitudinal speeds at the initial states, ``mu``
+    the shear moduli, ``lim`` the tension limit of the contact, ``rmax`` the
+    limit densities of the two materials.  :func:`linearized` calls it; the 1D
+    kernel calls its two parts (it needs neither the shear nor, at a face, more
+    than one of the two densities).
+    """
+    zl = rl * math.sqrt(a2l)
+    zr = rr * math.sqrt(a2r)
+    U, sig, UR, flag = acoustic_contact(ul, sigl, zl, ur, sigr, zr, lim)
+    RL = acoustic_density(rl, a2l, sigl, sig, rmax_l)
+    RR = acoustic_density(rr, a2r, sigr, sig, rmax_r)
     if flag == Q.FLAG_SEPARATED:
         V = vl
         T = 0.0

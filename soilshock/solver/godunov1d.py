@@ -34,14 +34,15 @@ import math
 import numpy as np
 from numba import njit
 
+from ..kernel import unmanaged
+
 from ..materials import layout as L
 from ..materials.eos import pressure_c2, unloading_speed2
 from ..materials.strength import longitudinal_speed2
 from ..riemann import state as Q
 from ..riemann.boundary import stress_boundary, wall_boundary
-from ..riemann.dispatch import LINEARIZED, NONLINEAR
-from ..riemann.linearized import acoustic, tension_limit
-from ..riemann.nonlinear import nonlinear
+from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
+from ..riemann.linearized import acoustic_contact, acoustic_density, linearized, tension_limit
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, sample_decay
 from .geometry import cell_volume, swept_area
 from .plasticity import radial_return_1d
@@ -81,13 +82,17 @@ STATUS_TEXT = {
 #: below this fraction of its reference density a cell counts as void (see the corrector)
 VOID_FRACTION = 1e-3
 
+#: the slot of godunov_step's scratch array that receives the next stable time step
+DT_NEXT = (3, Q.NOUT - 1)
+
 # per-cell derived quantities kept between steps (aux[i, k])
 AUX_P = 0    # pressure
-AUX_A2 = 1   # longitudinal speed squared a^2 = c^2 + 4 mu/(3 rho)
+AUX_A = 1    # longitudinal speed a, a^2 = c^2 + 4 mu/(3 rho) (kept, not a^2: faces and the
+             # time step need a, and a square root per cell is cheaper than one per face)
 NAUX = 2
 
 
-@njit(cache=True, inline="always")
+@unmanaged
 def separated(mat, p, rho, rho_star):
     """Has the material come apart (tension cut-off reached below its largest density)?
 
@@ -101,7 +106,7 @@ def separated(mat, p, rho, rho_star):
     return p <= mat[L.P_CUT] and rho < rho_star
 
 
-@njit(cache=True, inline="always")
+@unmanaged
 def eos_state(mat, rho, rho_star):
     """(p, a^2, separated) of a material point: the one place the scheme asks its EOS.
 
@@ -124,7 +129,9 @@ def refresh_aux(mid, mats, W, aux):
         if mid[i] != cur:
             cur = mid[i]
             mat = mats[cur]
-        aux[i, AUX_P], aux[i, AUX_A2], _ = eos_state(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])
+        p, a2, _ = eos_state(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])
+        aux[i, AUX_P] = p
+        aux[i, AUX_A] = math.sqrt(a2)
 
 
 @njit(cache=True)
@@ -133,7 +140,7 @@ def stable_dt(cfl, rf, wf, W, aux):
     n = W.shape[0]
     dt = 1e300
     for i in range(n):
-        a = math.sqrt(aux[i, AUX_A2])
+        a = aux[i, AUX_A]
         u = W[i, Q.U]
         v = max(abs(u - wf[i]), abs(u - wf[i + 1]))
         d = cfl * (rf[i + 1] - rf[i]) / (v + a) if v + a > 0.0 else 1e300
@@ -142,55 +149,22 @@ def stable_dt(cfl, rf, wf, W, aux):
     return dt
 
 
-@njit(cache=True, inline="always")
-def _jump_is_small(Wa, auxa, ia, Wb, auxb, ib, tol):
-    """Adaptive predictor: is the acoustic decay good enough between states Wa[ia] and Wb[ib]?"""
-    a2 = min(auxa[ia, AUX_A2], auxb[ib, AUX_A2])
-    rho = min(Wa[ia, Q.RHO], Wb[ib, Q.RHO])
-    if a2 <= 0.0:
-        return False
-    dsig = abs((Wb[ib, Q.S] - auxb[ib, AUX_P]) - (Wa[ia, Q.S] - auxa[ia, AUX_P])) / (rho * a2)
-    du = abs(Wb[ib, Q.U] - Wa[ia, Q.U]) / math.sqrt(a2)
-    drs = abs(Wb[ib, Q.RHO_STAR] - Wa[ia, Q.RHO_STAR]) / rho
-    return dsig < tol and du < tol and drs < tol
+@njit(cache=True)
+def jump_is_small(rl, ul, sl, rsl, al, rr, ur, sr, rsr, ar, tol):
+    """Adaptive predictor: is the acoustic decay good enough between these two states?
 
-
-@njit(cache=True, inline="always")
-def _acoustic_face(Wa, auxa, ia, Wb, auxb, ib, ml, mr, mats, dsl, dsr, FO, f):
-    """Linearized decay between the states Wa[ia] (left) and Wb[ib] (right) into FO[f].
-
-    The states carry their p and a^2 in auxa, auxb (cells, or with order 2
-    the reconstructed face states); ml, mr are the material rows; dsl, dsr
-    shift the two normal stresses to the face (equilibrium reconstruction, see
-    :func:`equilibrium_shift`).
+    The jumps of normal stress, velocity and compaction memory, each
+    relative to the acoustic scale of the softer side, all below ``tol``.
     """
-    a2l = auxa[ia, AUX_A2]
-    a2r = auxb[ib, AUX_A2]
-    U, sig, V, T, RL, RR, UR, flag = acoustic(
-        Wa[ia, Q.RHO], Wa[ia, Q.U], Wa[ia, Q.V], Wa[ia, Q.S] - auxa[ia, AUX_P] + dsl, Wa[ia, Q.TAU], a2l,
-        mats[ml, L.SHEAR_MODULUS],
-        Wb[ib, Q.RHO], Wb[ib, Q.U], Wb[ib, Q.V], Wb[ib, Q.S] - auxb[ib, AUX_P] + dsr, Wb[ib, Q.TAU], a2r,
-        mats[mr, L.SHEAR_MODULUS], tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]),
-        mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
-    al = math.sqrt(a2l)
-    ar = math.sqrt(a2r)
-    FO[f, Q.OUT_U] = U
-    FO[f, Q.OUT_SIGMA] = sig
-    FO[f, Q.OUT_V] = V
-    FO[f, Q.OUT_T] = T
-    FO[f, Q.OUT_RL] = RL
-    FO[f, Q.OUT_RR] = RR
-    FO[f, Q.OUT_UR] = UR
-    FO[f, Q.OUT_WL_HEAD] = Wa[ia, Q.U] - al
-    FO[f, Q.OUT_WL_TAIL] = Wa[ia, Q.U] - al
-    FO[f, Q.OUT_WR_HEAD] = Wb[ib, Q.U] + ar
-    FO[f, Q.OUT_WR_TAIL] = Wb[ib, Q.U] + ar
-    FO[f, Q.OUT_FLAG] = flag
-    FO[f, Q.OUT_ITER] = 0
+    a = min(al, ar)
+    rho = min(rl, rr)
+    if a <= 0.0:
+        return False
+    return abs(sr - sl) / (rho * a * a) < tol and abs(ur - ul) / a < tol and abs(rsr - rsl) / rho < tol
 
 
-@njit(cache=True, inline="always")
-def equilibrium_shift(nu, rf, W, stt, i, r_face):
+@njit(cache=True)
+def equilibrium_shift(nu, r0, r1, s_rr, s_tt, r_face):
     """Change of sigma_rr from the centre of cell i to the face at r_face in static equilibrium.
 
     At rest, d sigma_rr / dr = nu (sigma_thth - sigma_rr) / r (the momentum
@@ -199,74 +173,13 @@ def equilibrium_shift(nu, rf, W, stt, i, r_face):
     Delta sigma / (Z_l + Z_r) that never stops: the faces creep and the
     deviators drift.  Extrapolating sigma_rr to the face along the
     equilibrium gradient removes that (exactly for a piecewise-constant
-    gradient); in planar geometry the shift is zero.
+    gradient); in planar geometry the shift is zero.  (r0, r1) are the
+    cell's faces, s_rr, s_tt its deviator.
     """
     if nu == 0:
         return 0.0
-    rc = 0.5 * (rf[i] + rf[i + 1])
-    return nu * (stt[i] - W[i, Q.S]) / rc * (r_face - rc)
-
-
-@njit(cache=True)
-def _shifted(q, ds, work):
-    for k in range(Q.NQ):
-        work[k] = q[k]
-    work[Q.S] = q[Q.S] + ds
-    return work
-
-
-@njit(cache=True)
-def predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, order, bc_kind, bc_value, FO):
-    """Decay at every face (FO[f] has the layout of riemann/state.py).
-
-    Order 1: the states of the two neighbouring cells (with the equilibrium
-    shift in curvilinear geometry).  Order 2: the reconstructed and
-    half-step evolved face states SL[f] (left of face f), SR[f] (right).
-    """
-    n = W.shape[0]
-    nk = kind if kind != ADAPTIVE else NONLINEAR  # boundary faces: few, take the nonlinear form
-    wl = np.empty(Q.NQ)
-    wr = np.empty(Q.NQ)
-    for f in (0, n):
-        side = -1 if f == 0 else 1
-        c = 0 if f == 0 else n - 1
-        b = 0 if f == 0 else 1
-        mat = mats[mid[c]]
-        out = FO[f]
-        k = bc_kind[b]
-        if order == 2:
-            q = SR[0] if f == 0 else SL[n]
-        else:
-            q = _shifted(W[c], equilibrium_shift(nu, rf, W, stt, c, rf[f]), wl)
-        if k == BC_WALL or k == BC_SYMMETRY:
-            wall_boundary(nk, q, mat, side, out)
-        elif k == BC_FREE:
-            stress_boundary(nk, q, mat, side, 0.0, out)
-        elif k == BC_STRESS:
-            stress_boundary(nk, q, mat, side, bc_value[b], out)
-        elif order == 2:  # transmitting: the decay with a copy of the face state
-            if f == 0:
-                _acoustic_face(SR, AR, 0, SR, AR, 0, mid[c], mid[c], mats, 0.0, 0.0, FO, f)
-            else:
-                _acoustic_face(SL, AL, n, SL, AL, n, mid[c], mid[c], mats, 0.0, 0.0, FO, f)
-        else:
-            _acoustic_face(W, aux, c, W, aux, c, mid[c], mid[c], mats, 0.0, 0.0, FO, f)
-    for f in range(1, n):
-        ml = mid[f - 1]
-        mr = mid[f]
-        if order == 2:
-            small = kind == LINEARIZED or (kind == ADAPTIVE and _jump_is_small(SL, AL, f, SR, AR, f, tol))
-            if small:
-                _acoustic_face(SL, AL, f, SR, AR, f, ml, mr, mats, 0.0, 0.0, FO, f)
-            else:
-                nonlinear(SL[f], SR[f], mats[ml], mats[mr], FO[f])
-            continue
-        dsl = equilibrium_shift(nu, rf, W, stt, f - 1, rf[f])
-        dsr = equilibrium_shift(nu, rf, W, stt, f, rf[f])
-        if kind == LINEARIZED or (kind == ADAPTIVE and _jump_is_small(W, aux, f - 1, W, aux, f, tol)):
-            _acoustic_face(W, aux, f - 1, W, aux, f, ml, mr, mats, dsl, dsr, FO, f)
-        else:
-            nonlinear(_shifted(W[f - 1], dsl, wl), _shifted(W[f], dsr, wr), mats[ml], mats[mr], FO[f])
+    rc = 0.5 * (r0 + r1)
+    return nu * (s_tt - s_rr) / rc * (r_face - rc)
 
 
 @njit(cache=True, inline="always")
@@ -311,7 +224,7 @@ def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
             g_u = _minmod((u - W[i - 1, Q.U]) / (rc - rl), (W[i + 1, Q.U] - u) / (rr - rc))
             g_s = _minmod((sv - W[i - 1, Q.S]) / (rc - rl), (W[i + 1, Q.S] - sv) / (rr - rc))
         mu = mat[L.SHEAR_MODULUS]
-        c2 = aux[i, AUX_A2] - 4.0 * mu / (3.0 * rho)
+        c2 = aux[i, AUX_A] ** 2 - 4.0 * mu / (3.0 * rho)
         if c2 < 0.0:
             c2 = 0.0
         theta = g_u + (nu * u / rc if nu > 0 else 0.0)
@@ -343,173 +256,324 @@ def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
             tgt[f, Q.RHO_STAR] = rs
             p, a2f, sep = eos_state(mat, rho_f, rs)
             tgt[f, Q.S] = 0.0 if sep else radial_return_1d(mat, nu, p, tgt[f, Q.S], stt[i])[0]
-            atg[f, AUX_A2] = a2f
+            atg[f, AUX_A] = math.sqrt(a2f)
             atg[f, AUX_P] = p
 
 
+# compact per-face record kept after a step (FR[f, k]): what outputs and tests read
+FR_U = 0          # contact velocity (the left medium's, if the media separate)
+FR_UR = 1         # contact velocity of the right medium
+FR_SIGMA = 2      # normal stress on the contact [Pa]
+FR_MASS = 3       # mass flux through the face, per unit time [kg/s per m^2, rad or sr]
+FR_MOMENTUM = 4   # momentum flux through the face (the stress included), per unit time
+NFR = 5
+
+
 @njit(cache=True)
-def face_velocities(rf, fmode, flo, fhi, FO, wf):
-    """Velocities of the faces from their motion mode and the decay results."""
-    nf = rf.shape[0]
-    for f in range(nf):
-        if fmode[f] == LAGRANGE:
-            wf[f] = 0.5 * (FO[f, Q.OUT_U] + FO[f, Q.OUT_UR])
-        elif fmode[f] == FIXED:
+def _load_side(Wc, i, ds, q):
+    """Copy the state Wc[i] into q, its normal deviator shifted by ds."""
+    for k in range(Q.NQ):
+        q[k] = Wc[i, k]
+    q[Q.S] = Wc[i, Q.S] + ds
+
+
+@njit(cache=True)
+def _general_decay(f, nk, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind, bc_value, ql, qr, out):
+    """Decay at face f by the solver nk into out (boundary forms at the end faces).
+
+    ql, qr receive the side states the decay saw (at an end face both are the
+    medium's own state).
+    """
+    n = W.shape[0]
+    if 0 < f < n:
+        if order == 2:
+            _load_side(SL, f, 0.0, ql)
+            _load_side(SR, f, 0.0, qr)
+        else:
+            _load_side(W, f - 1, equilibrium_shift(nu, rf[f - 1], rf[f], W[f - 1, Q.S], stt[f - 1], rf[f]), ql)
+            _load_side(W, f, equilibrium_shift(nu, rf[f], rf[f + 1], W[f, Q.S], stt[f], rf[f]), qr)
+        decay(nk, ql, qr, mats[mid[f - 1]], mats[mid[f]], out)
+        return
+    c = 0 if f == 0 else n - 1
+    b = 0 if f == 0 else 1
+    side = -1 if f == 0 else 1
+    mat = mats[mid[c]]
+    if order == 2:
+        _load_side(SR if f == 0 else SL, f, 0.0, ql)
+    else:
+        _load_side(W, c, equilibrium_shift(nu, rf[c], rf[c + 1], W[c, Q.S], stt[c], rf[f]), ql)
+    for k in range(Q.NQ):
+        qr[k] = ql[k]
+    k = bc_kind[b]
+    if k == BC_WALL or k == BC_SYMMETRY:
+        wall_boundary(nk, ql, qr, mat, side, out)
+    elif k == BC_FREE:
+        stress_boundary(nk, ql, mat, side, 0.0, out)
+    elif k == BC_STRESS:
+        stress_boundary(nk, ql, mat, side, bc_value[b], out)
+    else:  # transmitting: the decay with a copy of the state
+        linearized(ql, qr, mat, mat, out)
+
+
+@njit(cache=True, inline="always")
+def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind, bc_value, ql, qr, out):
+    """Decay at face f: (acoustic, U, U_R, Sigma, flag) and the acoustic side scalars.
+
+    Interior faces with the linearized predictor, or the adaptive one on a
+    small jump, take the acoustic contact from the cells' cached p and a
+    (``acoustic`` True; the side scalars rho, u, sigma at the cell, sigma at
+    the face, a follow, for sampling).  Every other face (the nonlinear
+    decay, boundary forms) fills out, ql and qr.  Order 1 reads the cells
+    (sigma shifted to the face in equilibrium), order 2 the face states SL, SR.
+    """
+    n = W.shape[0]
+    rl = ul = sl_face = sl = al = rr = ur = sr_face = sr = ar = 0.0
+    if 0 < f < n and kind != NONLINEAR:
+        cl = f - 1
+        cr = f
+        if order == 2:
+            rl = SL[f, Q.RHO]
+            ul = SL[f, Q.U]
+            sl_face = SL[f, Q.S] - AL[f, AUX_P]
+            rsl = SL[f, Q.RHO_STAR]
+            al = AL[f, AUX_A]
+            rr = SR[f, Q.RHO]
+            ur = SR[f, Q.U]
+            sr_face = SR[f, Q.S] - AR[f, AUX_P]
+            rsr = SR[f, Q.RHO_STAR]
+            ar = AR[f, AUX_A]
+            sl = sl_face
+            sr = sr_face
+        else:
+            rl = W[cl, Q.RHO]
+            ul = W[cl, Q.U]
+            sl_face = W[cl, Q.S] - aux[cl, AUX_P]
+            rsl = W[cl, Q.RHO_STAR]
+            al = aux[cl, AUX_A]
+            rr = W[cr, Q.RHO]
+            ur = W[cr, Q.U]
+            sr_face = W[cr, Q.S] - aux[cr, AUX_P]
+            rsr = W[cr, Q.RHO_STAR]
+            ar = aux[cr, AUX_A]
+            sl = sl_face + equilibrium_shift(nu, rf[cl], rf[f], W[cl, Q.S], stt[cl], rf[f])
+            sr = sr_face + equilibrium_shift(nu, rf[f], rf[f + 1], W[cr, Q.S], stt[cr], rf[f])
+        if kind == LINEARIZED or jump_is_small(rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, tol):
+            U, sig, UR, flag = acoustic_contact(ul, sl, rl * al, ur, sr, rr * ar,
+                                                tension_limit(mats[mid[cl], L.P_CUT], mats[mid[cr], L.P_CUT]))
+            return True, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar
+    _general_decay(f, kind if kind != ADAPTIVE else NONLINEAR, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind,
+                   bc_value, ql, qr, out)
+    return (False, out[Q.OUT_U], out[Q.OUT_UR], out[Q.OUT_SIGMA], int(out[Q.OUT_FLAG]),
+            rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar)
+
+
+@njit(cache=True)
+def _acoustic_sample(w, U, UR, sig, rl, ul, sl_cell, sl, al, rmax_l, rr, ur, sr_cell, sr, ar, rmax_r):
+    """(rho, u, sigma) on the ray x/t = w of an acoustic decay (waves at u1 - a1, u2 + a2)."""
+    if w <= U:
+        if w < ul - al:
+            return rl, ul, sl_cell
+        return acoustic_density(rl, al * al, sl, sig, rmax_l), U, sig
+    if w < UR:  # inside a gap: void
+        return 0.0, w, sig
+    if w > ur + ar:
+        return rr, ur, sr_cell
+    return acoustic_density(rr, ar * ar, sr, sig, rmax_r), UR, sig
+
+
+@unmanaged
+def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor, mid, mats, W, stt, cons, aux,
+                 SL, AL, SR, AR, bc_kind, bc_value, FR, scratch, diag):
+    """Advance the state by one step of length dt (arrays updated in place).
+
+    cons[i] = (M, P, M s_rr, M s_tt, M rho*) per cell; aux[i] = (p, a) is
+    kept current; FR[f] receives the contact and the fluxes of every face;
+    anchor[f] = 1 marks the faces redistributed ones move between; scratch
+    is a work array of shape (4, NOUT) whose slot scratch[DT_NEXT] receives
+    the stable step of the new state (:func:`stable_dt` with ``cfl``, fused
+    into the sweep).  Returns the status code (also in diag[0]) and the
+    offending index in diag[1].
+
+    One sweep over the faces: the decay at face f, its motion and fluxes,
+    then the corrector of cell f - 1, whose two faces are then known.  Cell
+    f - 1 is written only after face f has read it, and face positions one
+    face behind, so every decay sees the old state.
+
+    Compiled without reference counting (kernel.py): array views made in the
+    loop (a material's row) would otherwise cost atomic operations per cell,
+    which were most of the time of a step.
+    """
+    n = W.shape[0]
+    if order == 2:
+        muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR)
+    ql = scratch[0, :Q.NQ]
+    qr = scratch[1, :Q.NQ]
+    out = scratch[2]
+    res = scratch[3, :NFACE]
+    # faces that do not follow their own contact: fixed ones, and redistributed
+    # ones, which move in proportion between their block's end faces (the
+    # combined Lagrange-Euler grid); the ends' decays come first (the sweep
+    # computes them again, by the same function, with the same result)
+    for f in range(n + 1):
+        if anchor[f] == 1 and fmode[f] == LAGRANGE:
+            U, UR = _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind,
+                                bc_value, ql, qr, out)[1:3]
+            wf[f] = 0.5 * (U + UR)
+    for f in range(n + 1):
+        if fmode[f] == FIXED:
             wf[f] = 0.0
-    for f in range(nf):
-        if fmode[f] == REDISTRIBUTE:
+        elif fmode[f] == REDISTRIBUTE:
             a = flo[f]
             b = fhi[f]
             x = (rf[f] - rf[a]) / (rf[b] - rf[a])
             wf[f] = wf[a] + x * (wf[b] - wf[a])
-
-
-@njit(cache=True, inline="always")
-def _face_state(Wa, auxa, ia, Wb, auxb, ib, mats, ml, mr, FO, f, w, res):
-    """(rho, u, sigma) seen by face f moving at w: the decay sampled at xi = w."""
-    U = FO[f, Q.OUT_U]
-    if w <= U:
-        if w < FO[f, Q.OUT_WL_HEAD]:
-            return Wa[ia, Q.RHO], Wa[ia, Q.U], Wa[ia, Q.S] - auxa[ia, AUX_P]
-        if w < FO[f, Q.OUT_WL_TAIL] and FO[f, Q.OUT_RL] < Wa[ia, Q.RHO]:
-            sample_decay(Wa[ia], Wb[ib], mats[ml], mats[mr], FO[f], w, res)
-            return res[FACE_RHO], res[FACE_U], res[FACE_SIGMA]
-        return FO[f, Q.OUT_RL], U, FO[f, Q.OUT_SIGMA]
-    UR = FO[f, Q.OUT_UR]
-    if w < UR:  # inside a gap: void
-        return 0.0, w, FO[f, Q.OUT_SIGMA]
-    if w > FO[f, Q.OUT_WR_HEAD]:
-        return Wb[ib, Q.RHO], Wb[ib, Q.U], Wb[ib, Q.S] - auxb[ib, AUX_P]
-    if w > FO[f, Q.OUT_WR_TAIL] and FO[f, Q.OUT_RR] < Wb[ib, Q.RHO]:
-        sample_decay(Wa[ia], Wb[ib], mats[ml], mats[mr], FO[f], w, res)
-        return res[FACE_RHO], res[FACE_U], res[FACE_SIGMA]
-    return FO[f, Q.OUT_RR], UR, FO[f, Q.OUT_SIGMA]
-
-
-@njit(cache=True)
-def godunov_step(dt, nu, kind, tol, order, rf, wf, fmode, flo, fhi, mid, mats, W, stt, cons, aux,
-                 SL, AL, SR, AR, bc_kind, bc_value, FO, flux, diag):
-    """Advance the state by one step of length dt (arrays updated in place).
-
-    cons[i] = (M, P, M s_rr, M s_tt, M rho*) per cell; aux[i] = (p, a^2) is
-    kept current; flux[f] = (F_m, F_p, donor s_rr, donor s_tt, donor rho*,
-    A_swept).  Returns the status code (also in diag[0]) and the offending
-    index in diag[1].
-    """
-    n = W.shape[0]
-    nf = n + 1
-    if order == 2:
-        muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR)
-    predictor(kind, tol, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, order, bc_kind, bc_value, FO)
-    for f in range(nf):
-        if FO[f, Q.OUT_FLAG] == Q.FLAG_FAILED or not math.isfinite(FO[f, Q.OUT_SIGMA]):
+    material_l = bc_kind[0] != BC_TRANSMIT
+    material_r = bc_kind[1] != BC_TRANSMIT
+    # the left face of the cell being corrected, carried through the sweep
+    fm_l = 0.0
+    fp_l = 0.0
+    A_l = 0.0
+    U_l = 0.0
+    s_l = 0.0
+    t_l = 0.0
+    rs_l = 0.0
+    r_old_l = 0.0
+    r_new_l = 0.0
+    cur = -1
+    mat = mats[0]
+    dt_next = 1e300
+    for f in range(n + 1):
+        cl = f - 1 if f > 0 else 0
+        cr = f if f < n else n - 1
+        # ---- predictor: the decay at face f
+        acoustic, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar = _face_decay(
+            f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind, bc_value, ql, qr, out)
+        if flag == Q.FLAG_FAILED or not math.isfinite(sig):
             diag[0] = ERR_DECAY
             diag[1] = f
             return ERR_DECAY
-    face_velocities(rf, fmode, flo, fhi, FO, wf)
-    res = np.empty(NFACE)
-    wall_l = bc_kind[0] != BC_TRANSMIT
-    wall_r = bc_kind[1] != BC_TRANSMIT
-    for f in range(nf):
-        w = wf[f]
-        A = swept_area(nu, rf[f], rf[f] + dt * w)
-        flux[f, 5] = A
-        if fmode[f] == LAGRANGE or (f == 0 and wall_l) or (f == n and wall_r):
+        # ---- motion and fluxes
+        w = 0.5 * (U + UR) if fmode[f] == LAGRANGE else wf[f]
+        wf[f] = w
+        r_old = rf[f]
+        r_new = r_old + dt * w
+        A = swept_area(nu, r_old, r_new)
+        if fmode[f] == LAGRANGE or (f == 0 and material_l) or (f == n and material_r):
             # a material surface: no mass crosses it, only the stress acts
-            flux[f, 0] = 0.0
-            flux[f, 1] = -A * FO[f, Q.OUT_SIGMA]
-            continue
-        cl = f - 1 if f > 0 else 0
-        cr = f if f < n else n - 1
-        if order == 2:
-            rho_f, u_f, sig_f = _face_state(SL, AL, f, SR, AR, f, mats, mid[cl], mid[cr], FO, f, w, res)
+            fm = 0.0
+            fp = -A * sig
+            s_d = 0.0
+            t_d = 0.0
+            rs_d = 0.0
         else:
-            rho_f, u_f, sig_f = _face_state(W, aux, cl, W, aux, cr, mats, mid[cl], mid[cr], FO, f, w, res)
-        fm = A * rho_f * (u_f - w)
-        flux[f, 0] = fm
-        flux[f, 1] = fm * u_f - A * sig_f
-        d = cl if fm > 0.0 else cr
-        flux[f, 2] = W[d, Q.S]
-        flux[f, 3] = stt[d]
-        flux[f, 4] = W[d, Q.RHO_STAR]
-    # new face positions; faces must stay ordered
-    for f in range(nf):
-        rf[f] = rf[f] + dt * wf[f]
-    for f in range(n):
-        if not rf[f + 1] > rf[f]:
-            diag[0] = ERR_TANGLED
-            diag[1] = f
-            return ERR_TANGLED
-    cur = -1
-    mat = mats[0]
-    for i in range(n):
-        if mid[i] != cur:
-            cur = mid[i]
-            mat = mats[cur]
-        r0o = rf[i] - dt * wf[i]
-        r1o = rf[i + 1] - dt * wf[i + 1]
-        v_old = cell_volume(nu, r0o, r1o)
-        v_new = cell_volume(nu, rf[i], rf[i + 1])
-        M0 = cons[i, 0]
-        fl0 = flux[i, 0]
-        fr0 = flux[i + 1, 0]
-        Al = flux[i, 5]
-        Ar = flux[i + 1, 5]
-        M1 = M0 - dt * (fr0 - fl0)
-        P1 = cons[i, 1] - dt * (flux[i + 1, 1] - flux[i, 1]) - dt * (stt[i] - aux[i, AUX_P]) * (Ar - Al)
-        # deviator rate (1.2) from the face velocities seen by this cell
-        Ul = FO[i, Q.OUT_UR]
-        Ur = FO[i + 1, Q.OUT_U]
-        vh = 0.5 * (v_old + v_new)
-        drh = 0.5 * ((rf[i + 1] - rf[i]) + (r1o - r0o))
-        theta = (Ar * Ur - Al * Ul) / vh
-        err = (Ur - Ul) / drh
-        ett = (theta - err) / nu if nu > 0 else 0.0
-        mu2dt = 2.0 * mat[L.SHEAR_MODULUS] * dt * M0
-        MS = cons[i, 2] - dt * (fr0 * flux[i + 1, 2] - fl0 * flux[i, 2]) + mu2dt * (err - theta / 3.0)
-        MT = cons[i, 3] - dt * (fr0 * flux[i + 1, 3] - fl0 * flux[i, 3]) + mu2dt * (ett - theta / 3.0)
-        MR = cons[i, 4] - dt * (fr0 * flux[i + 1, 4] - fl0 * flux[i, 4])
-        if not (M1 > 0.0):
-            diag[0] = ERR_DENSITY if math.isfinite(M1) else ERR_NAN
-            diag[1] = i
-            return diag[0]
-        rho = M1 / v_new
-        if rho >= mat[L.RHO_MAX]:
-            diag[0] = ERR_MAX_DENSITY
-            diag[1] = i
-            return ERR_MAX_DENSITY
-        rs = MR / M1
-        if rs < rho:
-            rs = rho
-        p, a2, sep = eos_state(mat, rho, rs)
-        if sep:  # fractured: no shear strength, no shear stiffness
-            srr = 0.0
-            s_tt = 0.0
-        else:
-            srr, s_tt, _ = radial_return_1d(mat, nu, p, MS / M1, MT / M1)
-        u = P1 / M1
-        if rho < VOID_FRACTION * mat[L.RHO0]:
-            # a nearly empty cell (a void opening in an Euler grid): its velocity is the
-            # ratio of two vanishing numbers; give it the mean of its faces' (the momentum
-            # so changed is of the order of its vanishing mass)
-            u = 0.5 * (Ul + Ur)
-            P1 = M1 * u
-        if not (math.isfinite(u) and math.isfinite(srr) and math.isfinite(s_tt) and math.isfinite(p)):
-            diag[0] = ERR_NAN
-            diag[1] = i
-            return ERR_NAN
-        W[i, Q.RHO] = rho
-        W[i, Q.U] = u
-        W[i, Q.S] = srr
-        W[i, Q.RHO_STAR] = rs
-        stt[i] = s_tt
-        aux[i, AUX_P] = p
-        aux[i, AUX_A2] = a2
-        cons[i, 0] = M1
-        cons[i, 1] = P1
-        cons[i, 2] = M1 * srr
-        cons[i, 3] = M1 * s_tt
-        cons[i, 4] = M1 * rs
+            if acoustic:
+                rho_f, u_f, sig_f = _acoustic_sample(w, U, UR, sig, rl, ul, sl_face, sl, al,
+                                                     mats[mid[cl], L.RHO_MAX], rr, ur, sr_face, sr, ar,
+                                                     mats[mid[cr], L.RHO_MAX])
+            else:
+                sample_decay(ql, qr, mats[mid[cl]], mats[mid[cr]], out, w, res)
+                rho_f = res[FACE_RHO]
+                u_f = res[FACE_U]
+                sig_f = res[FACE_SIGMA]
+            fm = A * rho_f * (u_f - w)
+            fp = fm * u_f - A * sig_f
+            d = cl if fm > 0.0 else cr
+            s_d = W[d, Q.S]
+            t_d = stt[d]
+            rs_d = W[d, Q.RHO_STAR]
+        FR[f, FR_U] = U
+        FR[f, FR_UR] = UR
+        FR[f, FR_SIGMA] = sig
+        FR[f, FR_MASS] = fm
+        FR[f, FR_MOMENTUM] = fp
+        # ---- corrector of cell i = f - 1 between faces moved (r_old_l, r_old) -> (r_new_l, r_new):
+        # mass and momentum with the hoop source -sigma_thth (A_r - A_l) (1.1, erratum 4);
+        # donor-cell transport of M s_rr, M s_tt, M rho*; the deviator rate (1.2) from the
+        # contact velocities the cell sees (U_R of its left face, U of its right one);
+        # return to Y(p); compaction memory rho* >= rho
+        if f > 0:
+            i = f - 1
+            if not r_new > r_new_l:
+                diag[0] = ERR_TANGLED
+                diag[1] = i
+                return ERR_TANGLED
+            if mid[i] != cur:
+                cur = mid[i]
+                mat = mats[cur]
+            v_old = cell_volume(nu, r_old_l, r_old)
+            v_new = cell_volume(nu, r_new_l, r_new)
+            M0 = cons[i, 0]
+            M1 = M0 - dt * (fm - fm_l)
+            P1 = cons[i, 1] - dt * (fp - fp_l) - dt * (stt[i] - aux[i, AUX_P]) * (A - A_l)
+            vh = 0.5 * (v_old + v_new)
+            drh = 0.5 * ((r_new - r_new_l) + (r_old - r_old_l))
+            theta = (A * U - A_l * U_l) / vh
+            err = (U - U_l) / drh
+            ett = (theta - err) / nu if nu > 0 else 0.0
+            mu2dt = 2.0 * mat[L.SHEAR_MODULUS] * dt * M0
+            MS = cons[i, 2] - dt * (fm * s_d - fm_l * s_l) + mu2dt * (err - theta / 3.0)
+            MT = cons[i, 3] - dt * (fm * t_d - fm_l * t_l) + mu2dt * (ett - theta / 3.0)
+            MR = cons[i, 4] - dt * (fm * rs_d - fm_l * rs_l)
+            if not (M1 > 0.0):
+                diag[0] = ERR_DENSITY if math.isfinite(M1) else ERR_NAN
+                diag[1] = i
+                return diag[0]
+            inv_M = 1.0 / M1
+            rho = M1 / v_new
+            if rho >= mat[L.RHO_MAX]:
+                diag[0] = ERR_MAX_DENSITY
+                diag[1] = i
+                return ERR_MAX_DENSITY
+            rs = MR * inv_M
+            if rs < rho:
+                rs = rho
+            p, a2, sep = eos_state(mat, rho, rs)
+            if sep:  # fractured: no shear strength, no shear stiffness
+                srr = 0.0
+                s_tt = 0.0
+            else:
+                srr, s_tt, _ = radial_return_1d(mat, nu, p, MS * inv_M, MT * inv_M)
+            u = P1 * inv_M
+            if rho < VOID_FRACTION * mat[L.RHO0]:
+                # a nearly empty cell (a void opening in an Euler grid): its velocity is the
+                # ratio of two vanishing numbers; give it the mean of its faces' (the momentum
+                # so changed is of the order of its vanishing mass)
+                u = 0.5 * (U_l + U)
+                P1 = M1 * u
+            if not (math.isfinite(u) and math.isfinite(srr) and math.isfinite(s_tt) and math.isfinite(p)):
+                diag[0] = ERR_NAN
+                diag[1] = i
+                return ERR_NAN
+            W[i, Q.RHO] = rho
+            W[i, Q.U] = u
+            W[i, Q.S] = srr
+            W[i, Q.RHO_STAR] = rs
+            stt[i] = s_tt
+            a = math.sqrt(a2)
+            aux[i, AUX_P] = p
+            aux[i, AUX_A] = a
+            # the stable step of the new state, as stable_dt computes it
+            v = max(abs(u - wf[i]), abs(u - w))
+            d = cfl * (r_new - r_new_l) / (v + a) if v + a > 0.0 else 1e300
+            if d < dt_next:
+                dt_next = d
+            cons[i, 0] = M1
+            cons[i, 1] = P1
+            cons[i, 2] = M1 * srr
+            cons[i, 3] = M1 * s_tt
+            cons[i, 4] = M1 * rs
+            rf[i] = r_new_l
+        fm_l = fm
+        fp_l = fp
+        A_l = A
+        U_l = UR
+        s_l = s_d
+        t_l = t_d
+        rs_l = rs_d
+        r_old_l = r_old
+        r_new_l = r_new
+    rf[n] = r_new_l
+    scratch[DT_NEXT] = dt_next
     diag[0] = OK
     return OK
 

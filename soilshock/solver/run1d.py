@@ -236,6 +236,10 @@ class Simulation1D(StepLoop):
         self.fmode = np.array(fmode, dtype=np.int64)
         self.flo = np.array(flo, dtype=np.int64)
         self.fhi = np.array(fhi, dtype=np.int64)
+        red = self.fmode == G.REDISTRIBUTE
+        self.anchor = np.zeros(n + 1, dtype=np.int64)
+        self.anchor[self.flo[red]] = 1
+        self.anchor[self.fhi[red]] = 1
         self.mats = material_table(self.materials)
         self.W, self.stt = initial_cell_states(blocks, self.rf)
         self.wf = np.zeros(n + 1)
@@ -248,8 +252,8 @@ class Simulation1D(StepLoop):
         self.AR = np.zeros((m, G.NAUX))
         self.cons = np.zeros((n, 5))
         G.conservative_from_primitive(self.nu, self.rf, self.W, self.stt, self.cons)
-        self.FO = np.zeros((n + 1, Q.NOUT))
-        self.flux = np.zeros((n + 1, 6))
+        self.FR = np.zeros((n + 1, G.NFR))
+        self.scratch = np.zeros((4, Q.NOUT))
         self.diag = np.zeros(2, dtype=np.int64)
         self.bc_kind = np.array([BOUNDARIES[self.left.kind], BOUNDARIES[self.right.kind]], dtype=np.int64)
         self.bc_value = np.zeros(2)
@@ -260,8 +264,9 @@ class Simulation1D(StepLoop):
         self.refresh()
 
     def refresh(self) -> None:
-        """Recompute the cached per-cell p and a^2 from W (after changing W by hand)."""
+        """Recompute the cached per-cell p and a from W (after changing W by hand)."""
         G.refresh_aux(self.mid, self.mats, self.W, self.aux)
+        self._dt_next = None
 
     # ----------------------------------------------------------------- running
     @property
@@ -269,19 +274,25 @@ class Simulation1D(StepLoop):
         return self.W.shape[0]
 
     def stable_dt(self) -> float:
-        return G.stable_dt(self.cfl, self.rf, self.wf, self.W, self.aux)
+        """The CFL step of the current state (the step kernel leaves it behind; else computed)."""
+        if self._dt_next is None:
+            self._dt_next = G.stable_dt(self.cfl, self.rf, self.wf, self.W, self.aux)
+        return self._dt_next
 
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
         self.bc_value[0] = -self.left.pressure(self.t + 0.5 * dt)
         self.bc_value[1] = -self.right.pressure(self.t + 0.5 * dt)
-        status = G.godunov_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.order, self.rf, self.wf,
-                                self.fmode, self.flo, self.fhi, self.mid, self.mats, self.W, self.stt,
+        self._dt_next = None
+        status = G.godunov_step(dt, self.cfl, self.nu, self.kind, self.adaptive_tolerance, self.order, self.rf,
+                                self.wf, self.fmode, self.flo, self.fhi, self.anchor, self.mid, self.mats, self.W, self.stt,
                                 self.cons, self.aux, self.SL, self.AL, self.SR, self.AR, self.bc_kind,
-                                self.bc_value, self.FO, self.flux, self.diag)
+                                self.bc_value, self.FR, self.scratch, self.diag)
         self.t += dt
         self.step += 1
-        if status != G.OK:
+        if status == G.OK:
+            self._dt_next = float(self.scratch[G.DT_NEXT])
+        else:
             idx = int(self.diag[1])
             what = "face" if status in (G.ERR_DECAY,) else "cell"
             where = self.rf[idx] if what == "face" else 0.5 * (self.rf[idx] + self.rf[min(idx + 1, self.cells)])

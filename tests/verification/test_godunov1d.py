@@ -14,6 +14,7 @@ import pytest
 
 from soilshock.materials import MaterialSpec, build_material, preset
 from soilshock.riemann import SideState, solve
+from soilshock.solver import godunov1d as G
 from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D, SimulationError
 
 TABLE1 = preset("table1")
@@ -72,8 +73,8 @@ def _impulse_tracker(sim):
     def on_step(s):
         dt = s.t - acc["t"]
         acc["t"] = s.t
-        acc["impulse"] += -dt * (s.flux[-1, 1] - s.flux[0, 1])
-        acc["mass"] += -dt * (s.flux[-1, 0] - s.flux[0, 0])
+        acc["impulse"] += -dt * (s.FR[-1, G.FR_MOMENTUM] - s.FR[0, G.FR_MOMENTUM])
+        acc["mass"] += -dt * (s.FR[-1, G.FR_MASS] - s.FR[0, G.FR_MASS])
 
     return acc, on_step
 
@@ -203,7 +204,7 @@ def test_two_materials_with_a_lagrangian_interface():
     assert 0.0 < x_if < 100.0 * 2e-5  # the interface moved into the sand, slower than the rod
     # contact stress of the decay at t = 0 against the exact oracle (nonlinear predictor)
     ex = solve(SideState(7800.0, u=100.0), SideState(1760.0), steel, sand, "exact")
-    assert sim.FO[100, 1] == pytest.approx(ex.Sigma, rel=0.1)
+    assert sim.FR[100, G.FR_SIGMA] == pytest.approx(ex.Sigma, rel=0.1)
 
 
 def test_a_run_that_goes_bad_names_cell_step_and_time():

@@ -1,0 +1,27 @@
+"""The numba decorators of soilshock's kernels (one place for their options).
+
+``kernel``: an ordinary compiled function (``@njit(cache=True)``).
+
+``unmanaged``: a compiled function that allocates no arrays: the equations
+of state, strength and plastic return (they read parameter vectors) and the
+1D step (it updates the arrays it is given).  It is compiled without numba's
+reference counting (``_nrt=False``).  A numba function increfs its
+array arguments on entry and decrefs them on exit; where the pair survives
+numba's pruning (a function that calls another with the same array) each
+call costs two atomic operations, and an atomic operation drains the store
+buffer of a kernel that writes a lot: in the 1D step these calls were most
+of the time of a cell update (measured: benchmarks/bench_godunov1d.py,
+docs/verification.md).  Such a function cannot create arrays; numba refuses
+to compile one that tries.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+kernel = njit(cache=True)
+
+
+def unmanaged(fn):
+    """Compile ``fn`` as a kernel without reference counting (see the module docstring)."""
+    return njit(cache=True, _nrt=False)(fn)
