@@ -16,6 +16,7 @@ from numba import njit
 
 from ..materials.eos import pressure_c2
 from . import state as Q
+from .linearized import acoustic_density
 from .nonlinear import path_stress, wave_function
 
 FACE_RHO = 0
@@ -98,3 +99,23 @@ def sample_decay(ql, qr, matl, matr, out, xi, res):
 @njit(cache=True)
 def _pressure(mat, q):
     return pressure_c2(mat, q[Q.RHO], q[Q.RHO_STAR])[0]
+
+
+@njit(cache=True, inline="always")
+def acoustic_sample(w, U, UR, sig, rl, ul, sl_cell, sl, al, rmax_l, rr, ur, sr_cell, sr, ar, rmax_r):
+    """(rho, u, sigma) on the ray x/t = w of an acoustic decay (waves at u1 - a1, u2 + a2).
+
+    U, UR, sig: the decay's contact; per side the density, velocity, normal
+    stress of the state itself (returned beyond the wave) and as the decay
+    saw it (``sl``, ``sr``: the 1D scheme shifts it to the face), the
+    longitudinal speed and the limit density.
+    """
+    if w <= U:
+        if w < ul - al:
+            return rl, ul, sl_cell
+        return acoustic_density(rl, al * al, sl, sig, rmax_l), U, sig
+    if w < UR:  # inside a gap: void
+        return 0.0, w, sig
+    if w > ur + ar:
+        return rr, ur, sr_cell
+    return acoustic_density(rr, ar * ar, sr, sig, rmax_r), UR, sig

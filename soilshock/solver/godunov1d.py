@@ -42,8 +42,8 @@ from ..materials.strength import longitudinal_speed2
 from ..riemann import state as Q
 from ..riemann.boundary import stress_boundary, wall_boundary
 from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
-from ..riemann.linearized import acoustic_contact, acoustic_density, linearized, tension_limit
-from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, sample_decay
+from ..riemann.linearized import acoustic_contact, linearized, tension_limit
+from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
 from .geometry import cell_volume, swept_area
 from .plasticity import radial_return_1d
 
@@ -367,20 +367,6 @@ def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR,
             rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar)
 
 
-@njit(cache=True)
-def _acoustic_sample(w, U, UR, sig, rl, ul, sl_cell, sl, al, rmax_l, rr, ur, sr_cell, sr, ar, rmax_r):
-    """(rho, u, sigma) on the ray x/t = w of an acoustic decay (waves at u1 - a1, u2 + a2)."""
-    if w <= U:
-        if w < ul - al:
-            return rl, ul, sl_cell
-        return acoustic_density(rl, al * al, sl, sig, rmax_l), U, sig
-    if w < UR:  # inside a gap: void
-        return 0.0, w, sig
-    if w > ur + ar:
-        return rr, ur, sr_cell
-    return acoustic_density(rr, ar * ar, sr, sig, rmax_r), UR, sig
-
-
 @unmanaged
 def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor, mid, mats, W, stt, cons, aux,
                  SL, AL, SR, AR, bc_kind, bc_value, FR, scratch, diag):
@@ -467,7 +453,7 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
             rs_d = 0.0
         else:
             if acoustic:
-                rho_f, u_f, sig_f = _acoustic_sample(w, U, UR, sig, rl, ul, sl_face, sl, al,
+                rho_f, u_f, sig_f = acoustic_sample(w, U, UR, sig, rl, ul, sl_face, sl, al,
                                                      mats[mid[cl], L.RHO_MAX], rr, ur, sr_face, sr, ar,
                                                      mats[mid[cr], L.RHO_MAX])
             else:
