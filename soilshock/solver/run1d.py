@@ -135,7 +135,8 @@ class StepLoop:
     """The driving loop and outputs shared by the 1D schemes.
 
     A scheme provides ``t``, ``step``, ``dt_first``, ``rf``, ``W``, ``nu``,
-    ``stable_dt()``, ``advance(dt)``, ``pressures()`` and ``_landing_dt(dt, target)``.
+    ``stable_dt()``, ``advance(dt)`` and ``pressures()``; it may replace
+    ``_landing_dt(dt, target)`` and ``_collapse(dt)`` (a 2D grid has no ``rf``).
     """
 
     def run(self, t_end: float, *, stop_times: Sequence[float] = (), on_step: Callable | None = None,
@@ -167,6 +168,14 @@ class StepLoop:
                     on_stop_time(self)
             if self.step >= max_steps:
                 break
+
+    def _landing_dt(self, dt: float, target: float) -> tuple[float, bool]:
+        """The step toward ``target``: the stable one, the rest if it lands, two even halves for a sliver."""
+        if self.t + dt >= target * (1 - 1e-14):
+            return target - self.t, True
+        if self.t + 2 * dt > target:
+            return 0.5 * (target - self.t), False
+        return dt, False
 
     def _collapse(self, dt: float) -> "SimulationError":
         widths = np.diff(self.rf)
@@ -298,14 +307,6 @@ class Simulation1D(StepLoop):
             where = self.rf[idx] if what == "face" else 0.5 * (self.rf[idx] + self.rf[min(idx + 1, self.cells)])
             raise SimulationError(f"{G.STATUS_TEXT[status]} at {what} {idx} (r = {where:.6g} m), step "
                                   f"{self.step}, t = {self.t:.6g} s", step=self.step, time=self.t, index=idx)
-
-    def _landing_dt(self, dt: float, target: float) -> tuple[float, bool]:
-        """The step toward ``target``: the stable one, the rest if it lands, two even halves for a sliver."""
-        if self.t + dt >= target * (1 - 1e-14):
-            return target - self.t, True
-        if self.t + 2 * dt > target:
-            return 0.5 * (target - self.t), False
-        return dt, False
 
     # ------------------------------------------------------------------ output
     def pressures(self) -> np.ndarray:

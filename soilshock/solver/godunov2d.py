@@ -1,0 +1,571 @@
+"""Godunov's scheme in Euler variables on a moving 2D grid, planar or axisymmetric (numba kernels).
+
+The grid is one structured block of quadrilateral cells: nodes X[i, j],
+Y[i, j] (i = 0..nx along the first index, j = 0..ny), cell (i, j) between
+nodes (i, j), (i+1, j), (i+1, j+1), (i, j+1) (counter-clockwise).  In the
+axisymmetric problem (nu = 1) y is the radius and x the axis, as in (1.1);
+volumes and face areas are per radian: V = int y dA, a face of length L at
+mean radius y_f has area L y_f.  In the planar problem (nu = 0) the
+out-of-plane direction is in plane strain (its deviator component is kept
+in the hoop slot).
+
+One step from t^n to t^n + dt (the 1D scheme of godunov1d.py face by face):
+
+1. **Predictor.**  At every face, in its own frame (normal n from the
+   lower/left cell to the upper/right one, tangent t), the states of its two
+   cells are the decay-problem sides (rho, u_n, u_t, s_nn, s_nt, rho*): the
+   same decay kernels as in 1D give the contact U, Sigma, the shear V, T of
+   (2.14) and the waves; the face moving with normal speed w sees the decay
+   sampled on the ray xi = w (riemann/sample.py), the tangential velocity
+   and shear stress beyond or inside the shear waves u -/+ b.
+2. **Fluxes.**  Through a face of mean area A moving with w: mass
+   F_m = A rho_f (u_nf - w), momentum F_m u_f - A (sigma_f n + tau_f t);
+   the swept volume is exact for nodes moving linearly in time, so a
+   uniform state stays uniform (geometric conservation).
+3. **Corrector.**  Conservative update of mass and momentum with the hoop
+   source -sigma_thth A_xy (axisymmetric: (1.1), the planar cell area A_xy
+   makes it balance the face areas exactly); donor-cell transport of
+   M s_ij and M rho*; the deviator rate (1.2) with the Jaumann rotation,
+   the velocity gradients from the contact velocities by Green's theorem;
+   return to Y(p) (plasticity.radial_return, the 1D one); compaction
+   memory rho* = max(rho*, rho).
+
+Node velocities are given per step (a fixed grid: zero).  Compiled without
+reference counting (kernel.py), like the 1D step.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..kernel import unmanaged
+from ..materials import layout as L
+from ..riemann import state as Q
+from ..riemann.boundary import stress_boundary, wall_boundary
+from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
+from ..riemann.linearized import acoustic, linearized, tension_limit
+from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
+from .godunov1d import (ADAPTIVE, BC_FREE, BC_STRESS, BC_SYMMETRY, BC_TRANSMIT, BC_WALL, ERR_DECAY,
+                        ERR_DENSITY, ERR_MAX_DENSITY, ERR_NAN, ERR_TANGLED, OK, VOID_FRACTION, eos_state,
+                        jump_is_small)
+from .plasticity import radial_return
+
+# cell state W[i, j, k]
+RHO = 0
+UX = 1
+UY = 2
+SXX = 3
+SYY = 4
+SXY = 5
+STT = 6       # hoop (axisymmetric) or out-of-plane (planar) deviator
+RHO_STAR = 7
+NW = 8
+
+# conserved per cell cons[i, j, k]: M, M u_x, M u_y, M s_xx, M s_yy, M s_xy, M s_tt, M rho*
+NCONS = 8
+
+# per-cell derived quantities aux[i, j, k]
+AUX_P = 0
+AUX_A = 1
+NAUX = 2
+
+# face record F[i, j, k] (i-faces: (nx+1, ny); j-faces: (nx, ny+1))
+F_MASS = 0       # mass flux along +n per unit time
+F_PX = 1         # momentum flux, x and y
+F_PY = 2
+F_DONOR = 3      # 3..7: s_xx, s_yy, s_xy, s_tt, rho* of the donor cell
+F_ULX = 8        # contact velocity seen by the lower/left cell (U n + V t)
+F_ULY = 9
+F_URX = 10       # ... by the upper/right cell (U_R n + V t)
+F_URY = 11
+F_SIGMA = 12     # contact normal stress Sigma
+F_TAU = 13       # contact shear stress T
+F_NX = 14        # half-step geometry: unit normal, length, mean area
+F_NY = 15
+F_LEN = 16
+F_AREA = 17
+NF = 18
+
+# boundary sides (bc_kind[side], bc_value[side])
+LEFT = 0     # i = 0
+RIGHT = 1    # i = nx
+BOTTOM = 2   # j = 0 (the axis in the axisymmetric problem)
+TOP = 3      # j = ny
+
+
+@njit(cache=True)
+def polygon_volume(nu, x0, y0, x1, y1, x2, y2, x3, y3):
+    """Area (nu = 0) or volume per radian int y dA (nu = 1) of a quadrilateral.
+
+    Vertices counter-clockwise for a positive result; exact for straight
+    edges.  Taken about the first vertex: a small cell far from the origin
+    would otherwise lose digits to cancellation in the shoelace sums.
+    """
+    dx1 = x1 - x0
+    dy1 = y1 - y0
+    dx2 = x2 - x0
+    dy2 = y2 - y0
+    dx3 = x3 - x0
+    dy3 = y3 - y0
+    c12 = dx1 * dy2 - dx2 * dy1
+    c23 = dx2 * dy3 - dx3 * dy2
+    area = 0.5 * (c12 + c23)
+    if nu == 0:
+        return area
+    return area * y0 + (c12 * (dy1 + dy2) + c23 * (dy2 + dy3)) / 6.0
+
+
+@njit(cache=True)
+def cell_volumes(nu, X, Y, V):
+    nx = X.shape[0] - 1
+    ny = X.shape[1] - 1
+    for i in range(nx):
+        for j in range(ny):
+            V[i, j] = polygon_volume(nu, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j], X[i + 1, j + 1],
+                                     Y[i + 1, j + 1], X[i, j + 1], Y[i, j + 1])
+
+
+@njit(cache=True)
+def _face_frame(W, aux, i, j, nx_, ny_, tx, ty):
+    """State of cell (i, j) in a face's frame: (rho, u_n, u_t, s_nn, s_nt, rho*, p, a)."""
+    ux = W[i, j, UX]
+    uy = W[i, j, UY]
+    sxx = W[i, j, SXX]
+    syy = W[i, j, SYY]
+    sxy = W[i, j, SXY]
+    tn_x = sxx * nx_ + sxy * ny_   # deviator times n
+    tn_y = sxy * nx_ + syy * ny_
+    return (W[i, j, RHO], ux * nx_ + uy * ny_, ux * tx + uy * ty, tn_x * nx_ + tn_y * ny_,
+            tn_x * tx + tn_y * ty, W[i, j, RHO_STAR], aux[i, j, AUX_P], aux[i, j, AUX_A])
+
+
+@njit(cache=True)
+def _load(q, rho, un, ut, snn, snt, rs):
+    q[Q.RHO] = rho
+    q[Q.U] = un
+    q[Q.V] = ut
+    q[Q.S] = snn
+    q[Q.TAU] = snt
+    q[Q.RHO_STAR] = rs
+
+
+@njit(cache=True)
+def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, length, area, w,
+              F, fi, fj, ql, qr, out, res):
+    """Decay, fluxes and contact at one face into F[fi, fj].
+
+    (il, jl) is the cell below/left of the face, (ir, jr) the one above/right;
+    at a boundary (bkind >= 0) both name the one cell and ``side`` says where
+    the medium lies (+1 below/left of the face, -1 above/right, as in
+    riemann/boundary.py).  Returns False if the decay failed.
+    """
+    tx = -ny_
+    ty = nx_
+    rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, il, jl, nx_, ny_, tx, ty)
+    rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, ir, jr, nx_, ny_, tx, ty)
+    ml = mid[il, jl]
+    mr = mid[ir, jr]
+    sigl = snl - pl
+    sigr = snr - pr
+    material_surface = bkind >= 0 and bkind != BC_TRANSMIT
+    fast = bkind < 0 and kind != NONLINEAR and (
+        kind == LINEARIZED or jump_is_small(rl, unl, sigl, rsl, al, rr, unr, sigr, rsr, ar, tol))
+    if fast:
+        U, sig, V, T, RL, RR, UR, flag = acoustic(
+            rl, unl, utl, sigl, stl, al * al, mats[ml, L.SHEAR_MODULUS],
+            rr, unr, utr, sigr, str_, ar * ar, mats[mr, L.SHEAR_MODULUS],
+            tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]), mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
+    else:
+        nk = kind if kind != ADAPTIVE else NONLINEAR
+        if side > 0 or bkind < 0:
+            _load(ql, rl, unl, utl, snl, stl, rsl)
+        if side < 0 or bkind < 0:
+            _load(qr, rr, unr, utr, snr, str_, rsr)
+        if bkind < 0:
+            decay(nk, ql, qr, mats[ml], mats[mr], out)
+        else:
+            q = ql if side > 0 else qr
+            other = qr if side > 0 else ql
+            mat = mats[ml]
+            if bkind == BC_WALL or bkind == BC_SYMMETRY:
+                wall_boundary(nk, q, other, mat, side, out)
+            elif bkind == BC_FREE:
+                stress_boundary(nk, q, mat, side, 0.0, out)
+            elif bkind == BC_STRESS:
+                stress_boundary(nk, q, mat, side, bvalue, out)
+            else:  # transmitting: the decay with a copy of the state
+                for k in range(Q.NQ):
+                    other[k] = q[k]
+                linearized(ql, qr, mat, mat, out)
+        U = out[Q.OUT_U]
+        sig = out[Q.OUT_SIGMA]
+        V = out[Q.OUT_V]
+        T = out[Q.OUT_T]
+        UR = out[Q.OUT_UR]
+        flag = int(out[Q.OUT_FLAG])
+    if flag == Q.FLAG_FAILED or not (math.isfinite(sig) and math.isfinite(T)):
+        return False
+    if material_surface:
+        fm = 0.0
+        un_f = U
+        ut_f = V
+        sig_f = sig
+        tau_f = T
+    else:
+        if fast:
+            rho_f, un_f, sig_f = acoustic_sample(w, U, UR, sig, rl, unl, sigl, sigl, al, mats[ml, L.RHO_MAX],
+                                                 rr, unr, sigr, sigr, ar, mats[mr, L.RHO_MAX])
+        else:
+            sample_decay(ql, qr, mats[ml], mats[mr], out, w, res)
+            rho_f = res[FACE_RHO]
+            un_f = res[FACE_U]
+            sig_f = res[FACE_SIGMA]
+        # the shear waves (2.14) run at u -/+ b about the contact
+        bl = math.sqrt(mats[ml, L.SHEAR_MODULUS] / rl)
+        br = math.sqrt(mats[mr, L.SHEAR_MODULUS] / rr)
+        if w <= U:
+            ut_f, tau_f = (utl, stl) if w < U - bl else (V, T)
+        else:
+            ut_f, tau_f = (utr, str_) if w > UR + br else (V, T)
+        fm = area * rho_f * (un_f - w)
+    uxf = un_f * nx_ + ut_f * tx
+    uyf = un_f * ny_ + ut_f * ty
+    F[fi, fj, F_MASS] = fm
+    F[fi, fj, F_PX] = fm * uxf - area * (sig_f * nx_ + tau_f * tx)
+    F[fi, fj, F_PY] = fm * uyf - area * (sig_f * ny_ + tau_f * ty)
+    di = il if fm > 0.0 else ir
+    dj = jl if fm > 0.0 else jr
+    F[fi, fj, F_DONOR + 0] = W[di, dj, SXX]
+    F[fi, fj, F_DONOR + 1] = W[di, dj, SYY]
+    F[fi, fj, F_DONOR + 2] = W[di, dj, SXY]
+    F[fi, fj, F_DONOR + 3] = W[di, dj, STT]
+    F[fi, fj, F_DONOR + 4] = W[di, dj, RHO_STAR]
+    F[fi, fj, F_ULX] = U * nx_ + V * tx
+    F[fi, fj, F_ULY] = U * ny_ + V * ty
+    F[fi, fj, F_URX] = UR * nx_ + V * tx
+    F[fi, fj, F_URY] = UR * ny_ + V * ty
+    F[fi, fj, F_SIGMA] = sig
+    F[fi, fj, F_TAU] = T
+    return True
+
+
+@njit(cache=True)
+def _geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
+    """Half-step normal (left of a -> b turned clockwise), length, mean area, swept volume, normal speed.
+
+    The face from node a to node b moves with the node velocities over dt;
+    its swept volume (positive along n) is exact for that motion.
+    """
+    xa1 = xa + dt * vxa
+    ya1 = ya + dt * vya
+    xb1 = xb + dt * vxb
+    yb1 = yb + dt * vyb
+    hx = 0.5 * (xa + xa1) - 0.5 * (xb + xb1)
+    hy = 0.5 * (ya + ya1) - 0.5 * (yb + yb1)
+    length = math.sqrt(hx * hx + hy * hy)
+    tx = -hx / length
+    ty = -hy / length
+    nx_ = ty
+    ny_ = -tx
+    rbar = 0.25 * (ya + ya1 + yb + yb1) if nu == 1 else 1.0
+    area = length * rbar
+    swept = polygon_volume(nu, xa, ya, xa1, ya1, xb1, yb1, xb, yb)
+    w = swept / (dt * area) if area > 0.0 else 0.0
+    return nx_, ny_, length, area, w
+
+
+@njit(cache=True)
+def stable_dt(cfl, nu, X, Y, VX, VY, W, aux):
+    """CFL step: cfl * 2 A / sum over the faces of L (|u.n - w| + a), per cell (planar cell area A).
+
+    For a rectangle dx * dy this is cfl / ((|u_x| + a)/dx + (|u_y| + a)/dy)
+    when u is along an axis: the limit of the unsplit first-order scheme.
+    """
+    nx = W.shape[0]
+    ny = W.shape[1]
+    dt = 1e300
+    for i in range(nx):
+        for j in range(ny):
+            ux = W[i, j, UX]
+            uy = W[i, j, UY]
+            a = aux[i, j, AUX_A]
+            xs = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
+            ys = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
+            vx = (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1])
+            vy = (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1])
+            s = 0.0
+            for k in range(4):
+                k1 = (k + 1) % 4
+                ex = xs[k1] - xs[k]
+                ey = ys[k1] - ys[k]
+                ln = math.sqrt(ex * ex + ey * ey)
+                if ln > 0.0:
+                    nxk = ey / ln
+                    nyk = -ex / ln
+                    wn = 0.5 * ((vx[k] + vx[k1]) * nxk + (vy[k] + vy[k1]) * nyk)
+                    s += ln * (abs(ux * nxk + uy * nyk - wn) + a)
+            A = polygon_volume(0, xs[0], ys[0], xs[1], ys[1], xs[2], ys[2], xs[3], ys[3])
+            d = cfl * 2.0 * A / s if s > 0.0 else 1e300
+            if d < dt:
+                dt = d
+    return dt
+
+
+@unmanaged
+def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, bc_kind, bc_value, FI, FJ,
+                   scratch, diag):
+    """Advance the 2D state by one step of length dt (arrays updated in place).
+
+    X, Y nodes (moved by dt VX, dt VY); W, cons, aux cell arrays; FI (nx+1,
+    ny, NF) and FJ (nx, ny+1, NF) receive the faces' records; scratch is a
+    work array (4, NOUT).  Returns the status code (godunov1d's codes, also
+    in diag[0]) and the offending cell or face as diag[1], diag[2].
+    """
+    nx = W.shape[0]
+    ny = W.shape[1]
+    ql = scratch[0, :Q.NQ]
+    qr = scratch[1, :Q.NQ]
+    out = scratch[2]
+    res = scratch[3]
+    # i-faces: from node (i, j) to (i, j+1); n points to +i
+    for i in range(nx + 1):
+        for j in range(ny):
+            nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1],
+                                              VX[i, j], VY[i, j], VX[i, j + 1], VY[i, j + 1])
+            FI[i, j, F_NX] = nx_
+            FI[i, j, F_NY] = ny_
+            FI[i, j, F_LEN] = ln
+            FI[i, j, F_AREA] = area
+            if i == 0:
+                ok = face_flux(kind, tol, bc_kind[LEFT], -1, bc_value[LEFT], mats, mid, W, aux, 0, j, 0, j,
+                               nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res)
+            elif i == nx:
+                ok = face_flux(kind, tol, bc_kind[RIGHT], 1, bc_value[RIGHT], mats, mid, W, aux, nx - 1, j,
+                               nx - 1, j, nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res)
+            else:
+                ok = face_flux(kind, tol, -1, 0, 0.0, mats, mid, W, aux, i - 1, j, i, j,
+                               nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res)
+            if not ok:
+                diag[0] = ERR_DECAY
+                diag[1] = i
+                diag[2] = j
+                return ERR_DECAY
+    # j-faces: from node (i, j) to (i+1, j); n points to +j
+    for i in range(nx):
+        for j in range(ny + 1):
+            nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j],
+                                              VX[i, j], VY[i, j], VX[i + 1, j], VY[i + 1, j])
+            nx_ = -nx_  # a -> b runs along +i: its clockwise normal points to -j
+            ny_ = -ny_
+            w = -w
+            FJ[i, j, F_NX] = nx_
+            FJ[i, j, F_NY] = ny_
+            FJ[i, j, F_LEN] = ln
+            FJ[i, j, F_AREA] = area
+            if j == 0:
+                ok = face_flux(kind, tol, bc_kind[BOTTOM], -1, bc_value[BOTTOM], mats, mid, W, aux, i, 0, i, 0,
+                               nx_, ny_, ln, area, w, FJ, i, j, ql, qr, out, res)
+            elif j == ny:
+                ok = face_flux(kind, tol, bc_kind[TOP], 1, bc_value[TOP], mats, mid, W, aux, i, ny - 1,
+                               i, ny - 1, nx_, ny_, ln, area, w, FJ, i, j, ql, qr, out, res)
+            else:
+                ok = face_flux(kind, tol, -1, 0, 0.0, mats, mid, W, aux, i, j - 1, i, j,
+                               nx_, ny_, ln, area, w, FJ, i, j, ql, qr, out, res)
+            if not ok:
+                diag[0] = ERR_DECAY
+                diag[1] = nx + 1 + i
+                diag[2] = j
+                return ERR_DECAY
+    # corrector
+    cur = -1
+    mat = mats[0]
+    for i in range(nx):
+        for j in range(ny):
+            if mid[i, j] != cur:
+                cur = mid[i, j]
+                mat = mats[cur]
+            h = 0.5 * dt
+            xs0 = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
+            ys0 = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
+            vxs = (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1])
+            vys = (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1])
+            xh0 = xs0[0] + h * vxs[0]
+            xh1 = xs0[1] + h * vxs[1]
+            xh2 = xs0[2] + h * vxs[2]
+            xh3 = xs0[3] + h * vxs[3]
+            yh0 = ys0[0] + h * vys[0]
+            yh1 = ys0[1] + h * vys[1]
+            yh2 = ys0[2] + h * vys[2]
+            yh3 = ys0[3] + h * vys[3]
+            A_h = polygon_volume(0, xh0, yh0, xh1, yh1, xh2, yh2, xh3, yh3)
+            V_h = polygon_volume(nu, xh0, yh0, xh1, yh1, xh2, yh2, xh3, yh3)
+            V1 = polygon_volume(nu, xs0[0] + dt * vxs[0], ys0[0] + dt * vys[0], xs0[1] + dt * vxs[1],
+                                ys0[1] + dt * vys[1], xs0[2] + dt * vxs[2], ys0[2] + dt * vys[2],
+                                xs0[3] + dt * vxs[3], ys0[3] + dt * vys[3])
+            # the four faces: (record array, index, sign of its normal out of this cell, this cell above/right)
+            M0 = cons[i, j, 0]
+            dM = 0.0
+            dPx = 0.0
+            dPy = 0.0
+            dS0 = 0.0
+            dS1 = 0.0
+            dS2 = 0.0
+            dS3 = 0.0
+            dR = 0.0
+            gxx = 0.0
+            gxy = 0.0
+            gyx = 0.0
+            gyy = 0.0
+            div = 0.0
+            u_mean_x = 0.0
+            u_mean_y = 0.0
+            for k in range(4):
+                if k == 0:
+                    Fa, fi, fj, sgn = FI, i, j, -1.0
+                elif k == 1:
+                    Fa, fi, fj, sgn = FI, i + 1, j, 1.0
+                elif k == 2:
+                    Fa, fi, fj, sgn = FJ, i, j, -1.0
+                else:
+                    Fa, fi, fj, sgn = FJ, i, j + 1, 1.0
+                fm = Fa[fi, fj, F_MASS]
+                dM -= sgn * fm
+                dPx -= sgn * Fa[fi, fj, F_PX]
+                dPy -= sgn * Fa[fi, fj, F_PY]
+                dS0 -= sgn * fm * Fa[fi, fj, F_DONOR + 0]
+                dS1 -= sgn * fm * Fa[fi, fj, F_DONOR + 1]
+                dS2 -= sgn * fm * Fa[fi, fj, F_DONOR + 2]
+                dS3 -= sgn * fm * Fa[fi, fj, F_DONOR + 3]
+                dR -= sgn * fm * Fa[fi, fj, F_DONOR + 4]
+                if sgn > 0.0:  # this cell is below/left of the face
+                    ufx = Fa[fi, fj, F_ULX]
+                    ufy = Fa[fi, fj, F_ULY]
+                else:
+                    ufx = Fa[fi, fj, F_URX]
+                    ufy = Fa[fi, fj, F_URY]
+                onx = sgn * Fa[fi, fj, F_NX]
+                ony = sgn * Fa[fi, fj, F_NY]
+                ln = Fa[fi, fj, F_LEN]
+                gxx += ufx * onx * ln
+                gxy += ufx * ony * ln
+                gyx += ufy * onx * ln
+                gyy += ufy * ony * ln
+                div += (ufx * onx + ufy * ony) * Fa[fi, fj, F_AREA]
+                u_mean_x += 0.25 * ufx
+                u_mean_y += 0.25 * ufy
+            p_old = aux[i, j, AUX_P]
+            M1 = M0 + dt * dM
+            Px = cons[i, j, 1] + dt * dPx
+            Py = cons[i, j, 2] + dt * dPy
+            if nu == 1:  # hoop source of (1.1), balanced by the face areas
+                Py -= dt * (W[i, j, STT] - p_old) * A_h
+            exx = gxx / A_h
+            eyy = gyy / A_h
+            exy = 0.5 * (gxy + gyx) / A_h
+            wxy = 0.5 * (gxy - gyx) / A_h   # spin: Jaumann rotation of the deviator
+            theta = div / V_h if nu == 1 else exx + eyy
+            ett = theta - exx - eyy if nu == 1 else 0.0
+            sxx = W[i, j, SXX]
+            syy = W[i, j, SYY]
+            sxy = W[i, j, SXY]
+            mu2 = 2.0 * mat[L.SHEAR_MODULUS]
+            dtM0 = dt * M0
+            MSxx = cons[i, j, 3] + dt * dS0 + dtM0 * (mu2 * (exx - theta / 3.0) + 2.0 * wxy * sxy)
+            MSyy = cons[i, j, 4] + dt * dS1 + dtM0 * (mu2 * (eyy - theta / 3.0) - 2.0 * wxy * sxy)
+            MSxy = cons[i, j, 5] + dt * dS2 + dtM0 * (mu2 * exy + wxy * (syy - sxx))
+            MStt = cons[i, j, 6] + dt * dS3 + dtM0 * mu2 * (ett - theta / 3.0)
+            MR = cons[i, j, 7] + dt * dR
+            if not (M1 > 0.0):
+                diag[0] = ERR_DENSITY if math.isfinite(M1) else ERR_NAN
+                diag[1] = i
+                diag[2] = j
+                return diag[0]
+            if not (V1 > 0.0):
+                diag[0] = ERR_TANGLED
+                diag[1] = i
+                diag[2] = j
+                return ERR_TANGLED
+            inv_M = 1.0 / M1
+            rho = M1 / V1
+            if rho >= mat[L.RHO_MAX]:
+                diag[0] = ERR_MAX_DENSITY
+                diag[1] = i
+                diag[2] = j
+                return ERR_MAX_DENSITY
+            rs = MR * inv_M
+            if rs < rho:
+                rs = rho
+            p, a2, sep = eos_state(mat, rho, rs)
+            if sep:  # fractured: no shear strength
+                nsxx = nsyy = nstt = nsxy = 0.0
+            else:
+                nsxx, nsyy, nstt, nsxy, _ = radial_return(mat, p, MSxx * inv_M, MSyy * inv_M, MStt * inv_M,
+                                                         MSxy * inv_M)
+            ux = Px * inv_M
+            uy = Py * inv_M
+            if rho < VOID_FRACTION * mat[L.RHO0]:  # a nearly empty cell: see godunov1d
+                ux = u_mean_x
+                uy = u_mean_y
+                Px = M1 * ux
+                Py = M1 * uy
+            if not (math.isfinite(ux) and math.isfinite(uy) and math.isfinite(nsxx) and math.isfinite(nsyy)
+                    and math.isfinite(nsxy) and math.isfinite(p)):
+                diag[0] = ERR_NAN
+                diag[1] = i
+                diag[2] = j
+                return ERR_NAN
+            W[i, j, RHO] = rho
+            W[i, j, UX] = ux
+            W[i, j, UY] = uy
+            W[i, j, SXX] = nsxx
+            W[i, j, SYY] = nsyy
+            W[i, j, SXY] = nsxy
+            W[i, j, STT] = nstt
+            W[i, j, RHO_STAR] = rs
+            aux[i, j, AUX_P] = p
+            aux[i, j, AUX_A] = math.sqrt(a2)
+            cons[i, j, 0] = M1
+            cons[i, j, 1] = Px
+            cons[i, j, 2] = Py
+            cons[i, j, 3] = M1 * nsxx
+            cons[i, j, 4] = M1 * nsyy
+            cons[i, j, 5] = M1 * nsxy
+            cons[i, j, 6] = M1 * nstt
+            cons[i, j, 7] = M1 * rs
+    for i in range(nx + 1):
+        for j in range(ny + 1):
+            X[i, j] += dt * VX[i, j]
+            Y[i, j] += dt * VY[i, j]
+    diag[0] = OK
+    return OK
+
+
+@njit(cache=True)
+def refresh_aux(mid, mats, W, aux):
+    """p and a of every cell from its state (after set-up or a restart)."""
+    nx = W.shape[0]
+    ny = W.shape[1]
+    for i in range(nx):
+        for j in range(ny):
+            p, a2, _ = eos_state(mats[mid[i, j]], W[i, j, RHO], W[i, j, RHO_STAR])
+            aux[i, j, AUX_P] = p
+            aux[i, j, AUX_A] = math.sqrt(a2)
+
+
+@njit(cache=True)
+def conservative_from_primitive(nu, X, Y, W, cons):
+    nx = W.shape[0]
+    ny = W.shape[1]
+    for i in range(nx):
+        for j in range(ny):
+            V = polygon_volume(nu, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j], X[i + 1, j + 1], Y[i + 1, j + 1],
+                               X[i, j + 1], Y[i, j + 1])
+            M = W[i, j, RHO] * V
+            cons[i, j, 0] = M
+            cons[i, j, 1] = M * W[i, j, UX]
+            cons[i, j, 2] = M * W[i, j, UY]
+            for k in range(4):
+                cons[i, j, 3 + k] = M * W[i, j, SXX + k]
+            cons[i, j, 7] = M * W[i, j, RHO_STAR]

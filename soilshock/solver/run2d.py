@@ -1,0 +1,196 @@
+"""The 2D simulation (planar or axisymmetric): set-up on a structured grid, stepping.
+
+What exists: one structured block of one material on a rectangle (or on
+given nodes), initial states by rectangular regions, the five boundary kinds
+on the four sides, the three predictors, node motion prescribed as a
+velocity field (a fixed grid by default).  Not yet: several materials with
+Lagrangian interfaces between them, node motion that follows the material
+(free surfaces), output files and case files -- the steel rod striking sand
+(Fig. 4) needs these (docs/models.md, "Open issues").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..materials import Material, material_table
+from ..riemann import SideState
+from ..riemann import state as Q
+from . import godunov2d as G2
+from .godunov1d import ERR_DECAY, STATUS_TEXT
+from .run1d import BOUNDARIES, PREDICTORS, Boundary, SimulationError, StepLoop
+
+GEOMETRIES_2D = {"planar": 0, "axisymmetric": 1}
+SIDES = ("left", "right", "bottom", "top")
+
+
+@dataclass
+class Region2D:
+    """Initial state on the box [x0, x1) x [y0, y1).
+
+    ``state`` is a decay-problem state along ``direction`` ("x" or "y"): its
+    u, s are the velocity and normal deviator along that axis, v the
+    velocity across it, and the deviator is uniaxial (the two other normal
+    components -s/2), the state behind a plane wave along that axis.
+    """
+
+    x0: float
+    x1: float
+    y0: float
+    y1: float
+    state: SideState
+    direction: str = "x"
+
+    def cell_state(self, mat: Material) -> np.ndarray:
+        st = self.state
+        w = np.zeros(G2.NW)
+        w[G2.RHO] = st.rho
+        w[G2.RHO_STAR] = st.memory(mat)
+        if self.direction == "x":
+            w[G2.UX], w[G2.UY] = st.u, st.v
+            w[G2.SXX], w[G2.SYY] = st.s, -0.5 * st.s
+        else:
+            w[G2.UY], w[G2.UX] = st.u, st.v
+            w[G2.SYY], w[G2.SXX] = st.s, -0.5 * st.s
+        w[G2.SXY] = st.tau
+        w[G2.STT] = -0.5 * st.s
+        return w
+
+
+@dataclass
+class Simulation2D(StepLoop):
+    """State and driver of a 2D Godunov run on one structured block of one material."""
+
+    geometry: str
+    material: Material
+    x: tuple[float, float, int]          # x0, x1, cells
+    y: tuple[float, float, int]          # y0, y1, cells
+    regions: list[Region2D]
+    boundaries: dict[str, Boundary] = field(default_factory=dict)
+    predictor: str = "nonlinear"
+    cfl: float = 0.5
+    adaptive_tolerance: float = 0.01
+    node_velocity: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None
+    nodes: tuple[np.ndarray, np.ndarray] | None = None   # given node positions instead of a rectangle
+
+    def __post_init__(self):
+        if self.geometry not in GEOMETRIES_2D:
+            raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES_2D)}, got {self.geometry!r}")
+        if self.predictor not in PREDICTORS:
+            raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
+        if not (0 < self.cfl <= 1):
+            raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
+        for side, b in self.boundaries.items():
+            if side not in SIDES:
+                raise ValueError(f"boundaries: side must be one of {', '.join(SIDES)}, got {side!r}")
+            if b.kind not in BOUNDARIES:
+                raise ValueError(f"boundaries.{side}: kind must be one of {', '.join(BOUNDARIES)}, got {b.kind!r}")
+        self.nu = GEOMETRIES_2D[self.geometry]
+        self._build()
+
+    def _build(self):
+        if self.nodes is not None:
+            X, Y = (np.ascontiguousarray(a, dtype=np.float64) for a in self.nodes)
+        else:
+            (x0, x1, nx), (y0, y1, ny) = self.x, self.y
+            for name, (a, b, n) in (("x", self.x), ("y", self.y)):
+                if not (int(n) == n and n >= 1):
+                    raise ValueError(f"{name}: cells must be an integer >= 1, got {n!r}")
+                if not b > a:
+                    raise ValueError(f"{name}: the end must exceed the start, got {a} .. {b}")
+            X, Y = np.meshgrid(np.linspace(x0, x1, int(nx) + 1), np.linspace(y0, y1, int(ny) + 1), indexing="ij")
+            X, Y = np.ascontiguousarray(X), np.ascontiguousarray(Y)
+        if self.nu == 1 and Y.min() < -1e-14 * max(1.0, float(np.abs(Y).max())):
+            raise ValueError(f"axisymmetric: y is the radius and must be >= 0, got {Y.min():g}")
+        self.X, self.Y = X, Y
+        nx, ny = X.shape[0] - 1, X.shape[1] - 1
+        self.VX = np.zeros_like(X)
+        self.VY = np.zeros_like(Y)
+        if self.node_velocity is not None:
+            vx, vy = self.node_velocity(X, Y)
+            self.VX[...] = vx
+            self.VY[...] = vy
+        self.mats = material_table([self.material])
+        self.mid = np.zeros((nx, ny), dtype=np.int64)
+        self.W = np.zeros((nx, ny, G2.NW))
+        xc = 0.25 * (X[:-1, :-1] + X[1:, :-1] + X[1:, 1:] + X[:-1, 1:])
+        yc = 0.25 * (Y[:-1, :-1] + Y[1:, :-1] + Y[1:, 1:] + Y[:-1, 1:])
+        if not self.regions:
+            raise ValueError("regions: at least one initial region is needed")
+        for i in range(nx):
+            for j in range(ny):
+                reg = next((r for r in self.regions if r.x0 <= xc[i, j] < r.x1 and r.y0 <= yc[i, j] < r.y1), None)
+                if reg is None:
+                    raise ValueError(f"cell ({i}, {j}) at ({xc[i, j]:.6g}, {yc[i, j]:.6g}) lies in no region")
+                self.W[i, j] = reg.cell_state(self.material)
+        self.aux = np.zeros((nx, ny, G2.NAUX))
+        self.cons = np.zeros((nx, ny, G2.NCONS))
+        G2.conservative_from_primitive(self.nu, X, Y, self.W, self.cons)
+        self.FI = np.zeros((nx + 1, ny, G2.NF))
+        self.FJ = np.zeros((nx, ny + 1, G2.NF))
+        self.scratch = np.zeros((4, Q.NOUT))
+        self.diag = np.zeros(3, dtype=np.int64)
+        default = Boundary("wall")
+        sides = [self.boundaries.get(s, default) for s in SIDES]
+        if self.nu == 1 and float(Y[:, 0].max()) <= 1e-14 * max(1.0, float(Y.max())):
+            sides[G2.BOTTOM] = Boundary("symmetry")  # the axis
+        self._sides = sides
+        self.bc_kind = np.array([BOUNDARIES[b.kind] for b in sides], dtype=np.int64)
+        self.bc_value = np.zeros(4)
+        self.kind = PREDICTORS[self.predictor]
+        self.t = 0.0
+        self.step = 0
+        self.dt_first: float | None = None
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Recompute the cached per-cell p and a from W (after changing W by hand)."""
+        G2.refresh_aux(self.mid, self.mats, self.W, self.aux)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.W.shape[0], self.W.shape[1]
+
+    def stable_dt(self) -> float:
+        return G2.stable_dt(self.cfl, self.nu, self.X, self.Y, self.VX, self.VY, self.W, self.aux)
+
+    def advance(self, dt: float) -> None:
+        """One step of length dt; raises SimulationError if the state goes bad."""
+        for k, b in enumerate(self._sides):
+            self.bc_value[k] = -b.pressure(self.t + 0.5 * dt)
+        status = G2.godunov2d_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.X, self.Y, self.VX,
+                                   self.VY, self.mid, self.mats, self.W, self.cons, self.aux, self.bc_kind,
+                                   self.bc_value, self.FI, self.FJ, self.scratch, self.diag)
+        self.t += dt
+        self.step += 1
+        if status != G2.OK:
+            i, j = int(self.diag[1]), int(self.diag[2])
+            what = "face" if status == ERR_DECAY else "cell"
+            raise SimulationError(f"{STATUS_TEXT[status]} at {what} ({i}, {j}), step {self.step}, "
+                                  f"t = {self.t:.6g} s", step=self.step, time=self.t, index=i)
+
+    def _collapse(self, dt: float) -> SimulationError:
+        return SimulationError(f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) at "
+                               f"step {self.step}, t = {self.t:.6g} s", step=self.step, time=self.t, index=-1)
+
+    # ------------------------------------------------------------------ output
+    def pressures(self) -> np.ndarray:
+        return self.aux[:, :, G2.AUX_P].copy()
+
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        X, Y = self.X, self.Y
+        return (0.25 * (X[:-1, :-1] + X[1:, :-1] + X[1:, 1:] + X[:-1, 1:]),
+                0.25 * (Y[:-1, :-1] + Y[1:, :-1] + Y[1:, 1:] + Y[:-1, 1:]))
+
+    def totals(self) -> tuple[float, float, float]:
+        """Total mass and x, y momentum (per radian in the axisymmetric problem)."""
+        c = self.cons
+        return float(c[:, :, 0].sum()), float(c[:, :, 1].sum()), float(c[:, :, 2].sum())
+
+    def volumes(self) -> np.ndarray:
+        V = np.zeros(self.shape)
+        G2.cell_volumes(self.nu, self.X, self.Y, V)
+        return V

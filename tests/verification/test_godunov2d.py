@@ -1,0 +1,152 @@
+"""The 2D Godunov scheme (planar and axisymmetric) against the 1D one and exact invariants.
+
+Independent truth: the 1D scheme (verified against the exact solution in
+test_godunov1d.py) for problems that are 1D in 2D; round-off invariants
+(geometric conservation, well-balanced hoop source, mass conservation, the
+symmetry of the axes) on skewed and moving grids.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from soilshock.materials import preset
+from soilshock.riemann import SideState
+from soilshock.solver import godunov2d as G2
+from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D
+from soilshock.solver.run2d import Region2D, Simulation2D
+
+TABLE1 = preset("table1")
+HIGH = SideState.from_stress(TABLE1, 1360.0, -100e6)
+LOW = SideState(1000.0)
+
+
+def _table1_pair(predictor, n=100, rows=2, along="x"):
+    s1 = Simulation1D("planar", [Block(TABLE1, -1.0, 1.0, n, [Region(-1, 0, HIGH), Region(0, 1, LOW)])],
+                      Boundary("wall"), Boundary("wall"), predictor=predictor)
+    band = (0.0, 0.01 * rows, rows)
+    if along == "x":
+        s2 = Simulation2D("planar", TABLE1, (-1.0, 1.0, n), band,
+                          [Region2D(-1, 0, -1, 1, HIGH, "x"), Region2D(0, 1, -1, 1, LOW, "x")],
+                          predictor=predictor)
+    else:
+        s2 = Simulation2D("planar", TABLE1, band, (-1.0, 1.0, n),
+                          [Region2D(-1, 1, -1, 0, HIGH, "y"), Region2D(-1, 1, 0, 1, LOW, "y")],
+                          predictor=predictor)
+    return s1, s2
+
+
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+@pytest.mark.parametrize("along", ["x", "y"])
+def test_a_plane_problem_in_2d_is_the_1d_scheme_to_round_off(predictor, along):
+    """Table 1 between walls, stepped with the 1D steps: every row equals the 1D solution."""
+    s1, s2 = _table1_pair(predictor, along=along)
+    for _ in range(120):
+        dt = s1.stable_dt()
+        s1.advance(dt)
+        s2.advance(dt)
+    normal, across = (G2.UX, G2.UY) if along == "x" else (G2.UY, G2.UX)
+    s_normal = G2.SXX if along == "x" else G2.SYY
+    for row in range(2):
+        W = s2.W[:, row] if along == "x" else s2.W[row, :]
+        assert np.max(np.abs(W[:, G2.RHO] - s1.W[:, 0])) <= 1e-13 * 1360.0
+        assert np.max(np.abs(W[:, normal] - s1.W[:, 1])) <= 1e-11 * 100.0
+        assert np.max(np.abs(W[:, s_normal] - s1.W[:, 3])) <= 1e-12 * 1e8
+        assert np.max(np.abs(W[:, G2.STT] - s1.stt)) <= 1e-12 * 1e8
+        assert np.max(np.abs(W[:, across])) < 1e-9
+    assert s1.W[:, 1].max() > 50.0  # the waves did run
+
+
+def test_an_axisymmetric_radial_problem_converges_to_the_1d_cylindrical_one():
+    """y = r, walls across x: the 2D axisymmetric scheme against the 1D cylindrical one.
+
+    The 1D scheme reconstructs sigma_rr to its faces along the equilibrium
+    gradient (godunov1d.equilibrium_shift), the 2D one does not yet: the two
+    differ at first order, and the difference must halve with the cell size.
+    """
+    diffs = []
+    for n in (100, 200):
+        s1 = Simulation1D("cylindrical", [Block(TABLE1, 0.0, 2.0, n, [Region(0, 0.5, HIGH), Region(0.5, 2, LOW)])],
+                          Boundary("symmetry"), Boundary("wall"), predictor="linearized")
+        s2 = Simulation2D("axisymmetric", TABLE1, (0.0, 0.04, 2), (0.0, 2.0, n),
+                          [Region2D(-1, 1, 0, 0.5, HIGH, "y"), Region2D(-1, 1, 0.5, 2, LOW, "y")],
+                          boundaries={"top": Boundary("wall")}, predictor="linearized")
+        while s1.t < 0.4e-3:
+            dt = s1.stable_dt()
+            s1.advance(dt)
+            s2.advance(dt)
+        u1 = s1.W[:, 1]
+        u2 = s2.W[0, :, G2.UY]
+        assert np.max(np.abs(s2.W[0] - s2.W[1])) < 1e-9 * 1e8  # the columns stay equal
+        diffs.append(np.abs(u2 - u1).sum() / np.abs(u1).sum())
+    assert diffs[0] < 0.03
+    assert 1.6 < diffs[0] / diffs[1] < 2.4, diffs
+
+
+def _skewed_nodes(nx, ny, Lx, Ly, y0=0.0):
+    x, y = np.meshgrid(np.linspace(0, Lx, nx + 1), np.linspace(y0, y0 + Ly, ny + 1), indexing="ij")
+    bump = np.sin(np.pi * x / Lx) * np.sin(np.pi * (y - y0) / Ly)
+    return x + 0.2 * Lx / nx * bump, y + 0.3 * Ly / ny * bump * np.cos(3 * x / Lx)
+
+
+def _interior_motion(Lx, Ly, y0=0.0):
+    def velocity(X, Y):
+        b = np.sin(np.pi * X / Lx) * np.sin(np.pi * (Y - y0) / Ly)
+        return 7.0 * b, -5.0 * b * np.cos(2 * X / Lx)
+    return velocity
+
+
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+def test_a_state_at_rest_stays_at_rest_on_a_skewed_moving_grid(geometry):
+    """Geometric conservation and the well-balanced hoop source: uniform p > 0, u = 0."""
+    st = SideState(1100.0)
+    y0 = 0.0 if geometry == "axisymmetric" else 0.5
+    sim = Simulation2D(geometry, TABLE1, (0, 1, 12), (y0, y0 + 1, 10), [Region2D(-9, 9, -9, 9, st)],
+                       nodes=_skewed_nodes(12, 10, 1.0, 1.0, y0), node_velocity=_interior_motion(1.0, 1.0, y0),
+                       predictor="linearized")
+    p = TABLE1.pressure(1100.0)
+    assert p > 1e6
+    sim.run(1e-3)
+    assert sim.step > 20
+    assert np.allclose(sim.W[:, :, G2.RHO], 1100.0, rtol=1e-12, atol=0)
+    assert np.max(np.abs(sim.W[:, :, G2.UX:G2.UY + 1])) < 1e-8
+    assert np.max(np.abs(sim.W[:, :, G2.SXX:G2.STT + 1])) < 1e-6 * p
+
+
+def test_a_uniform_stream_along_the_axis_stays_uniform():
+    st = SideState(1000.0, u=40.0)
+    sim = Simulation2D("axisymmetric", TABLE1, (0, 1, 16), (0, 0.5, 8), [Region2D(-9, 9, -9, 9, st)],
+                       boundaries={"left": Boundary("transmitting"), "right": Boundary("transmitting"),
+                                   "top": Boundary("wall")}, predictor="nonlinear")
+    sim.run(3e-4)
+    assert np.allclose(sim.W[:, :, G2.UX], 40.0, rtol=1e-12, atol=0)
+    assert np.allclose(sim.W[:, :, G2.RHO], 1000.0, rtol=1e-13, atol=0)
+    assert np.max(np.abs(sim.W[:, :, G2.UY])) < 1e-10
+
+
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+def test_mass_is_conserved_between_walls_on_a_moving_grid(geometry):
+    y0 = 0.0 if geometry == "axisymmetric" else 0.5
+    sim = Simulation2D(geometry, TABLE1, (0, 1, 14), (y0, y0 + 1, 12),
+                       [Region2D(-9, 0.4, -9, 9, HIGH), Region2D(0.4, 9, -9, 9, LOW)],
+                       nodes=_skewed_nodes(14, 12, 1.0, 1.0, y0), node_velocity=_interior_motion(1.0, 1.0, y0),
+                       predictor="adaptive")
+    m0 = sim.totals()[0]
+    sim.run(3e-4)
+    assert sim.totals()[0] == pytest.approx(m0, rel=1e-13)
+    assert np.abs(sim.W[:, :, G2.UX]).max() > 10.0  # something happened
+
+
+def test_bad_input_is_named():
+    with pytest.raises(ValueError, match="geometry"):
+        Simulation2D("spherical", TABLE1, (0, 1, 4), (0, 1, 4), [Region2D(-9, 9, -9, 9, LOW)])
+    with pytest.raises(ValueError, match="cfl"):
+        Simulation2D("planar", TABLE1, (0, 1, 4), (0, 1, 4), [Region2D(-9, 9, -9, 9, LOW)], cfl=1.5)
+    with pytest.raises(ValueError, match="lies in no region"):
+        Simulation2D("planar", TABLE1, (0, 1, 4), (0, 1, 4), [Region2D(0, 0.5, -9, 9, LOW)])
+    with pytest.raises(ValueError, match="radius"):
+        Simulation2D("axisymmetric", TABLE1, (0, 1, 4), (-1, 1, 4), [Region2D(-9, 9, -9, 9, LOW)])
+    with pytest.raises(ValueError, match="boundaries"):
+        Simulation2D("planar", TABLE1, (0, 1, 4), (0, 1, 4), [Region2D(-9, 9, -9, 9, LOW)],
+                     boundaries={"north": Boundary("wall")})
