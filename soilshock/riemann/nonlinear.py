@@ -16,10 +16,33 @@ loading beyond).  The contact velocity from the left side is
 -- the shock branch corrected as in seed-notes erratum 1 (the printed
 formula has the units of a mass flux) -- and likewise from the right with the
 signs turned.  The contact condition (2.13), U_left(Sigma) = U_right(Sigma),
-is one monotone equation in Sigma, solved by Newton's method safeguarded by
-bisection inside a bracket, so it cannot diverge; the inner inversions
-R_k(Sigma) are safeguarded the same way.  Shear by (2.14) with the contact
+is one monotone equation F(Sigma) = 0, solved to REL_TOL (in F, and in each
+inversion R_k(Sigma) of a wave path).  Shear by (2.14) with the contact
 densities R^I, R^V.
+
+Solution.  The 1D scheme calls this at every face, and most faces are
+uniform or nearly so; the kernel is built for that:
+
+* the same longitudinal state on both sides (and the same material) is its
+  own decay, returned at once -- unless it is in tension beyond the cut-off;
+* otherwise Newton's method starts from the acoustic solution, which is
+  second-order close: for round-off jumps its first evaluation meets the
+  tolerance, for a smooth flow one step does.  Its iterates are put where the
+  left wave path reaches (Sigma = Sigma_1(R1) after a step in R1), so only
+  the right side needs an inversion (unless the left side is much the
+  stiffer); inversions start from the previous iterate with a
+  curvature-corrected Newton step; short fans are integrated with cheaper
+  rules that are as accurate (the "Short fans" note below), from end values
+  already at hand; the path values at rho_k and at R are computed once;
+* when that does not settle within MAX_FAST steps -- or an inversion misses
+  its tolerance (a path that saturates, the limit density), or the root lies
+  beyond the largest tension the paths reach -- the robust solver takes
+  over: bracket the root, then Newton safeguarded by bisection inside the
+  bracket, so it cannot diverge; its inversions are safeguarded the same way
+  (density_at_stress).
+
+The media separate (FLAG_SEPARATED) when F > 0 at the largest tension the
+contact carries: the cut-off, or what the wave paths reach at all.
 
 ::
 
@@ -39,9 +62,9 @@ import numpy as np
 from numba import njit
 
 from ..materials import layout as L
-from ..materials.eos import pressure_c2, separation_density
+from ..materials.eos import pressure_c2, separation_density, unloading_speed2
 from . import state as Q
-from .linearized import contact_tension_limit, linearized
+from .linearized import tension_limit
 from .shear import shear_decay, shear_impedance
 
 # 4-point Gauss-Legendre on [-1, 1]
@@ -50,10 +73,15 @@ _GL_W = np.array([0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.
 
 MAX_OUTER = 200
 MAX_INNER = 200
+MAX_FAST = 10  # Newton steps (inversion, contact equation) before the safeguarded solvers
 REL_TOL = 1e-13
 
 
-@njit(cache=True)
+# Every array handed to a kernel that is not inlined costs two atomic
+# reference-count updates (~10 ns, as much as a linear EOS): the small kernels
+# the decay calls per evaluation are inlined, and the others take scalars
+# where they can.
+@njit(cache=True, inline="always")
 def path_stress(mat, rho_k, s_k, rs_k, R):
     """Sigma_k(R) along the elastic wave path (2.10) and a^2(R) there."""
     p, c2 = pressure_c2(mat, R, rs_k)
@@ -114,7 +142,12 @@ def wave_function(mat, rho_k, s_k, rs_k, R):
     sig, a2 = path_stress(mat, rho_k, s_k, rs_k, R)
     if R < rho_k:
         return -fan_integral(mat, rho_k, rs_k, R), math.sqrt(a2) / R
-    sig_k = s_k - pressure_c2(mat, rho_k, rs_k)[0]
+    return _shock_function(rho_k, s_k - pressure_c2(mat, rho_k, rs_k)[0], R, sig, a2)
+
+
+@njit(cache=True, inline="always")
+def _shock_function(rho_k, sig_k, R, sig, a2):
+    """The shock branch of :func:`wave_function` (R >= rho_k), given sigma_k and the path values at R."""
     dsig = sig_k - sig
     dv = 1.0 / rho_k - 1.0 / R
     prod = dsig * dv
@@ -181,7 +214,7 @@ def density_at_stress(mat, rho_k, s_k, rs_k, target, rmax):
     return R, True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _max_density(mat, rho_k):
     r = mat[L.RHO_MAX]
     if r >= L.NO_BOUND:
@@ -189,71 +222,565 @@ def _max_density(mat, rho_k):
     return rho_k + (r - rho_k) * (1.0 - 1e-12)
 
 
+# --------------------------------------------------------------------------
+# the decay
+#
+# A side of the decay is its material vector and the tuple (rho_k, s_k,
+# rho*_k, sigma_k, a_k^2, rmax_k, a2x_k) of its constants: sigma_k and a_k^2
+# the path values at rho_k, a2x_k the a^2 at rho_k on the branch an expansion
+# from rho_k follows (see _side).  A point of its wave path is
+# (R, Sigma_k(R), a^2(R), f_k(R)).  Carrying these spares the EOS calls the
+# kernel used to repeat (the path at rho_k in every inversion, the path at R
+# again for dF and for the wave speeds) and lets each evaluation start from
+# the last one.  (The tuples hold no arrays: an array in a tuple passed
+# between kernels costs atomic reference counting at every call.)
+# --------------------------------------------------------------------------
+_A2X_CLIPPED = -1.0  # the expansion from rho_k is at the tension cut-off from the start (c = 0)
+_A2X_UNKNOWN = -2.0  # not computed (the acoustic guess has a shock on this side)
+
+
+@njit(cache=True, inline="always")
+def _side(mat, q, p0, c20, expands):
+    """The side tuple of state ``q``, given p and c^2 there (an EOS call if it expands from rho_k = rho*_k)."""
+    rho = q[Q.RHO]
+    s = q[Q.S]
+    rs = q[Q.RHO_STAR]
+    mu = mat[L.SHEAR_MODULUS]
+    # the numbers path_stress(mat, rho, s, rs, rho) gives (its log term is 0 there)
+    sig0 = s - p0
+    a20 = c20 + 4.0 * mu / (3.0 * rho)
+    pc = mat[L.P_CUT]
+    if int(mat[L.UNLOAD_KIND]) == L.UNLOAD_REVERSIBLE or rho < rs:
+        # the expansion stays on the branch of rho_k; it is all at the cut-off if rho_k is
+        # (p never falls below p_cut, and p decreases along the expansion)
+        a2x = _A2X_CLIPPED if (c20 == 0.0 and p0 <= pc) else a20
+    elif rho == rs:
+        # rho_k = rho*_k: the path at rho_k is on the loading curve, an expansion on the
+        # unloading branch from p_L(rho*), whose sound speed there is C_u(rho*)
+        if p0 <= pc:
+            a2x = _A2X_CLIPPED
+        elif expands:
+            a2x = unloading_speed2(mat, rs) + 4.0 * mu / (3.0 * rho)
+        else:
+            a2x = _A2X_UNKNOWN
+    else:
+        a2x = _A2X_UNKNOWN
+    return (rho, s, rs, sig0, a20, _max_density(mat, rho), a2x)
+
+
+@njit(cache=True, inline="always")
+def _same_material(matl, matr):
+    """The two parameter vectors are equal (the same material on both sides)."""
+    n = matl.shape[0]
+    if matr.shape[0] != n:
+        return False
+    for i in range(n):
+        if matl[i] != matr[i]:
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
+def _density_step(R, g, a2, Rq, a2q):
+    """Newton step d for Sigma_k(R + d) = Sigma_k(R) - g, with the path's curvature.
+
+    dSigma/dR = -a^2; the curvature -da^2/dR is taken from the secant of a^2
+    through (Rq, a2q), another point of the same branch (Rq = R: none), so
+    that Sigma(R + d) = Sigma(R) - a^2 d - (da^2/dR) d^2/2.  The correction is
+    dropped when it is not small (a kink of the path between the points).
+    nan when a^2 = 0 (no step).
+    """
+    if not a2 > 0.0:
+        return math.nan
+    d = g / a2
+    if Rq != R:
+        c = 0.5 * (a2 - a2q) / (R - Rq) * d * d / a2
+        if abs(c) < 0.5 * abs(d):
+            d -= c
+    return d
+
+
+@njit(cache=True, inline="always")
+def _newton_density(mat, side, target, Rp, sp, a2p, Rq, a2q):
+    """Newton for Sigma_k(R) = target from a point (Rp, sp, a2p) of the path: (R, Sigma_k(R), a^2(R), ok).
+
+    The tolerance is that of :func:`density_at_stress`.  The steps are those
+    of :func:`_density_step` (curvature through the last two points, the first
+    time through (Rq, a2q)): the start and the targets of the outer iteration
+    are close, and this makes one path evaluation do where plain Newton takes
+    two.  A step out of the bracket (from the signs of Sigma - target; at
+    first (rho_k, rmax) in compression, (1e-12 rho_k, rho_k) in expansion)
+    bisects it, and so does, inside a bracket, a step that is not half the one
+    before the last (Newton creeping, e.g. toward the limit density of a
+    shock adiabat; as rtsafe does).  Not ok when MAX_FAST steps do not
+    converge (the target may be out of reach); the caller then takes the
+    safeguarded inversion.
+    """
+    rho_k, s_k, rs_k, sig0, a20, rmax, a2x = side
+    tol = REL_TOL * (abs(sig0) + rho_k * a20)
+    compression = target < sig0
+    if compression:
+        lo = rho_k
+        hi = rmax
+    else:
+        lo = 1e-12 * rho_k
+        hi = rho_k
+    bracketed = False  # both ends evaluated (rho_k is one)
+    R = Rp
+    g = sp - target
+    a2 = a2p
+    dx = hi - lo
+    for _ in range(MAX_FAST):
+        Rn = R + _density_step(R, g, a2, Rq, a2q)
+        dx_old = dx
+        if not (lo < Rn < hi) or (bracketed and 2.0 * abs(Rn - R) > abs(dx_old)):
+            Rn = 0.5 * (lo + hi)
+        dx = Rn - R
+        Rq = R
+        a2q = a2
+        R = Rn
+        sig, a2 = path_stress(mat, rho_k, s_k, rs_k, R)
+        g = sig - target
+        if abs(g) <= tol:
+            return R, sig, a2, True
+        if g > 0.0:  # Sigma decreases with R
+            lo = R
+            bracketed = bracketed or not compression
+        else:
+            hi = R
+            bracketed = bracketed or compression
+    return R, 0.0, 0.0, False
+
+
+# Short fans.  fan_integral takes the integral of a(z)/z dz = a(e^x) dx over
+# ln(rho_k/R) = H with the 4-point Gauss rule on panels of at most 1/16; that
+# is accurate to 1e-14 only if the integrand varies on a scale lambda >= 1/4
+# in x = ln z, i.e. |d^k a/dx^k| <= a lambda^-k (its error is then
+# (H/lambda)^8 / 1.8e9).  Under the same bound these cheaper rules, over an
+# interval of length h, are as accurate relative to the integral itself (the
+# error in velocity is h times smaller still):
+#
+#   rule (new EOS calls)                  relative error        used for
+#   trapezoid on the end values (0)       (h/lambda)^2 / 12     h^3 <= 7.5e-15 H  (1e-14 of the fan)
+#   midpoint (1)                          (h/lambda)^2 / 24     h <= 1.2e-7       (7e-15)
+#   Simpson on the end values (1)         (h/lambda)^4 / 2880   h <= 5e-4         (6e-15)
+#   2-point Gauss (2)                     (h/lambda)^4 / 4320   h <= 5e-4         (4e-15)
+#   4-point Lobatto on the end values (2) (h/lambda)^6 * 6.6e-7 h <= 1e-2         (3e-15)
+#   3-point Gauss (3)                     (h/lambda)^6 * 5.0e-7 h <= 1e-2         (2e-15)
+#
+# The end values: a(R) is known (the inversion ends with the path at R), and
+# so is a at the previous point R' of the iteration, which is on the same
+# smooth branch: the fan to R is the fan to R' plus the integral over
+# [R, R'] -- a short one once the iteration converges.  a(rho_k) is a2x of
+# the side when that is on the fan's branch; the Gauss rules need no end values.
+_FAN_TRAPEZOID = 7.5e-15
+_FAN_MIDPOINT = 1.2e-7
+_FAN_SHORT = 5e-4
+_FAN_MEDIUM = 1e-2
+
+
+@njit(cache=True, inline="always")
+def _fan_speed(mat, rs_k, mu43, z):
+    """a(z) on the fan (unloading branch of rho*_k, or the loading curve)."""
+    return math.sqrt(pressure_c2(mat, z, rs_k)[1] + mu43 / z)
+
+
+@njit(cache=True, inline="always")
+def _lobatto(mat, rs_k, mu43, za, aa, ab, h, H):
+    """int a dx over [ln za, ln za + h] (h > 0, within a fan of length H) from the end values aa, ab.
+
+    -1.0 when h is too long for these rules.
+    """
+    if h * h * h <= _FAN_TRAPEZOID * H:
+        return 0.5 * h * (aa + ab)
+    if h <= _FAN_SHORT:
+        return (h / 6.0) * (aa + ab + 4.0 * _fan_speed(mat, rs_k, mu43, za * math.exp(0.5 * h)))
+    if h <= _FAN_MEDIUM:
+        zm = za * math.exp(0.5 * h)
+        e = math.exp(0.5 * h / math.sqrt(5.0))
+        inner = _fan_speed(mat, rs_k, mu43, zm / e) + _fan_speed(mat, rs_k, mu43, zm * e)
+        return (h / 12.0) * (aa + ab + 5.0 * inner)
+    return -1.0
+
+
 @njit(cache=True)
-def _contact_mismatch(ql, qr, matl, matr, sig):
-    """F(Sigma) = u2 - u1 + f1(R1(Sigma)) + f2(R2(Sigma)) (2.13) and dF/dSigma."""
-    rl = ql[Q.RHO]
-    rr = qr[Q.RHO]
-    RL, okl = density_at_stress(matl, rl, ql[Q.S], ql[Q.RHO_STAR], sig, _max_density(matl, rl))
-    RR, okr = density_at_stress(matr, rr, qr[Q.S], qr[Q.RHO_STAR], sig, _max_density(matr, rr))
-    fl, dfl = wave_function(matl, rl, ql[Q.S], ql[Q.RHO_STAR], RL)
-    fr, dfr = wave_function(matr, rr, qr[Q.S], qr[Q.RHO_STAR], RR)
-    a2l = path_stress(matl, rl, ql[Q.S], ql[Q.RHO_STAR], RL)[1]
-    a2r = path_stress(matr, rr, qr[Q.S], qr[Q.RHO_STAR], RR)[1]
-    F = qr[Q.U] - ql[Q.U] + fl + fr
+def _fan_value(mat, side, R, a2, last):
+    """f_k(R) = -fan_integral(R) for R < rho_k, given a^2(R) and the previous point ``last``."""
+    rho_k, s_k, rs_k, sig0, a20, rmax, a2x = side
+    mu = mat[L.SHEAR_MODULUS]
+    if a2x == _A2X_CLIPPED:  # all of the fan at the cut-off: the closed form of fan_integral
+        k = math.sqrt(4.0 * mu / 3.0)
+        return -2.0 * k * (1.0 / math.sqrt(R) - 1.0 / math.sqrt(rho_k))
+    cutoff = mat[L.P_CUT] > -L.NO_BOUND
+    if cutoff and not a2 > 4.0 * mu / (3.0 * R):
+        # c = 0 at R: the fan may reach the cut-off, the general integral splits there
+        return -fan_integral(mat, rho_k, rs_k, R)
+    # c > 0 at R: p(R) >= p_cut, so the whole fan is above the separation density
+    # (p increases along the branch) and the integrand is smooth
+    H = math.log(rho_k / R)
+    a = math.sqrt(a2)
+    mu43 = 4.0 * mu / 3.0
+    Rp, sp, a2p, fp = last
+    if Rp < rho_k and Rp != R and fp == fp and (not cutoff or a2p > 4.0 * mu / (3.0 * Rp)):
+        # from the previous fan point (fp = nan: a point without its f), if the step is
+        # shorter than the fan (else f is the small difference of two larger numbers)
+        ap = math.sqrt(a2p)
+        if Rp > R:
+            h = math.log(Rp / R)
+            inc = _lobatto(mat, rs_k, mu43, R, a, ap, h, H) if h < H else -1.0
+            if inc < 0.0 and h < 0.5 * H:  # a long step, still shorter than the fan
+                inc = _smooth_fan_integral(mat, Rp, rs_k, R)
+            if inc >= 0.0:
+                return fp - inc
+        else:
+            h = math.log(R / Rp)
+            inc = _lobatto(mat, rs_k, mu43, Rp, ap, a, h, H) if h < H else -1.0
+            if inc < 0.0 and h < 0.5 * H:
+                inc = _smooth_fan_integral(mat, R, rs_k, Rp)
+            if inc >= 0.0:
+                return fp + inc
+    if H > _FAN_MEDIUM:
+        return -_smooth_fan_integral(mat, rho_k, rs_k, R)
+    if a2x >= 0.0:  # a(rho_k) on the fan's branch
+        return -_lobatto(mat, rs_k, mu43, R, a, math.sqrt(a2x), H, H)
+    zm = math.sqrt(R * rho_k)  # the midpoint in ln z
+    if H <= _FAN_MIDPOINT:
+        return -H * _fan_speed(mat, rs_k, mu43, zm)
+    if H <= _FAN_SHORT:
+        e = math.exp(0.5 * H / math.sqrt(3.0))
+        return -0.5 * H * (_fan_speed(mat, rs_k, mu43, zm / e) + _fan_speed(mat, rs_k, mu43, zm * e))
+    e = math.exp(0.5 * H * math.sqrt(0.6))
+    outer = _fan_speed(mat, rs_k, mu43, zm / e) + _fan_speed(mat, rs_k, mu43, zm * e)
+    return -0.5 * H * ((5.0 / 9.0) * outer + (8.0 / 9.0) * _fan_speed(mat, rs_k, mu43, zm))
+
+
+@njit(cache=True, inline="always")
+def _branch_slope(mat, side, expands):
+    """a^2 at rho_k on the branch the path leaves rho_k by (-1: not known)."""
+    if not expands:
+        return side[4]
+    a2x = side[6]
+    if a2x >= 0.0:
+        return a2x
+    if a2x == _A2X_CLIPPED:
+        return 4.0 * mat[L.SHEAR_MODULUS] / (3.0 * side[0])
+    return -1.0
+
+
+@njit(cache=True, inline="always")
+def _wave_point(mat, side, R, sig, a2, last):
+    """The point (R, Sigma_k(R), a^2(R), f_k(R)) of the wave of a side and df/dR, the path at R given."""
+    rho_k = side[0]
+    if R < rho_k:
+        return (R, sig, a2, _fan_value(mat, side, R, a2, last)), math.sqrt(a2) / R
+    f, df = _shock_function(rho_k, side[3], R, sig, a2)
+    return (R, sig, a2, f), df
+
+
+@njit(cache=True, inline="always")
+def _wave_at(mat, side, target, last):
+    """The wave of a side taken to the contact stress ``target``: (point, df/dR, clean).
+
+    Newton starts from the nearer (in stress) of the initial point and the
+    point ``last`` of the previous evaluation: the outer iteration moves the
+    target by less and less, so one or two path evaluations do.  clean: the
+    inversion met its tolerance (False where the path saturates or R reaches
+    the limit density -- there the safeguarded :func:`density_at_stress`
+    gives the value).
+    """
+    rho_k, s_k, rs_k, sig0, a20, rmax, a2x = side
+    tol = REL_TOL * (abs(sig0) + rho_k * a20)
+    Rp, sp, a2p, fp = last
+    if abs(target - sig0) <= tol:
+        # the states differ by round-off: the linear wave meets the tolerance of the
+        # inversion (its second-order error is far below it) and keeps the sign of f,
+        # on which separation at the cut-off turns
+        a2 = _branch_slope(mat, side, target > sig0)
+        if not a2 > 0.0:
+            a2 = a20
+        if a2 > 0.0:
+            a = math.sqrt(a2)
+            return (rho_k + (sig0 - target) / a2, target, a2, (sig0 - target) / (rho_k * a)), a / rho_k, True
+        R, sig, a2, clean = rho_k, sig0, a20, True
+    else:
+        expands = target > sig0
+        a2b = _branch_slope(mat, side, expands)
+        if Rp != rho_k and abs(target - sp) < abs(target - sig0) and a2p > 0.0:
+            # from the previous point, with rho_k for the curvature if on the same side
+            Rs, ss, a2s = Rp, sp, a2p
+            Rq, a2q = (rho_k, a2b) if a2b > 0.0 and (Rp < rho_k) == expands else (Rp, a2p)
+        else:
+            Rs, ss, a2s = rho_k, sig0, (a2b if a2b > 0.0 else a20)
+            Rq, a2q = rho_k, a20
+        R, sig, a2, clean = _newton_density(mat, side, target, Rs, ss, a2s, Rq, a2q)
+        if not clean:
+            R, reached = density_at_stress(mat, rho_k, s_k, rs_k, target, rmax)
+            sig, a2 = path_stress(mat, rho_k, s_k, rs_k, R)
+            clean = reached and abs(sig - target) <= tol
+    point, df = _wave_point(mat, side, R, sig, a2, last)
+    return point, df, clean
+
+
+@njit(cache=True, inline="always")
+def _mismatch_of(ul, ur, pl, dfl, pr, dfr):
+    """F = u2 - u1 + f1 + f2 (2.13) and dF/dSigma from the two wave points (dR/dSigma = -1/a^2)."""
+    F = ur - ul + pl[3] + pr[3]
     dF = 0.0
-    if a2l > 0.0:
-        dF -= dfl / a2l
-    if a2r > 0.0:
-        dF -= dfr / a2r
-    return F, dF, RL, RR, fl, fr
+    if pl[2] > 0.0:
+        dF -= dfl / pl[2]
+    if pr[2] > 0.0:
+        dF -= dfr / pr[2]
+    return F, dF
+
+
+@njit(cache=True)
+def _mismatch(ul, ur, matl, matr, left, right, twin, sig, last_l, last_r):
+    """F(Sigma) = u2 - u1 + f1(R1(Sigma)) + f2(R2(Sigma)) (2.13), dF/dSigma, and the two wave points.
+
+    Returns (F, dF, point_l, point_r, clean).  twin: the two sides differ in
+    their velocities only (same material, rho, s, rho*), so do their waves.
+    """
+    pl, dfl, okl = _wave_at(matl, left, sig, last_l)
+    if twin:
+        pr, dfr, okr = pl, dfl, okl
+    else:
+        pr, dfr, okr = _wave_at(matr, right, sig, last_r)
+    F, dF = _mismatch_of(ul, ur, pl, dfl, pr, dfr)
+    return F, dF, pl, pr, okl and okr
+
+
+@njit(cache=True)
+def _mismatch_left(ul, ur, matl, matr, left, right, twin, RL, sL, a2L, last_l, last_r):
+    """F and dF at Sigma = Sigma_1(RL), the left path at RL given: no inversion on the left.
+
+    Returns (F, dF, point_l, point_r, clean) like :func:`_mismatch`.
+    """
+    pl, dfl = _wave_point(matl, left, RL, sL, a2L, last_l)
+    if twin:
+        pr, dfr, okr = pl, dfl, True
+    else:
+        pr, dfr, okr = _wave_at(matr, right, sL, last_r)
+    F, dF = _mismatch_of(ul, ur, pl, dfl, pr, dfr)
+    return F, dF, pl, pr, okr
+
+
+@njit(cache=True, inline="always")
+def _evaluate(ul, ur, matl, matr, left, right, twin, lim, sn, pl, pr, Rq, a2q, a2_step):
+    """F near Sigma = sn, from the current left point pl: (Sigma, F, dF, point_l, point_r, clean).
+
+    For a small step (a strain of the left side below 1e-2) the left density
+    is moved by the curvature-corrected Newton step from pl (slope a2_step,
+    curvature through (Rq, a2q)) and Sigma is the left path's stress there, if
+    that is within a tenth of the step of sn (the path is that close to its
+    quadratic model).  Otherwise -- or if that density leaves
+    (1e-12 rho_1, rmax_1) or that stress exceeds the cut-off, or a2_step <= 0
+    -- the two sides are inverted at sn itself, the left one from that
+    evaluation if made.
+    """
+    last_l = pl
+    if sn < lim and a2_step > 0.0 and abs(pl[1] - sn) <= 1e-2 * pl[0] * a2_step:
+        R = pl[0]
+        RL = R + _density_step(R, pl[1] - sn, a2_step, Rq, a2q)
+        if 1e-12 * left[0] < RL < left[5]:
+            sL, a2L = path_stress(matl, left[0], left[1], left[2], RL)
+            if sL <= lim and abs(sL - sn) <= 0.1 * abs(pl[1] - sn):
+                F, dF, pl, pr, clean = _mismatch_left(ul, ur, matl, matr, left, right, twin, RL, sL, a2L, pl, pr)
+                return sL, F, dF, pl, pr, clean
+            last_l = (RL, sL, a2L, math.nan)  # a start for the inversion, not for a fan increment
+    F, dF, pl, pr, clean = _mismatch(ul, ur, matl, matr, left, right, twin, sn, last_l, pr)
+    return sn, F, dF, pl, pr, clean
+
+
+@njit(cache=True, inline="always")
+def _speeds(u, rho, sig0, a20, R, sig, a2, U, side):
+    """Front and back speeds of the wave of one side (side -1 left, +1 right), path values given."""
+    a0 = math.sqrt(a20)
+    if R > rho:  # shock: D = u -/+ m / rho, m^2 = [sigma]/[1/rho]
+        dv = 1.0 / rho - 1.0 / R
+        m = math.sqrt((sig0 - sig) / dv) if dv > 0.0 and sig0 > sig else rho * a0
+        d = u + side * m / rho
+        return d, d
+    return u + side * a0, U + side * math.sqrt(a2)
 
 
 @njit(cache=True)
 def _wave_speeds(mat, q, R, U, side):
     """Front and back speeds of the wave of one side (side -1 left, +1 right)."""
     rho = q[Q.RHO]
-    sk = q[Q.S]
-    rs = q[Q.RHO_STAR]
-    sig0, a20 = path_stress(mat, rho, sk, rs, rho)
-    a0 = math.sqrt(a20)
-    if R > rho:  # shock: D = u -/+ m / rho, m^2 = [sigma]/[1/rho]
-        sig, a2 = path_stress(mat, rho, sk, rs, R)
-        dv = 1.0 / rho - 1.0 / R
-        m = math.sqrt((sig0 - sig) / dv) if dv > 0.0 and sig0 > sig else rho * a0
-        d = q[Q.U] + side * m / rho
-        return d, d
-    a = math.sqrt(path_stress(mat, rho, sk, rs, R)[1])
-    return q[Q.U] + side * a0, U + side * a
+    sig0, a20 = path_stress(mat, rho, q[Q.S], q[Q.RHO_STAR], rho)
+    sig, a2 = path_stress(mat, rho, q[Q.S], q[Q.RHO_STAR], R)
+    return _speeds(q[Q.U], rho, sig0, a20, R, sig, a2, U, side)
+
+
+@njit(cache=True, inline="always")
+def _result(ul, ur, vl, vr, taul, taur, mul, mur, left, right, pl, pr, flag):
+    """(U, V, T, U_R, wave speeds) of the decay with wave points ``pl``, ``pr``."""
+    RL = pl[0]
+    RR = pr[0]
+    if flag == Q.FLAG_SEPARATED:
+        U = ul - pl[3]
+        UR = ur + pr[3]
+        V = vl
+        T = 0.0
+    else:
+        U = 0.5 * ((ul - pl[3]) + (ur + pr[3]))
+        UR = U
+        V, T = shear_decay(shear_impedance(mul, RL), shear_impedance(mur, RR), vl, vr, taul, taur)
+    lh, lt = _speeds(ul, left[0], left[3], left[4], RL, pl[1], pl[2], U, -1.0)
+    rh, rt = _speeds(ur, right[0], right[3], right[4], RR, pr[1], pr[2], UR, 1.0)
+    return U, V, T, UR, lh, lt, rh, rt
 
 
 @njit(cache=True)
 def nonlinear(ql, qr, matl, matr, out):
     """Nonlinear decay (2.10)-(2.14) of the discontinuity between ``ql`` and ``qr``.
 
-    Same signature and result layout as :func:`~.linearized.linearized`.
+    Same signature and result layout as :func:`~.linearized.linearized`
+    (ITER: evaluations of the contact equation; 0 for a uniform state).
     """
-    # start from the acoustic solution: second-order close for small jumps
-    linearized(ql, qr, matl, matr, out)
-    sig = out[Q.OUT_SIGMA]
+    ul = ql[Q.U]
+    ur = qr[Q.U]
+    lim = tension_limit(matl[L.P_CUT], matr[L.P_CUT])
+    twin = (ql[Q.RHO] == qr[Q.RHO] and ql[Q.S] == qr[Q.S] and ql[Q.RHO_STAR] == qr[Q.RHO_STAR]
+            and _same_material(matl, matr))
+    if twin and ul == ur:
+        # the same longitudinal state on both sides: the exact decay is the state itself
+        # (only a shear jump decays, by (2.14)) -- unless it is in tension beyond the
+        # cut-off, where the media separate (the general path below gives that)
+        sig0, a20 = path_stress(matl, ql[Q.RHO], ql[Q.S], ql[Q.RHO_STAR], ql[Q.RHO])
+        if sig0 <= lim:
+            rho = ql[Q.RHO]
+            a0 = math.sqrt(a20)
+            z = shear_impedance(matl[L.SHEAR_MODULUS], rho)
+            V, T = shear_decay(z, z, ql[Q.V], qr[Q.V], ql[Q.TAU], qr[Q.TAU])
+            Q.store_result(out, ul, sig0, V, T, rho, rho, ul, ul - a0, ul - a0, ul + a0, ul + a0, Q.FLAG_OK, 0)
+            return
     rl = ql[Q.RHO]
     rr = qr[Q.RHO]
-    sig_l0, a2l = path_stress(matl, rl, ql[Q.S], ql[Q.RHO_STAR], rl)
-    sig_r0, a2r = path_stress(matr, rr, qr[Q.S], qr[Q.RHO_STAR], rr)
-    zsum = rl * math.sqrt(a2l) + rr * math.sqrt(a2r)
+    # the acoustic solution, the Sigma of linearized.acoustic (same numbers): second-order
+    # close for small jumps; its waves tell which side expands
+    pl0, c2l = pressure_c2(matl, rl, ql[Q.RHO_STAR])
+    pr0, c2r = pressure_c2(matr, rr, qr[Q.RHO_STAR])
+    sig_l0 = ql[Q.S] - pl0
+    sig_r0 = qr[Q.S] - pr0
+    a2l = c2l + 4.0 * matl[L.SHEAR_MODULUS] / (3.0 * rl)
+    a2r = c2r + 4.0 * matr[L.SHEAR_MODULUS] / (3.0 * rr)
+    zl = rl * math.sqrt(a2l)
+    zr = rr * math.sqrt(a2r)
+    zsum = zl + zr
+    if zsum > 0.0:
+        sig = (zl * sig_r0 + zr * sig_l0 + zl * zr * (ur - ul)) / zsum
+    else:
+        sig = 0.5 * (sig_l0 + sig_r0)
+    if sig > lim:
+        sig = lim
+    left = _side(matl, ql, pl0, c2l, sig > sig_l0)
+    right = _side(matr, qr, pr0, c2r, sig > sig_r0)
     pscale = abs(sig_l0) + abs(sig_r0) + rl * a2l + rr * a2r
-    uscale = abs(ql[Q.U]) + abs(qr[Q.U]) + math.sqrt(a2l) + math.sqrt(a2r)
+    uscale = abs(ul) + abs(ur) + math.sqrt(a2l) + math.sqrt(a2r)
+    init_l = (rl, sig_l0, a2l, 0.0)
+    init_r = (rr, sig_r0, a2r, 0.0)
+    # Newton from the acoustic guess, keeping the bracket the signs of F give
+    # (F decreases with Sigma).  Each iterate is taken where the left path
+    # puts it: the Newton step in Sigma is turned into one of the left density
+    # (_density_step) and Sigma = Sigma_1(R1) there, so only the right side
+    # needs an inversion; that iterate is within second order of the Newton
+    # one, and the convergence stays quadratic (see _evaluate for when Sigma
+    # is inverted on both sides instead).  The largest tension `top` of the
+    # paths is not needed here: an inversion that meets its tolerance shows
+    # its target is attainable (below the path's tension at 1e-12 rho_k), so
+    # iterates that stay clean and below the cut-off are below `top`.
+    # Anything else -- an unclean inversion, a step out of the bracket with no
+    # bracket to bisect, no convergence in MAX_FAST steps -- goes to the
+    # bracketing solver.
+    a2b = _branch_slope(matl, left, sig > sig_l0)
+    # the left density resolves Sigma to rho_1 a_1^2 * 1e-16, F needs it to
+    # 1e-13 uscale times the smaller impedance: a much stiffer left side (steel
+    # on gas) cannot set Sigma finely enough, and both sides are inverted
+    left_steps = zl <= 30.0 * zr
+    if not left_steps:
+        a2b = -1.0
+    # (no snapping of an acoustic Sigma within the inversion's tolerance of the left stress
+    # to that stress: it made near-uniform faces noisier, by up to 1e-13 (|sigma| + rho a^2),
+    # and a uniform stream on a Lagrangian grid drifted 25x more than with the inversion)
+    sig, F, dF, pl, pr, clean = _evaluate(ul, ur, matl, matr, left, right, twin, lim, sig,
+                                          init_l, init_r, rl, a2b, a2b)
+    sig_1 = sig
+    F_1 = F
+    lo = -math.inf
+    hi = lim
+    lo_known = False
+    hi_known = False
+    Rq = rl  # a left point for the curvature of the next left step
+    a2q = a2b
+    flag = Q.FLAG_FAILED
+    it = 1
+    while clean and it <= MAX_FAST:
+        if F > 0.0 and sig >= lim:
+            # F(top) > 0, top = lim (both paths attain it): the media separate (tested
+            # before convergence, as the bracketing solver does)
+            flag = Q.FLAG_SEPARATED
+            break
+        if abs(F) <= REL_TOL * uscale:
+            flag = Q.FLAG_OK
+            break
+        if F > 0.0:
+            lo = max(lo, sig)
+            lo_known = True
+        else:
+            hi = min(hi, sig)
+            hi_known = True
+        if lo_known and hi_known and hi - lo <= REL_TOL * pscale:
+            flag = Q.FLAG_OK
+            break
+        sn = sig - F / dF if dF < 0.0 else math.nan
+        if not (lo < sn < hi):
+            if not hi_known and sn >= hi and lim < L.NO_BOUND:
+                sn = lim  # try the cut-off itself: separation, or an upper bracket
+            elif lo_known and hi_known:
+                sn = 0.5 * (lo + hi)
+            else:
+                break
+        R_now = pl[0]
+        a2_now = pl[2]
+        if Rq != rl and (Rq < rl) != (R_now < rl):
+            Rq = R_now  # no curvature across rho_1 (the branch may change there)
+        sig, F, dF, pl, pr, clean = _evaluate(ul, ur, matl, matr, left, right, twin, lim, sn,
+                                              pl, pr, Rq, a2q, a2_now if left_steps else -1.0)
+        Rq = R_now
+        a2q = a2_now
+        it += 1
+    if flag == Q.FLAG_FAILED:
+        sig, pl, pr, flag, it = _bracketed(ul, ur, matl, matr, left, right, twin, lim, sig_1, F_1,
+                                           zsum, pscale, uscale)
+    U, V, T, UR, lh, lt, rh, rt = _result(ul, ur, ql[Q.V], qr[Q.V], ql[Q.TAU], qr[Q.TAU],
+                                          matl[L.SHEAR_MODULUS], matr[L.SHEAR_MODULUS], left, right,
+                                          pl, pr, flag)
+    Q.store_result(out, U, sig, V, T, pl[0], pr[0], UR, lh, lt, rh, rt, flag, it)
+
+
+@njit(cache=True)
+def _bracketed(ul, ur, matl, matr, left, right, twin, lim, sig, F, zsum, pscale, uscale):
+    """The robust solver: bracket the root of F from the first iterate, then safeguarded Newton.
+
+    ``sig`` is the first iterate (at most the cut-off ``lim``) and ``F`` the
+    mismatch there.  Returns (Sigma, point_l, point_r, flag, iterations).
+    """
+    rl, sl, rsl, sig_l0, a2l = left[:5]
+    rr, sr, rsr, sig_r0, a2r = right[:5]
     # largest tension: the cut-off, or what the paths can reach at all
-    top = contact_tension_limit(matl, matr)
-    t_l = path_stress(matl, rl, ql[Q.S], ql[Q.RHO_STAR], 1e-12 * rl)[0]
-    t_r = path_stress(matr, rr, qr[Q.S], qr[Q.RHO_STAR], 1e-12 * rr)[0]
+    top = lim
+    t_l = path_stress(matl, rl, sl, rsl, 1e-12 * rl)[0]
+    t_r = path_stress(matr, rr, sr, rsr, 1e-12 * rr)[0]
     if t_l < top:
         top = t_l
     if t_r < top:
         top = t_r
+    pl = (rl, sig_l0, a2l, 0.0)
+    pr = (rr, sig_r0, a2r, 0.0)
     if sig > top:
         sig = top
-    F, dF, RL, RR, fl, fr = _contact_mismatch(ql, qr, matl, matr, sig)
+        F = _mismatch(ul, ur, matl, matr, left, right, twin, sig, pl, pr)[0]
     # bracket the root: F decreases with Sigma
     step = abs(F) * zsum + 1e-9 * pscale
     if F > 0.0:
@@ -268,21 +795,21 @@ def nonlinear(ql, qr, matl, matr, out):
             hi = hi + step
             if hi > top:
                 hi = top
-            Fhi = _contact_mismatch(ql, qr, matl, matr, hi)[0]
+            Fhi, _, pl, pr, _ = _mismatch(ul, ur, matl, matr, left, right, twin, hi, pl, pr)
             if Fhi <= 0.0:
                 break
             lo = hi
             step *= 2.0
         if separated and Fhi > 0.0:
-            Fs, dFs, RL, RR, fl, fr = _contact_mismatch(ql, qr, matl, matr, top)
-            _finish(ql, qr, matl, matr, top, RL, RR, ql[Q.U] - fl, qr[Q.U] + fr, Q.FLAG_SEPARATED, 0, out)
-            return
+            _, _, pl, pr, _ = _mismatch(ul, ur, matl, matr, left, right, twin, top, pl, pr)
+            return top, pl, pr, Q.FLAG_SEPARATED, 0
     else:
         hi = sig
         lo = sig
         for _ in range(MAX_OUTER):
             lo = lo - step
-            if _contact_mismatch(ql, qr, matl, matr, lo)[0] >= 0.0:
+            Flo, _, pl, pr, _ = _mismatch(ul, ur, matl, matr, left, right, twin, lo, pl, pr)
+            if Flo >= 0.0:
                 break
             hi = lo
             step *= 2.0
@@ -292,7 +819,7 @@ def nonlinear(ql, qr, matl, matr, out):
     flag = Q.FLAG_FAILED
     it = 0
     for it in range(1, MAX_OUTER + 1):
-        F, dF, RL, RR, fl, fr = _contact_mismatch(ql, qr, matl, matr, sig)
+        F, dF, pl, pr, _ = _mismatch(ul, ur, matl, matr, left, right, twin, sig, pl, pr)
         if abs(F) <= REL_TOL * uscale:
             flag = Q.FLAG_OK
             break
@@ -307,19 +834,4 @@ def nonlinear(ql, qr, matl, matr, out):
         if not (lo < sn < hi):
             sn = 0.5 * (lo + hi)
         sig = sn
-    U = 0.5 * ((ql[Q.U] - fl) + (qr[Q.U] + fr))
-    _finish(ql, qr, matl, matr, sig, RL, RR, U, U, flag, it, out)
-
-
-@njit(cache=True)
-def _finish(ql, qr, matl, matr, sig, RL, RR, U, UR, flag, it, out):
-    if flag == Q.FLAG_SEPARATED:
-        V = ql[Q.V]
-        T = 0.0
-    else:
-        V, T = shear_decay(shear_impedance(matl[L.SHEAR_MODULUS], RL),
-                           shear_impedance(matr[L.SHEAR_MODULUS], RR),
-                           ql[Q.V], qr[Q.V], ql[Q.TAU], qr[Q.TAU])
-    lh, lt = _wave_speeds(matl, ql, RL, U, -1.0)
-    rh, rt = _wave_speeds(matr, qr, RR, UR, 1.0)
-    Q.store_result(out, U, sig, V, T, RL, RR, UR, lh, lt, rh, rt, flag, it)
+    return sig, pl, pr, flag, it
