@@ -1,11 +1,15 @@
 """Cell-update rate and memory of the 1D Godunov solver.
 
     python benchmarks/bench_godunov1d.py [--sizes 1000,10000,100000,1000000] [--predictors linearized,nonlinear,adaptive]
+                                         [--updates 4e6] [--whole]
 
 For each predictor and grid size it runs the Table 1 problem (planar, one
-core) for a fixed number of steps after a warm-up (numba compilation), and
-prints cell-updates per second and the bytes of state per cell.  Nothing here
-is run by the test suite.
+core) for a fixed number of cell-updates after a warm-up (numba
+compilation), or with --whole the whole run from 0 to 1 ms (the same stages
+of the flow for every size: a fixed number of updates is mostly the early,
+uniform flow on a large grid and the developed one on a small grid), and
+prints cell-updates per second and the bytes of state per cell.  Nothing
+here is run by the test suite.
 """
 
 from __future__ import annotations
@@ -25,13 +29,19 @@ def state_bytes(sim) -> int:
     return sum(a.nbytes for a in simulation_arrays(sim).values())
 
 
-def run(n: int, predictor: str, updates: float = 4e6) -> tuple[float, float]:
+def run(n: int, predictor: str, updates: float = 4e6, whole: bool = False) -> tuple[float, float]:
+    """(cell-updates/s, bytes/cell): a fixed number of updates, or (whole) the run from 0 to 1 ms."""
     m = preset("table1")
     left, right = SideState.from_stress(m, 1360.0, -100e6), SideState(1000.0)
-    sim = Simulation1D("planar", [Block(m, -1.0, 1.0, n, [Region(-1, 0, left), Region(0, 1, right)])],
-                       predictor=predictor)
+
+    def make():
+        return Simulation1D("planar", [Block(m, -1.0, 1.0, n, [Region(-1, 0, left), Region(0, 1, right)])],
+                            predictor=predictor)
+    sim = make()
     sim.run(1e-3, max_steps=2)  # compile / warm up
-    steps = max(10, int(updates / n))
+    if whole:
+        sim = make()
+    steps = 10**9 if whole else max(10, int(updates / n))
     s0 = sim.step
     t0 = time.perf_counter()
     sim.run(1e-3, max_steps=s0 + steps)
@@ -44,13 +54,15 @@ def main() -> None:
     ap.add_argument("--sizes", default="1000,10000,100000,1000000")
     ap.add_argument("--predictors", default="linearized,adaptive,nonlinear")
     ap.add_argument("--updates", type=float, default=4e6, help="cell-updates per measurement")
+    ap.add_argument("--whole", action="store_true",
+                    help="time the whole run from 0 to 1 ms instead (every stage of the flow, for every size)")
     args = ap.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     print(f"{'predictor':10s} {'cells':>9s} {'cell-updates/s':>15s} {'bytes/cell':>11s}")
     base = {}
     for pred in args.predictors.split(","):
         for n in sizes:
-            rate, mem = run(n, pred, args.updates if pred != "nonlinear" else args.updates / 10)
+            rate, mem = run(n, pred, args.updates, args.whole)
             base.setdefault(n, {})[pred] = rate
             print(f"{pred:10s} {n:9d} {rate:15.3e} {mem:11.0f}")
     for n in sizes:

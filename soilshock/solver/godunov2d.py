@@ -88,6 +88,15 @@ F_LEN = 16
 F_AREA = 17
 NF = 18
 
+# face codes (CI[i, j] for i-faces, CJ for j-faces; run2d.face_codes sets them): a
+# boundary kind of godunov1d (BC_WALL ... BC_SYMMETRY, with the side of the medium in
+# SI/SJ, +1 below/left of the face, and the index of its value in bc_value in VI/VJ, -1
+# for none) for the domain's sides and for faces between a material and void (free
+# surfaces); or one of
+FACE_FLOW = -1        # the same material on both sides: mass crosses it
+FACE_INTERFACE = -2   # two materials: a Lagrangian contact (no mass crosses it)
+FACE_NONE = -3        # void on both sides
+
 # boundary sides (bc_kind[side], bc_value[side])
 LEFT = 0     # i = 0
 RIGHT = 1    # i = nx
@@ -157,10 +166,18 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
     """Decay, fluxes and contact at one face into F[fi, fj].
 
     (il, jl) is the cell below/left of the face, (ir, jr) the one above/right;
-    at a boundary (bkind >= 0) both name the one cell and ``side`` says where
-    the medium lies (+1 below/left of the face, -1 above/right, as in
-    riemann/boundary.py).  Returns False if the decay failed.
+    ``bkind`` is the face code (see FACE_FLOW); at a boundary (bkind >= 0)
+    ``side`` says where the medium lies (+1 below/left of the face, -1
+    above/right, as in riemann/boundary.py) and the other cell is not read.
+    Returns False if the decay failed.
     """
+    if bkind >= 0:
+        if side > 0:
+            ir = il
+            jr = jl
+        else:
+            il = ir
+            jl = jr
     tx = -ny_
     ty = nx_
     rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, il, jl, nx_, ny_, tx, ty)
@@ -169,7 +186,7 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
     mr = mid[ir, jr]
     sigl = snl - pl
     sigr = snr - pr
-    material_surface = bkind >= 0 and bkind != BC_TRANSMIT
+    material_surface = (bkind >= 0 and bkind != BC_TRANSMIT) or bkind == FACE_INTERFACE
     fast = bkind < 0 and kind != NONLINEAR and (
         kind == LINEARIZED or jump_is_small(rl, unl, sigl, rsl, al, rr, unr, sigr, rsr, ar, tol))
     if fast:
@@ -252,6 +269,24 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
 
 
 @njit(cache=True)
+def _face(kind, tol, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, ln, area, w, F, fi, fj,
+          ql, qr, out, res):
+    """One face by its code: geometry into F[fi, fj], then the decay and fluxes (none between voids)."""
+    F[fi, fj, F_NX] = nx_
+    F[fi, fj, F_NY] = ny_
+    F[fi, fj, F_LEN] = ln
+    F[fi, fj, F_AREA] = area
+    code = C[fi, fj]
+    if code == FACE_NONE:
+        for k in range(F_NX):
+            F[fi, fj, k] = 0.0
+        return True
+    bvalue = bc_value[Vi[fi, fj]] if Vi[fi, fj] >= 0 else 0.0
+    return face_flux(kind, tol, code, S[fi, fj], bvalue, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, ln, area,
+                     w, F, fi, fj, ql, qr, out, res)
+
+
+@njit(cache=True)
 def _geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
     """Half-step normal (left of a -> b turned clockwise), length, mean area, swept volume, normal speed.
 
@@ -277,7 +312,7 @@ def _geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
 
 
 @njit(cache=True)
-def stable_dt(cfl, nu, X, Y, VX, VY, W, aux):
+def stable_dt(cfl, nu, X, Y, VX, VY, mid, W, aux):
     """CFL step: cfl * 2 A / sum over the faces of L (|u.n - w| + a), per cell (planar cell area A).
 
     For a rectangle dx * dy this is cfl / ((|u_x| + a)/dx + (|u_y| + a)/dy)
@@ -288,6 +323,8 @@ def stable_dt(cfl, nu, X, Y, VX, VY, W, aux):
     dt = 1e300
     for i in range(nx):
         for j in range(ny):
+            if mid[i, j] < 0:
+                continue
             ux = W[i, j, UX]
             uy = W[i, j, UY]
             a = aux[i, j, AUX_A]
@@ -314,13 +351,14 @@ def stable_dt(cfl, nu, X, Y, VX, VY, W, aux):
 
 
 @unmanaged
-def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, bc_kind, bc_value, FI, FJ,
-                   scratch, diag):
+def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI, SI, VI, CJ, SJ, VJ, bc_value,
+                   FI, FJ, scratch, diag):
     """Advance the 2D state by one step of length dt (arrays updated in place).
 
-    X, Y nodes (moved by dt VX, dt VY); W, cons, aux cell arrays; FI (nx+1,
-    ny, NF) and FJ (nx, ny+1, NF) receive the faces' records; scratch is a
-    work array (4, NOUT).  Returns the status code (godunov1d's codes, also
+    X, Y nodes (moved by dt VX, dt VY); W, cons, aux cell arrays (mid < 0:
+    void, not updated); CI, SI, VI and CJ, SJ, VJ the face codes (FACE_FLOW);
+    FI (nx+1, ny, NF) and FJ (nx, ny+1, NF) receive the faces' records;
+    scratch is a work array (4, NOUT).  Returns the status code (godunov1d's codes, also
     in diag[0]) and the offending cell or face as diag[1], diag[2].
     """
     nx = W.shape[0]
@@ -334,20 +372,8 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, bc_
         for j in range(ny):
             nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1],
                                               VX[i, j], VY[i, j], VX[i, j + 1], VY[i, j + 1])
-            FI[i, j, F_NX] = nx_
-            FI[i, j, F_NY] = ny_
-            FI[i, j, F_LEN] = ln
-            FI[i, j, F_AREA] = area
-            if i == 0:
-                ok = face_flux(kind, tol, bc_kind[LEFT], -1, bc_value[LEFT], mats, mid, W, aux, 0, j, 0, j,
-                               nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res)
-            elif i == nx:
-                ok = face_flux(kind, tol, bc_kind[RIGHT], 1, bc_value[RIGHT], mats, mid, W, aux, nx - 1, j,
-                               nx - 1, j, nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res)
-            else:
-                ok = face_flux(kind, tol, -1, 0, 0.0, mats, mid, W, aux, i - 1, j, i, j,
-                               nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res)
-            if not ok:
+            if not _face(kind, tol, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
+                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res):
                 diag[0] = ERR_DECAY
                 diag[1] = i
                 diag[2] = j
@@ -357,23 +383,9 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, bc_
         for j in range(ny + 1):
             nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j],
                                               VX[i, j], VY[i, j], VX[i + 1, j], VY[i + 1, j])
-            nx_ = -nx_  # a -> b runs along +i: its clockwise normal points to -j
-            ny_ = -ny_
-            w = -w
-            FJ[i, j, F_NX] = nx_
-            FJ[i, j, F_NY] = ny_
-            FJ[i, j, F_LEN] = ln
-            FJ[i, j, F_AREA] = area
-            if j == 0:
-                ok = face_flux(kind, tol, bc_kind[BOTTOM], -1, bc_value[BOTTOM], mats, mid, W, aux, i, 0, i, 0,
-                               nx_, ny_, ln, area, w, FJ, i, j, ql, qr, out, res)
-            elif j == ny:
-                ok = face_flux(kind, tol, bc_kind[TOP], 1, bc_value[TOP], mats, mid, W, aux, i, ny - 1,
-                               i, ny - 1, nx_, ny_, ln, area, w, FJ, i, j, ql, qr, out, res)
-            else:
-                ok = face_flux(kind, tol, -1, 0, 0.0, mats, mid, W, aux, i, j - 1, i, j,
-                               nx_, ny_, ln, area, w, FJ, i, j, ql, qr, out, res)
-            if not ok:
+            # a -> b runs along +i: its clockwise normal points to -j
+            if not _face(kind, tol, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
+                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, -w, FJ, i, j, ql, qr, out, res):
                 diag[0] = ERR_DECAY
                 diag[1] = nx + 1 + i
                 diag[2] = j
@@ -383,6 +395,8 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, bc_
     mat = mats[0]
     for i in range(nx):
         for j in range(ny):
+            if mid[i, j] < 0:  # void
+                continue
             if mid[i, j] != cur:
                 cur = mid[i, j]
                 mat = mats[cur]
@@ -543,12 +557,112 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, bc_
 
 
 @njit(cache=True)
+def _lagrangian(code):
+    return code == FACE_INTERFACE or code == BC_FREE or code == BC_STRESS
+
+
+@unmanaged
+def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, CJ, SJ, VJ, bc_kind, bc_value,
+                            FI, FJ, VX, VY, cnt, scratch):
+    """Node velocities of a grid whose material surfaces move with the material.
+
+    Nodes on an interface or a free or loaded surface (Lagrangian faces)
+    take the mean contact velocity (U n + V t, the gap's middle if the media
+    separate) of those faces, from their decays on the current grid; the
+    velocity normal to a wall, symmetry or transmitting side is zero.  Every
+    other node is redistributed, as the 1D grid's interior faces are: its x
+    velocity interpolated along its grid row between the nearest nodes that
+    are Lagrangian or on the left/right side, its y velocity along its column
+    likewise (the combined Lagrange-Euler grid of the paper).
+    """
+    nx = W.shape[0]
+    ny = W.shape[1]
+    ql = scratch[0, :Q.NQ]
+    qr = scratch[1, :Q.NQ]
+    out = scratch[2]
+    res = scratch[3]
+    for i in range(nx + 1):
+        for j in range(ny + 1):
+            VX[i, j] = 0.0
+            VY[i, j] = 0.0
+            cnt[i, j] = 0.0
+    for i in range(nx + 1):
+        for j in range(ny):
+            if not _lagrangian(CI[i, j]):
+                continue
+            nx_, ny_, ln, area, w = _geometry(nu, 1.0, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1],
+                                              0.0, 0.0, 0.0, 0.0)
+            if not _face(kind, tol, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
+                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, 0.0, FI, i, j, ql, qr, out, res):
+                return False
+            vx = 0.5 * (FI[i, j, F_ULX] + FI[i, j, F_URX])
+            vy = 0.5 * (FI[i, j, F_ULY] + FI[i, j, F_URY])
+            for jj in (j, j + 1):
+                VX[i, jj] += vx
+                VY[i, jj] += vy
+                cnt[i, jj] += 1.0
+    for i in range(nx):
+        for j in range(ny + 1):
+            if not _lagrangian(CJ[i, j]):
+                continue
+            nx_, ny_, ln, area, w = _geometry(nu, 1.0, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j],
+                                              0.0, 0.0, 0.0, 0.0)
+            if not _face(kind, tol, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
+                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, 0.0, FJ, i, j, ql, qr, out, res):
+                return False
+            vx = 0.5 * (FJ[i, j, F_ULX] + FJ[i, j, F_URX])
+            vy = 0.5 * (FJ[i, j, F_ULY] + FJ[i, j, F_URY])
+            for ii in (i, i + 1):
+                VX[ii, j] += vx
+                VY[ii, j] += vy
+                cnt[ii, j] += 1.0
+    for i in range(nx + 1):
+        for j in range(ny + 1):
+            if cnt[i, j] > 0.0:
+                VX[i, j] /= cnt[i, j]
+                VY[i, j] /= cnt[i, j]
+    # no motion through the fixed sides
+    for j in range(ny + 1):
+        if bc_kind[LEFT] != BC_FREE and bc_kind[LEFT] != BC_STRESS:
+            VX[0, j] = 0.0
+        if bc_kind[RIGHT] != BC_FREE and bc_kind[RIGHT] != BC_STRESS:
+            VX[nx, j] = 0.0
+    for i in range(nx + 1):
+        if bc_kind[BOTTOM] != BC_FREE and bc_kind[BOTTOM] != BC_STRESS:
+            VY[i, 0] = 0.0
+        if bc_kind[TOP] != BC_FREE and bc_kind[TOP] != BC_STRESS:
+            VY[i, ny] = 0.0
+    # redistribution along rows (x velocity) and columns (y velocity)
+    for j in range(ny + 1):
+        a = 0
+        for b in range(1, nx + 1):
+            if cnt[b, j] > 0.0 or b == nx:
+                for k in range(a + 1, b):
+                    span = X[b, j] - X[a, j]
+                    x = (X[k, j] - X[a, j]) / span if span != 0.0 else (k - a) / (b - a)
+                    VX[k, j] = VX[a, j] + x * (VX[b, j] - VX[a, j])
+                a = b
+    for i in range(nx + 1):
+        a = 0
+        for b in range(1, ny + 1):
+            if cnt[i, b] > 0.0 or b == ny:
+                for k in range(a + 1, b):
+                    span = Y[i, b] - Y[i, a]
+                    y = (Y[i, k] - Y[i, a]) / span if span != 0.0 else (k - a) / (b - a)
+                    VY[i, k] = VY[i, a] + y * (VY[i, b] - VY[i, a])
+                a = b
+    return True
+
+
+@njit(cache=True)
 def refresh_aux(mid, mats, W, aux):
     """p and a of every cell from its state (after set-up or a restart)."""
     nx = W.shape[0]
     ny = W.shape[1]
     for i in range(nx):
         for j in range(ny):
+            if mid[i, j] < 0:
+                continue
             p, a2, _ = eos_state(mats[mid[i, j]], W[i, j, RHO], W[i, j, RHO_STAR])
             aux[i, j, AUX_P] = p
             aux[i, j, AUX_A] = math.sqrt(a2)

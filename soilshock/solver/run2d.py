@@ -1,12 +1,13 @@
 """The 2D simulation (planar or axisymmetric): set-up on a structured grid, stepping.
 
-What exists: one structured block of one material on a rectangle (or on
-given nodes), initial states by rectangular regions, the five boundary kinds
-on the four sides, the three predictors, node motion prescribed as a
-velocity field (a fixed grid by default).  Not yet: several materials with
-Lagrangian interfaces between them, node motion that follows the material
-(free surfaces), output files and case files -- the steel rod striking sand
-(Fig. 4) needs these (docs/models.md, "Open issues").
+What exists: one structured grid on a rectangle (or on given nodes) whose
+cells hold one of several materials or void, initial states by rectangular
+regions, the five boundary kinds on the four sides, free surfaces where a
+material meets void, Lagrangian contacts between materials, the three
+predictors; the nodes fixed (``motion = "euler"``), moving with the material
+surfaces and redistributed between them (``"surfaces"``), or prescribed as a
+velocity field.  Not yet: output files and case files, second order, the
+rod-impact problem of Fig. 4 (docs/models.md, section 15).
 """
 
 from __future__ import annotations
@@ -41,8 +42,10 @@ class Region2D:
     x1: float
     y0: float
     y1: float
-    state: SideState
+    state: SideState | None
     direction: str = "x"
+    material: Material | None = None   # None: the simulation's material
+    void: bool = False                 # no material: free surfaces around it
 
     def cell_state(self, mat: Material) -> np.ndarray:
         st = self.state
@@ -75,6 +78,7 @@ class Simulation2D(StepLoop):
     adaptive_tolerance: float = 0.01
     node_velocity: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None
     nodes: tuple[np.ndarray, np.ndarray] | None = None   # given node positions instead of a rectangle
+    motion: str = "euler"                                # "euler" | "surfaces" (ignored with node_velocity)
 
     def __post_init__(self):
         if self.geometry not in GEOMETRIES_2D:
@@ -88,6 +92,8 @@ class Simulation2D(StepLoop):
                 raise ValueError(f"boundaries: side must be one of {', '.join(SIDES)}, got {side!r}")
             if b.kind not in BOUNDARIES:
                 raise ValueError(f"boundaries.{side}: kind must be one of {', '.join(BOUNDARIES)}, got {b.kind!r}")
+        if self.motion not in ("euler", "surfaces"):
+            raise ValueError(f"motion must be 'euler' or 'surfaces', got {self.motion!r}")
         self.nu = GEOMETRIES_2D[self.geometry]
         self._build()
 
@@ -113,7 +119,10 @@ class Simulation2D(StepLoop):
             vx, vy = self.node_velocity(X, Y)
             self.VX[...] = vx
             self.VY[...] = vy
-        self.mats = material_table([self.material])
+        self.materials = [self.material] + [r.material for r in self.regions
+                                             if r.material is not None and r.material is not self.material]
+        self.materials = [m for k, m in enumerate(self.materials) if m not in self.materials[:k]]
+        self.mats = material_table(self.materials)
         self.mid = np.zeros((nx, ny), dtype=np.int64)
         self.W = np.zeros((nx, ny, G2.NW))
         xc = 0.25 * (X[:-1, :-1] + X[1:, :-1] + X[1:, 1:] + X[:-1, 1:])
@@ -125,7 +134,14 @@ class Simulation2D(StepLoop):
                 reg = next((r for r in self.regions if r.x0 <= xc[i, j] < r.x1 and r.y0 <= yc[i, j] < r.y1), None)
                 if reg is None:
                     raise ValueError(f"cell ({i}, {j}) at ({xc[i, j]:.6g}, {yc[i, j]:.6g}) lies in no region")
-                self.W[i, j] = reg.cell_state(self.material)
+                if reg.void:
+                    self.mid[i, j] = -1
+                    continue
+                mat = reg.material or self.material
+                if reg.state is None:
+                    raise ValueError(f"region {reg}: a state is needed unless void = True")
+                self.mid[i, j] = self.materials.index(mat)
+                self.W[i, j] = reg.cell_state(mat)
         self.aux = np.zeros((nx, ny, G2.NAUX))
         self.cons = np.zeros((nx, ny, G2.NCONS))
         G2.conservative_from_primitive(self.nu, X, Y, self.W, self.cons)
@@ -140,6 +156,8 @@ class Simulation2D(StepLoop):
         self._sides = sides
         self.bc_kind = np.array([BOUNDARIES[b.kind] for b in sides], dtype=np.int64)
         self.bc_value = np.zeros(4)
+        self.CI, self.SI, self.VI, self.CJ, self.SJ, self.VJ = face_codes(self.mid, self.bc_kind)
+        self.node_count = np.zeros_like(X)
         self.kind = PREDICTORS[self.predictor]
         self.t = 0.0
         self.step = 0
@@ -155,15 +173,23 @@ class Simulation2D(StepLoop):
         return self.W.shape[0], self.W.shape[1]
 
     def stable_dt(self) -> float:
-        return G2.stable_dt(self.cfl, self.nu, self.X, self.Y, self.VX, self.VY, self.W, self.aux)
+        return G2.stable_dt(self.cfl, self.nu, self.X, self.Y, self.VX, self.VY, self.mid, self.W, self.aux)
 
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
         for k, b in enumerate(self._sides):
             self.bc_value[k] = -b.pressure(self.t + 0.5 * dt)
+        if self.motion == "surfaces" and self.node_velocity is None:
+            if not G2.surface_node_velocities(self.kind, self.adaptive_tolerance, self.nu, self.X, self.Y, self.mid,
+                                              self.mats, self.W, self.aux, self.CI, self.SI, self.VI, self.CJ,
+                                              self.SJ, self.VJ, self.bc_kind, self.bc_value, self.FI, self.FJ,
+                                              self.VX, self.VY, self.node_count, self.scratch):
+                raise SimulationError(f"a surface decay failed at step {self.step + 1}, t = {self.t:.6g} s",
+                                      step=self.step + 1, time=self.t, index=-1)
         status = G2.godunov2d_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.X, self.Y, self.VX,
-                                   self.VY, self.mid, self.mats, self.W, self.cons, self.aux, self.bc_kind,
-                                   self.bc_value, self.FI, self.FJ, self.scratch, self.diag)
+                                   self.VY, self.mid, self.mats, self.W, self.cons, self.aux, self.CI, self.SI,
+                                   self.VI, self.CJ, self.SJ, self.VJ, self.bc_value, self.FI, self.FJ,
+                                   self.scratch, self.diag)
         self.t += dt
         self.step += 1
         if status != G2.OK:
@@ -194,3 +220,46 @@ class Simulation2D(StepLoop):
         V = np.zeros(self.shape)
         G2.cell_volumes(self.nu, self.X, self.Y, V)
         return V
+
+
+def face_codes(mid: np.ndarray, bc_kind: np.ndarray):
+    """Face codes of godunov2d (FACE_FLOW ...) from the cells' materials (-1 void) and the sides' kinds.
+
+    Returns CI, SI, VI for the i-faces and CJ, SJ, VJ for the j-faces: the
+    code, the side of the medium at a boundary or free surface (+1 below/left
+    of the face) and the index of the face's value in bc_value (-1: none).
+    """
+    nx, ny = mid.shape
+    CI = np.full((nx + 1, ny), G2.FACE_NONE, dtype=np.int64)
+    SI = np.zeros((nx + 1, ny), dtype=np.int64)
+    VI = np.full((nx + 1, ny), -1, dtype=np.int64)
+    CJ = np.full((nx, ny + 1), G2.FACE_NONE, dtype=np.int64)
+    SJ = np.zeros((nx, ny + 1), dtype=np.int64)
+    VJ = np.full((nx, ny + 1), -1, dtype=np.int64)
+    free = BOUNDARIES["free"]
+
+    def code(C, S, V, f, a, b, side_lo, side_hi, k_lo, k_hi):
+        # a: the cell below/left of face f or None at the low side; b: above/right or None
+        if a is None or b is None:
+            cell, side, k = (b, -1, k_lo) if a is None else (a, 1, k_hi)
+            if mid[cell] >= 0:
+                C[f], S[f] = bc_kind[k], side
+                V[f] = k
+            return
+        ma, mb = mid[a], mid[b]
+        if ma < 0 and mb < 0:
+            return
+        if ma < 0 or mb < 0:
+            C[f], S[f] = free, (1 if mb < 0 else -1)
+            return
+        C[f] = G2.FACE_FLOW if ma == mb else G2.FACE_INTERFACE
+
+    for i in range(nx + 1):
+        for j in range(ny):
+            code(CI, SI, VI, (i, j), (i - 1, j) if i > 0 else None, (i, j) if i < nx else None,
+                 -1, 1, G2.LEFT, G2.RIGHT)
+    for i in range(nx):
+        for j in range(ny + 1):
+            code(CJ, SJ, VJ, (i, j), (i, j - 1) if j > 0 else None, (i, j) if j < ny else None,
+                 -1, 1, G2.BOTTOM, G2.TOP)
+    return CI, SI, VI, CJ, SJ, VJ

@@ -150,3 +150,43 @@ def test_bad_input_is_named():
     with pytest.raises(ValueError, match="boundaries"):
         Simulation2D("planar", TABLE1, (0, 1, 4), (0, 1, 4), [Region2D(-9, 9, -9, 9, LOW)],
                      boundaries={"north": Boundary("wall")})
+
+
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+@pytest.mark.parametrize("rear", ["side", "void"])
+def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor, rear):
+    """A steel rod striking the Table 1 medium, along x: motion = "surfaces" against 1D "redistribute".
+
+    The interface nodes move with the contact, the rod's rear (a free domain
+    side, or a face against void cells) with its free surface, and the other
+    nodes of each row in proportion between them and the fixed wall: the 1D
+    grid of blocks with Lagrangian ends.  The deviator comes from velocity
+    differences across a cell, which cancel in a nearly uniform rod: it is
+    compared at 1e-9 of its largest value, the rest at round-off.
+    """
+    steel = preset("steel")
+    rod, soil = SideState(7800.0, u=100.0), SideState(1000.0)
+    s1 = Simulation1D("planar", [Block(steel, -0.2, 0.0, 40, [Region(-0.2, 0, rod)], motion="redistribute"),
+                                 Block(TABLE1, 0.0, 0.4, 80, [Region(0, 0.4, soil)], motion="redistribute")],
+                      Boundary("free"), Boundary("wall"), predictor=predictor)
+    if rear == "side":
+        x0, skip, regions, left = -0.2, 0, [], Boundary("free")
+    else:
+        x0, skip, regions, left = -0.25, 10, [Region2D(-1, -0.2, -1, 1, None, void=True)], Boundary("wall")
+    regions += [Region2D(-0.2, 0, -1, 1, rod, material=steel), Region2D(0, 1, -1, 1, soil)]
+    s2 = Simulation2D("planar", TABLE1, (x0, 0.4, 120 + skip), (0.0, 0.01, 2), regions,
+                      boundaries={"left": left, "right": Boundary("wall")}, predictor=predictor, motion="surfaces")
+    rod_cells = s2.mid == s2.materials.index(steel)
+    m_rod = s2.cons[:, :, 0][rod_cells].sum()
+    for _ in range(300):
+        dt = s1.stable_dt()
+        s1.advance(dt)
+        s2.advance(dt)
+    for row in range(2):
+        W = s2.W[skip:, row]
+        assert np.max(np.abs(W[:, G2.RHO] - s1.W[:, 0])) <= 1e-13 * 7800.0
+        assert np.max(np.abs(W[:, G2.UX] - s1.W[:, 1])) <= 1e-12 * 100.0
+        assert np.max(np.abs(W[:, G2.SXX] - s1.W[:, 3])) <= 1e-9 * np.max(np.abs(s1.W[:, 3]))
+    assert np.max(np.abs(s2.X[skip:, 0] - s1.rf)) <= 1e-14
+    assert s1.rf[40] > 0.01  # the interface moved
+    assert s2.cons[:, :, 0][rod_cells].sum() == pytest.approx(m_rod, rel=1e-14)  # nothing crosses the surfaces
