@@ -57,3 +57,11 @@ def test_material_command_shows_and_draws_the_sand(tmp_path, capsys):
     assert (tmp_path / "sand.png").stat().st_size > 20_000
     assert main(["material", "soil", "--case", str(ROOT / "examples" / "explosion" / "sand_sphere.toml")]) == 0
     assert main(["material", "no-such"]) == 2
+
+
+def test_fig4_example_draws_the_contact_forces(tmp_path, capsys):
+    fig4 = _module(ROOT / "examples" / "rod_impact" / "fig4.py")
+    assert fig4.main(["--time", "1us", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "ratio 3.49" in out and "first force of the exact decay" in out
+    assert (tmp_path / "fig4_contact_force.png").stat().st_size > 10_000

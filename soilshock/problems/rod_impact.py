@@ -1,0 +1,125 @@
+"""The steel rod striking sand (the paper's Fig. 4), axisymmetric: its first microseconds.
+
+A flat-ended steel rod (20 mm diameter in the paper, 1000 mm long) strikes
+sand at rest. The paper gives no impact velocity (seed-notes: the group's
+experiments span 50-450 m/s); ``velocity`` sets it. One structured grid in
+(x, r): the rod for x < 0, r < R; void beside it; the sand for x > 0. The
+contact is a Lagrangian interface, and the rod's side and rear and the
+sand's surface are free surfaces (``motion = "surfaces"``).
+
+What this covers: the contact force from the first decay on, for each
+predictor, and the force from the stresses across the rod five diameters
+from its end (the paper's "inverse experiment" reading) -- the part of
+Fig. 4 where the paper reports that the linearized and nonlinear contact
+forces differ by more than 3x at t = 0 and agree by 2 us. What it does not
+cover yet: penetration beyond about a cell (the grid's redistribution
+concentrates the shear at the rod's edge in one row of sand cells;
+docs/models.md, section 15), and so the force maximum the paper compares
+with its experiment.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..materials import preset
+from ..riemann import SideState
+from ..solver import godunov2d as G2
+from ..solver.run1d import Boundary, SimulationError
+from ..solver.run2d import Region2D, Simulation2D
+
+
+@dataclass
+class RodImpact:
+    """The problem as data (SI units)."""
+
+    velocity: float = 200.0        # impact velocity [m/s] (at 200 m/s the two predictors' first forces differ 3.5x)
+    rod_radius: float = 0.010      # [m], the paper's 20 mm diameter
+    rod_length: float = 0.100      # modelled length [m]: waves from the rear return after 2 L / c = 34 us
+    sand_depth: float = 0.060      # [m] along the axis
+    sand_radius: float = 0.040     # [m]
+    cell: float = 0.5e-3           # cell size [m]
+    predictor: str = "nonlinear"
+    cfl: float = 0.5
+
+
+@dataclass
+class ForceHistory:
+    t: list[float] = field(default_factory=list)
+    contact: list[float] = field(default_factory=list)   # force on the rod's end face [N], compression > 0
+    section: list[float] = field(default_factory=list)   # force across the rod five diameters from its end [N]
+    penetration: list[float] = field(default_factory=list)  # displacement of the contact on the axis [m]
+    stopped: str | None = None   # why the run ended before t_end (the SimulationError's message), if it did
+
+
+def rod_impact_simulation(case: RodImpact) -> Simulation2D:
+    """The Simulation2D of the problem (x: the axis, y: the radius)."""
+    steel, sand = preset("steel"), preset("sand")
+    h = case.cell
+    nx_rod = round(case.rod_length / h)
+    nx_sand = round(case.sand_depth / h)
+    ny = round(case.sand_radius / h)
+    ny_rod = round(case.rod_radius / h)
+    if ny_rod < 2 or ny <= ny_rod:
+        raise ValueError(f"cell = {h:g} m: the rod needs at least 2 cells across its radius and the sand must "
+                         f"be wider than the rod (rod_radius {case.rod_radius:g} m, sand_radius "
+                         f"{case.sand_radius:g} m)")
+    x0 = -nx_rod * h
+    regions = [Region2D(x0 - 1, 0.0, -1.0, ny_rod * h, SideState(steel.reference_density, u=case.velocity), material=steel),
+               Region2D(x0 - 1, 0.0, ny_rod * h, 1.0, None, void=True),
+               Region2D(0.0, 1.0, -1.0, 1.0, SideState(sand.reference_density), material=sand)]
+    return Simulation2D("axisymmetric", sand, (x0, nx_sand * h, nx_rod + nx_sand), (0.0, ny * h, ny), regions,
+                        boundaries={"left": Boundary("free"), "right": Boundary("transmitting"),
+                                    "top": Boundary("transmitting")},
+                        predictor=case.predictor, cfl=case.cfl, motion="surfaces")
+
+
+def contact_force(sim: Simulation2D) -> float:
+    """Force of the sand on the rod's end face, 2 pi sum(-Sigma A) over the contact faces [N]."""
+    inter = sim.CI == G2.FACE_INTERFACE
+    return float(2.0 * math.pi * np.sum(-sim.FI[:, :, G2.F_SIGMA][inter] * sim.FI[:, :, G2.F_AREA][inter]))
+
+
+def section_force(sim: Simulation2D, x: float) -> float:
+    """Compressive force across the rod's cells whose column holds x: 2 pi sum(-sigma_xx y dy) [N]."""
+    steel_id = next(k for k, m in enumerate(sim.materials) if m.name == "steel")
+    xc, _ = sim.centres()
+    col = int(np.argmin(np.abs(xc[:, 0] - x)))
+    F = 0.0
+    for j in range(sim.shape[1]):
+        if sim.mid[col, j] != steel_id:
+            continue
+        y0 = 0.5 * (sim.Y[col, j] + sim.Y[col + 1, j])
+        y1 = 0.5 * (sim.Y[col, j + 1] + sim.Y[col + 1, j + 1])
+        sig_xx = sim.W[col, j, G2.SXX] - sim.aux[col, j, G2.AUX_P]
+        F += -sig_xx * 0.5 * (y1 * y1 - y0 * y0)
+    return 2.0 * math.pi * F
+
+
+def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistory:
+    """Run to t_end and record the forces after every ``every`` steps (and after the first).
+
+    A run that goes bad (the grid folds at the rod's edge once it has
+    penetrated about two cells) ends early: the history keeps what was
+    recorded and ``stopped`` says why, with the step and time.
+    """
+    sim = rod_impact_simulation(case)
+    i_contact = round(case.rod_length / case.cell)
+    x_section = -5.0 * 2.0 * case.rod_radius
+    hist = ForceHistory()
+
+    def record(s):
+        if s.step == 1 or s.step % every == 0:
+            hist.t.append(s.t)
+            hist.contact.append(contact_force(s))
+            hist.section.append(section_force(s, x_section))
+            hist.penetration.append(float(s.X[i_contact, 0]))
+
+    try:
+        sim.run(t_end, on_step=record)
+    except SimulationError as err:
+        hist.stopped = str(err)
+    return hist
