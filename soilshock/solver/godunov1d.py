@@ -119,9 +119,30 @@ def eos_state(mat, rho, rho_star):
     return p, longitudinal_speed2(mat, rho, c2), False
 
 
+@unmanaged
+def compacted_state(mat, M, volume, MR):
+    """A cell's (status, 1/M, rho, rho*, p, a^2, separated) from its mass, volume and M rho*.
+
+    The compaction memory rho* (transported as M rho*) never falls below the
+    density; the density must be positive and below the material's limit.
+    The 1D and 2D correctors both end here.
+    """
+    if not (M > 0.0):
+        return (ERR_DENSITY if math.isfinite(M) else ERR_NAN), 0.0, 0.0, 0.0, 0.0, 0.0, False
+    inv_M = 1.0 / M
+    rho = M / volume
+    if rho >= mat[L.RHO_MAX]:
+        return ERR_MAX_DENSITY, inv_M, rho, rho, 0.0, 0.0, False
+    rs = MR * inv_M
+    if rs < rho:
+        rs = rho
+    p, a2, sep = eos_state(mat, rho, rs)
+    return OK, inv_M, rho, rs, p, a2, sep
+
+
 @njit(cache=True)
 def refresh_aux(mid, mats, W, aux):
-    """p and a^2 of every cell from its state (after set-up or a restart)."""
+    """p and a of every cell from its state (after set-up or a restart)."""
     n = W.shape[0]
     cur = -1
     mat = mats[0]
@@ -316,6 +337,12 @@ def _general_decay(f, nk, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind, bc_
 
 
 @njit(cache=True, inline="always")
+def _side(Wc, auxc, i):
+    """(rho, u, sigma, rho*, a) of the state Wc[i] with its cached p and a in auxc[i]."""
+    return Wc[i, Q.RHO], Wc[i, Q.U], Wc[i, Q.S] - auxc[i, AUX_P], Wc[i, Q.RHO_STAR], auxc[i, AUX_A]
+
+
+@njit(cache=True, inline="always")
 def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind, bc_value, ql, qr, out):
     """Decay at face f: (acoustic, U, U_R, Sigma, flag) and the acoustic side scalars.
 
@@ -332,29 +359,13 @@ def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR,
         cl = f - 1
         cr = f
         if order == 2:
-            rl = SL[f, Q.RHO]
-            ul = SL[f, Q.U]
-            sl_face = SL[f, Q.S] - AL[f, AUX_P]
-            rsl = SL[f, Q.RHO_STAR]
-            al = AL[f, AUX_A]
-            rr = SR[f, Q.RHO]
-            ur = SR[f, Q.U]
-            sr_face = SR[f, Q.S] - AR[f, AUX_P]
-            rsr = SR[f, Q.RHO_STAR]
-            ar = AR[f, AUX_A]
+            rl, ul, sl_face, rsl, al = _side(SL, AL, f)
+            rr, ur, sr_face, rsr, ar = _side(SR, AR, f)
             sl = sl_face
             sr = sr_face
         else:
-            rl = W[cl, Q.RHO]
-            ul = W[cl, Q.U]
-            sl_face = W[cl, Q.S] - aux[cl, AUX_P]
-            rsl = W[cl, Q.RHO_STAR]
-            al = aux[cl, AUX_A]
-            rr = W[cr, Q.RHO]
-            ur = W[cr, Q.U]
-            sr_face = W[cr, Q.S] - aux[cr, AUX_P]
-            rsr = W[cr, Q.RHO_STAR]
-            ar = aux[cr, AUX_A]
+            rl, ul, sl_face, rsl, al = _side(W, aux, cl)
+            rr, ur, sr_face, rsr, ar = _side(W, aux, cr)
             sl = sl_face + equilibrium_shift(nu, rf[cl], rf[f], W[cl, Q.S], stt[cl], rf[f])
             sr = sr_face + equilibrium_shift(nu, rf[f], rf[f + 1], W[cr, Q.S], stt[cr], rf[f])
         if kind == LINEARIZED or jump_is_small(rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, tol):
@@ -500,20 +511,11 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
             MS = cons[i, 2] - dt * (fm * s_d - fm_l * s_l) + mu2dt * (err - theta / 3.0)
             MT = cons[i, 3] - dt * (fm * t_d - fm_l * t_l) + mu2dt * (ett - theta / 3.0)
             MR = cons[i, 4] - dt * (fm * rs_d - fm_l * rs_l)
-            if not (M1 > 0.0):
-                diag[0] = ERR_DENSITY if math.isfinite(M1) else ERR_NAN
+            st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, v_new, MR)
+            if st != OK:
+                diag[0] = st
                 diag[1] = i
-                return diag[0]
-            inv_M = 1.0 / M1
-            rho = M1 / v_new
-            if rho >= mat[L.RHO_MAX]:
-                diag[0] = ERR_MAX_DENSITY
-                diag[1] = i
-                return ERR_MAX_DENSITY
-            rs = MR * inv_M
-            if rs < rho:
-                rs = rho
-            p, a2, sep = eos_state(mat, rho, rs)
+                return st
             if sep:  # fractured: no shear strength, no shear stiffness
                 srr = 0.0
                 s_tt = 0.0

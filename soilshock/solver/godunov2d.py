@@ -47,9 +47,8 @@ from ..riemann.boundary import stress_boundary, wall_boundary
 from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
 from ..riemann.linearized import acoustic, linearized, tension_limit
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
-from .godunov1d import (ADAPTIVE, BC_FREE, BC_STRESS, BC_SYMMETRY, BC_TRANSMIT, BC_WALL, ERR_DECAY,
-                        ERR_DENSITY, ERR_MAX_DENSITY, ERR_NAN, ERR_TANGLED, OK, VOID_FRACTION, eos_state,
-                        jump_is_small)
+from .godunov1d import (ADAPTIVE, BC_FREE, BC_STRESS, BC_SYMMETRY, BC_TRANSMIT, BC_WALL, ERR_DECAY, ERR_NAN,
+                        ERR_TANGLED, OK, VOID_FRACTION, compacted_state, eos_state, jump_is_small)
 from .plasticity import radial_return
 
 # cell state W[i, j, k]
@@ -491,27 +490,17 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
             MSxy = cons[i, j, 5] + dt * dS2 + dtM0 * (mu2 * exy + wxy * (syy - sxx))
             MStt = cons[i, j, 6] + dt * dS3 + dtM0 * mu2 * (ett - theta / 3.0)
             MR = cons[i, j, 7] + dt * dR
-            if not (M1 > 0.0):
-                diag[0] = ERR_DENSITY if math.isfinite(M1) else ERR_NAN
-                diag[1] = i
-                diag[2] = j
-                return diag[0]
             if not (V1 > 0.0):
                 diag[0] = ERR_TANGLED
                 diag[1] = i
                 diag[2] = j
                 return ERR_TANGLED
-            inv_M = 1.0 / M1
-            rho = M1 / V1
-            if rho >= mat[L.RHO_MAX]:
-                diag[0] = ERR_MAX_DENSITY
+            st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, V1, MR)
+            if st != OK:
+                diag[0] = st
                 diag[1] = i
                 diag[2] = j
-                return ERR_MAX_DENSITY
-            rs = MR * inv_M
-            if rs < rho:
-                rs = rho
-            p, a2, sep = eos_state(mat, rho, rs)
+                return st
             if sep:  # fractured: no shear strength
                 nsxx = nsyy = nstt = nsxy = 0.0
             else:
@@ -634,24 +623,24 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
             VY[i, ny] = 0.0
     # redistribution along rows (x velocity) and columns (y velocity)
     for j in range(ny + 1):
-        a = 0
-        for b in range(1, nx + 1):
-            if cnt[b, j] > 0.0 or b == nx:
-                for k in range(a + 1, b):
-                    span = X[b, j] - X[a, j]
-                    x = (X[k, j] - X[a, j]) / span if span != 0.0 else (k - a) / (b - a)
-                    VX[k, j] = VX[a, j] + x * (VX[b, j] - VX[a, j])
-                a = b
+        _redistribute(X[:, j], VX[:, j], cnt[:, j])
     for i in range(nx + 1):
-        a = 0
-        for b in range(1, ny + 1):
-            if cnt[i, b] > 0.0 or b == ny:
-                for k in range(a + 1, b):
-                    span = Y[i, b] - Y[i, a]
-                    y = (Y[i, k] - Y[i, a]) / span if span != 0.0 else (k - a) / (b - a)
-                    VY[i, k] = VY[i, a] + y * (VY[i, b] - VY[i, a])
-                a = b
+        _redistribute(Y[i, :], VY[i, :], cnt[i, :])
     return True
+
+
+@njit(cache=True)
+def _redistribute(pos, vel, anchored):
+    """Along one grid line: velocities between anchors (anchored > 0, and both ends) in proportion to position."""
+    n = pos.shape[0] - 1
+    a = 0
+    for b in range(1, n + 1):
+        if anchored[b] > 0.0 or b == n:
+            span = pos[b] - pos[a]
+            for k in range(a + 1, b):
+                x = (pos[k] - pos[a]) / span if span != 0.0 else (k - a) / (b - a)
+                vel[k] = vel[a] + x * (vel[b] - vel[a])
+            a = b
 
 
 @njit(cache=True)
