@@ -5,7 +5,8 @@
 Runs soilshock.problems.rod_impact (axisymmetric 2D) with both predictors
 and draws the contact force on the rod's end against time, with the first
 decay's force of the exact elastoplastic solution at t = 0, and a close-up
-of the first 3 us.  Prints the forces and their ratio at chosen times (the
+of the first 3 us; writes forces_<predictor>.csv and the last fields as
+fields_<predictor>.h5 with fields_<predictor>.xmf (open that in ParaView).  Prints the forces and their ratio at chosen times (the
 paper: more than 3x apart at t = 0, equal by 2 us) and the wall times.
 The run stops by itself when the grid next to the rod's edge folds (about
 two cells of penetration; docs/models.md, section 15): what was recorded
@@ -22,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from soilshock.materials import preset
+from soilshock.io.fields2d import write_fields2d
 from soilshock.plot import save_figure
 from soilshock.problems.rod_impact import RodImpact, run_rod_impact
 from soilshock.riemann import SideState, solve
@@ -87,6 +89,13 @@ def main(argv=None) -> int:
     axes[0].legend(fontsize=8)
     save_figure(fig, out / "fig4_contact_force.png")
     print(f"wrote {out / 'fig4_contact_force.png'}")
+    for pred, hist in runs.items():
+        csv = out / f"forces_{pred}.csv"
+        np.savetxt(csv, np.column_stack([hist.t, hist.contact, hist.section, hist.penetration]), delimiter=",",
+                   header="t [s],contact force [N],section force [N],penetration [m]", comments="")
+        _, xmf = write_fields2d(hist.simulation, out / f"fields_{pred}.h5",
+                                attrs={"problem": "rod impact", "predictor": pred, "velocity_m_per_s": v})
+        print(f"wrote {csv} and {xmf}")
     return 0
 
 

@@ -53,6 +53,7 @@ class ForceHistory:
     section: list[float] = field(default_factory=list)   # force across the rod five diameters from its end [N]
     penetration: list[float] = field(default_factory=list)  # displacement of the contact on the axis [m]
     stopped: str | None = None   # why the run ended before t_end (the SimulationError's message), if it did
+    simulation: Simulation2D | None = field(default=None, repr=False)   # the run, as it ended
 
 
 def rod_impact_simulation(case: RodImpact) -> Simulation2D:
@@ -107,9 +108,10 @@ def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistor
     recorded and ``stopped`` says why, with the step and time.
     """
     sim = rod_impact_simulation(case)
+    hist_sim = sim
     i_contact = round(case.rod_length / case.cell)
     x_section = -5.0 * 2.0 * case.rod_radius
-    hist = ForceHistory()
+    hist = ForceHistory(simulation=hist_sim)
 
     def record(s):
         if s.step == 1 or s.step % every == 0:

@@ -65,3 +65,7 @@ def test_fig4_example_draws_the_contact_forces(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "ratio 3.49" in out and "first force of the exact decay" in out
     assert (tmp_path / "fig4_contact_force.png").stat().st_size > 10_000
+    for pred in ("nonlinear", "linearized"):
+        rows = np.loadtxt(tmp_path / f"forces_{pred}.csv", delimiter=",", skiprows=1)
+        assert rows.shape[1] == 4 and rows[-1, 0] > 0.9e-6
+        assert (tmp_path / f"fields_{pred}.xmf").read_text().count("<Attribute ") == 10
