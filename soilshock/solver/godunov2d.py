@@ -161,14 +161,15 @@ def _load(q, rho, un, ut, snn, snt, rs):
 
 @njit(cache=True)
 def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, length, area, w,
-              F, fi, fj, ql, qr, out, res):
+              dsl, dsr, F, fi, fj, ql, qr, out, res):
     """Decay, fluxes and contact at one face into F[fi, fj].
 
     (il, jl) is the cell below/left of the face, (ir, jr) the one above/right;
     ``bkind`` is the face code (see FACE_FLOW); at a boundary (bkind >= 0)
     ``side`` says where the medium lies (+1 below/left of the face, -1
     above/right, as in riemann/boundary.py) and the other cell is not read.
-    Returns False if the decay failed.
+    dsl, dsr shift the sides' normal stresses to the face (the equilibrium
+    reconstruction, :func:`radial_shift`).  Returns False if the decay failed.
     """
     if bkind >= 0:
         if side > 0:
@@ -183,11 +184,15 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
     rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, ir, jr, nx_, ny_, tx, ty)
     ml = mid[il, jl]
     mr = mid[ir, jr]
-    sigl = snl - pl
-    sigr = snr - pr
+    sigl_cell = snl - pl
+    sigr_cell = snr - pr
+    snl += dsl
+    snr += dsr
+    sigl = sigl_cell + dsl
+    sigr = sigr_cell + dsr
     material_surface = (bkind >= 0 and bkind != BC_TRANSMIT) or bkind == FACE_INTERFACE
     fast = bkind < 0 and kind != NONLINEAR and (
-        kind == LINEARIZED or jump_is_small(rl, unl, sigl, rsl, al, rr, unr, sigr, rsr, ar, tol))
+        kind == LINEARIZED or jump_is_small(rl, unl, sigl_cell, rsl, al, rr, unr, sigr_cell, rsr, ar, tol))
     if fast:
         U, sig, V, T, RL, RR, UR, flag = acoustic(
             rl, unl, utl, sigl, stl, al * al, mats[ml, L.SHEAR_MODULUS],
@@ -231,8 +236,8 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
         tau_f = T
     else:
         if fast:
-            rho_f, un_f, sig_f = acoustic_sample(w, U, UR, sig, rl, unl, sigl, sigl, al, mats[ml, L.RHO_MAX],
-                                                 rr, unr, sigr, sigr, ar, mats[mr, L.RHO_MAX])
+            rho_f, un_f, sig_f = acoustic_sample(w, U, UR, sig, rl, unl, sigl_cell, sigl, al, mats[ml, L.RHO_MAX],
+                                                 rr, unr, sigr_cell, sigr, ar, mats[mr, L.RHO_MAX])
         else:
             sample_decay(ql, qr, mats[ml], mats[mr], out, w, res)
             rho_f = res[FACE_RHO]
@@ -268,8 +273,23 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
 
 
 @njit(cache=True)
-def _face(kind, tol, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, ln, area, w, F, fi, fj,
-          ql, qr, out, res):
+def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
+    """Change of the normal stress from the centre of cell (i, j) to a face at radius y_face.
+
+    The 2D form of godunov1d.equilibrium_shift: at rest a radial
+    equilibrium has d sigma_yy / dy = (s_thth - s_yy) / y ((1.1), erratum 4);
+    extrapolating sigma_yy along it to the face (the face's normal stress
+    takes the part n_y^2) keeps such a state from creeping.  Planar: zero.
+    """
+    if nu == 0 or ny_ == 0.0:
+        return 0.0
+    yc = 0.25 * (Y[i, j] + Y[i + 1, j] + Y[i + 1, j + 1] + Y[i, j + 1])
+    return ny_ * ny_ * (W[i, j, STT] - W[i, j, SYY]) / yc * (y_face - yc)
+
+
+@njit(cache=True)
+def _face(kind, tol, nu, X, Y, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, ln, area, w,
+          y_face, F, fi, fj, ql, qr, out, res):
     """One face by its code: geometry into F[fi, fj], then the decay and fluxes (none between voids)."""
     F[fi, fj, F_NX] = nx_
     F[fi, fj, F_NY] = ny_
@@ -281,8 +301,11 @@ def _face(kind, tol, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir, jr, nx_,
             F[fi, fj, k] = 0.0
         return True
     bvalue = bc_value[Vi[fi, fj]] if Vi[fi, fj] >= 0 else 0.0
-    return face_flux(kind, tol, code, S[fi, fj], bvalue, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, ln, area,
-                     w, F, fi, fj, ql, qr, out, res)
+    side = S[fi, fj]
+    dsl = radial_shift(nu, X, Y, W, il, jl, ny_, y_face) if code < 0 or side > 0 else 0.0
+    dsr = radial_shift(nu, X, Y, W, ir, jr, ny_, y_face) if code < 0 or side < 0 else 0.0
+    return face_flux(kind, tol, code, side, bvalue, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, ln, area,
+                     w, dsl, dsr, F, fi, fj, ql, qr, out, res)
 
 
 @njit(cache=True)
@@ -371,8 +394,9 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
         for j in range(ny):
             nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1],
                                               VX[i, j], VY[i, j], VX[i, j + 1], VY[i, j + 1])
-            if not _face(kind, tol, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
-                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, w, FI, i, j, ql, qr, out, res):
+            if not _face(kind, tol, nu, X, Y, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
+                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1]), FI,
+                         i, j, ql, qr, out, res):
                 diag[0] = ERR_DECAY
                 diag[1] = i
                 diag[2] = j
@@ -383,8 +407,9 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
             nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j],
                                               VX[i, j], VY[i, j], VX[i + 1, j], VY[i + 1, j])
             # a -> b runs along +i: its clockwise normal points to -j
-            if not _face(kind, tol, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
-                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, -w, FJ, i, j, ql, qr, out, res):
+            if not _face(kind, tol, nu, X, Y, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
+                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j]), FJ,
+                         i, j, ql, qr, out, res):
                 diag[0] = ERR_DECAY
                 diag[1] = nx + 1 + i
                 diag[2] = j
@@ -413,7 +438,7 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
             yh2 = ys0[2] + h * vys[2]
             yh3 = ys0[3] + h * vys[3]
             A_h = polygon_volume(0, xh0, yh0, xh1, yh1, xh2, yh2, xh3, yh3)
-            V_h = polygon_volume(nu, xh0, yh0, xh1, yh1, xh2, yh2, xh3, yh3)
+            V0 = polygon_volume(nu, xs0[0], ys0[0], xs0[1], ys0[1], xs0[2], ys0[2], xs0[3], ys0[3])
             V1 = polygon_volume(nu, xs0[0] + dt * vxs[0], ys0[0] + dt * vys[0], xs0[1] + dt * vxs[1],
                                 ys0[1] + dt * vys[1], xs0[2] + dt * vxs[2], ys0[2] + dt * vys[2],
                                 xs0[3] + dt * vxs[3], ys0[3] + dt * vys[3])
@@ -478,7 +503,7 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
             eyy = gyy / A_h
             exy = 0.5 * (gxy + gyx) / A_h
             wxy = 0.5 * (gxy - gyx) / A_h   # spin: Jaumann rotation of the deviator
-            theta = div / V_h if nu == 1 else exx + eyy
+            theta = div / (0.5 * (V0 + V1)) if nu == 1 else exx + eyy   # the mean volume, as in 1D
             ett = theta - exx - eyy if nu == 1 else 0.0
             sxx = W[i, j, SXX]
             syy = W[i, j, SYY]
@@ -581,8 +606,9 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
                 continue
             nx_, ny_, ln, area, w = _geometry(nu, 1.0, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1],
                                               0.0, 0.0, 0.0, 0.0)
-            if not _face(kind, tol, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
-                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, 0.0, FI, i, j, ql, qr, out, res):
+            if not _face(kind, tol, nu, X, Y, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
+                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, 0.0, 0.5 * (Y[i, j] + Y[i, j + 1]), FI,
+                         i, j, ql, qr, out, res):
                 return False
             vx = 0.5 * (FI[i, j, F_ULX] + FI[i, j, F_URX])
             vy = 0.5 * (FI[i, j, F_ULY] + FI[i, j, F_URY])
@@ -596,8 +622,9 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
                 continue
             nx_, ny_, ln, area, w = _geometry(nu, 1.0, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j],
                                               0.0, 0.0, 0.0, 0.0)
-            if not _face(kind, tol, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
-                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, 0.0, FJ, i, j, ql, qr, out, res):
+            if not _face(kind, tol, nu, X, Y, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
+                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, 0.0, 0.5 * (Y[i, j] + Y[i + 1, j]), FJ,
+                         i, j, ql, qr, out, res):
                 return False
             vx = 0.5 * (FJ[i, j, F_ULX] + FJ[i, j, F_URX])
             vy = 0.5 * (FJ[i, j, F_ULY] + FJ[i, j, F_URY])

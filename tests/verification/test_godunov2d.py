@@ -58,30 +58,32 @@ def test_a_plane_problem_in_2d_is_the_1d_scheme_to_round_off(predictor, along):
     assert s1.W[:, 1].max() > 50.0  # the waves did run
 
 
-def test_an_axisymmetric_radial_problem_converges_to_the_1d_cylindrical_one():
-    """y = r, walls across x: the 2D axisymmetric scheme against the 1D cylindrical one.
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_an_axisymmetric_radial_problem_is_the_1d_cylindrical_scheme_to_round_off(predictor):
+    """y = r, walls across x: every column of the 2D axisymmetric run equals the 1D cylindrical one.
 
-    The 1D scheme reconstructs sigma_rr to its faces along the equilibrium
-    gradient (godunov1d.equilibrium_shift), the 2D one does not yet: the two
-    differ at first order, and the difference must halve with the cell size.
+    This holds with the 2D form of the equilibrium reconstruction
+    (godunov2d.radial_shift); without it the two differed at first order
+    (2.2 %, 1.2 %, 0.6 % in L1(u) at 100, 200, 400 cells).
     """
-    diffs = []
-    for n in (100, 200):
-        s1 = Simulation1D("cylindrical", [Block(TABLE1, 0.0, 2.0, n, [Region(0, 0.5, HIGH), Region(0.5, 2, LOW)])],
-                          Boundary("symmetry"), Boundary("wall"), predictor="linearized")
-        s2 = Simulation2D("axisymmetric", TABLE1, (0.0, 0.04, 2), (0.0, 2.0, n),
-                          [Region2D(-1, 1, 0, 0.5, HIGH, "y"), Region2D(-1, 1, 0.5, 2, LOW, "y")],
-                          boundaries={"top": Boundary("wall")}, predictor="linearized")
-        while s1.t < 0.4e-3:
-            dt = s1.stable_dt()
-            s1.advance(dt)
-            s2.advance(dt)
-        u1 = s1.W[:, 1]
-        u2 = s2.W[0, :, G2.UY]
-        assert np.max(np.abs(s2.W[0] - s2.W[1])) < 1e-9 * 1e8  # the columns stay equal
-        diffs.append(np.abs(u2 - u1).sum() / np.abs(u1).sum())
-    assert diffs[0] < 0.03
-    assert 1.6 < diffs[0] / diffs[1] < 2.4, diffs
+    n = 100
+    s1 = Simulation1D("cylindrical", [Block(TABLE1, 0.0, 2.0, n, [Region(0, 0.5, HIGH), Region(0.5, 2, LOW)])],
+                      Boundary("symmetry"), Boundary("wall"), predictor=predictor)
+    s2 = Simulation2D("axisymmetric", TABLE1, (0.0, 0.04, 2), (0.0, 2.0, n),
+                      [Region2D(-1, 1, 0, 0.5, HIGH, "y"), Region2D(-1, 1, 0.5, 2, LOW, "y")],
+                      boundaries={"top": Boundary("wall")}, predictor=predictor)
+    while s1.t < 0.4e-3:
+        dt = s1.stable_dt()
+        s1.advance(dt)
+        s2.advance(dt)
+    for col in range(2):
+        W = s2.W[col]
+        assert np.max(np.abs(W[:, G2.UY] - s1.W[:, 1])) <= 1e-11 * 100.0
+        assert np.max(np.abs(W[:, G2.RHO] - s1.W[:, 0])) <= 1e-13 * 1360.0
+        assert np.max(np.abs(W[:, G2.SYY] - s1.W[:, 3])) <= 1e-11 * 1e8
+        assert np.max(np.abs(W[:, G2.STT] - s1.stt)) <= 1e-11 * 1e8
+        assert np.max(np.abs(W[:, G2.UX])) < 1e-9
+    assert np.abs(s1.W[:, 1]).max() > 20.0
 
 
 def _skewed_nodes(nx, ny, Lx, Ly, y0=0.0):
