@@ -2,7 +2,9 @@
 
 The grid is one structured block of quadrilateral cells: nodes X[i, j],
 Y[i, j] (i = 0..nx along the first index, j = 0..ny), cell (i, j) between
-nodes (i, j), (i+1, j), (i+1, j+1), (i, j+1) (counter-clockwise).  In the
+nodes (i, j), (i+1, j), (i+1, j+1), (i, j+1) (counter-clockwise); each
+cell holds a material or void, and the face codes (FACE_FLOW ...) say which
+faces carry mass, which are contacts, free surfaces or boundaries.  In the
 axisymmetric problem (nu = 1) y is the radius and x the axis, as in (1.1);
 volumes and face areas are per radian: V = int y dA, a face of length L at
 mean radius y_f has area L y_f.  In the planar problem (nu = 0) the
@@ -17,7 +19,9 @@ One step from t^n to t^n + dt (the 1D scheme of godunov1d.py face by face):
    same decay kernels as in 1D give the contact U, Sigma, the shear V, T of
    (2.14) and the waves; the face moving with normal speed w sees the decay
    sampled on the ray xi = w (riemann/sample.py), the tangential velocity
-   and shear stress beyond or inside the shear waves u -/+ b.
+   and shear stress beyond or inside the shear waves u -/+ b.  In the
+   axisymmetric problem the normal stresses are first carried to the face
+   along the radial equilibrium gradient (radial_shift).
 2. **Fluxes.**  Through a face of mean area A moving with w: mass
    F_m = A rho_f (u_nf - w), momentum F_m u_f - A (sigma_f n + tau_f t);
    the swept volume is exact for nodes moving linearly in time, so a
@@ -30,8 +34,10 @@ One step from t^n to t^n + dt (the 1D scheme of godunov1d.py face by face):
    return to Y(p) (plasticity.radial_return, the 1D one); compaction
    memory rho* = max(rho*, rho).
 
-Node velocities are given per step (a fixed grid: zero).  Compiled without
-reference counting (kernel.py), like the 1D step.
+Node velocities are given to the step: zero (a fixed grid), a prescribed
+field, or from surface_node_velocities (the nodes of contacts and free
+surfaces follow the material, the others are redistributed).  Compiled
+without reference counting (kernel.py), like the 1D step.
 """
 
 from __future__ import annotations
