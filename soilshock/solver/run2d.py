@@ -199,8 +199,17 @@ class Simulation2D(StepLoop):
                                   f"t = {self.t:.6g} s", step=self.step, time=self.t, index=i)
 
     def _collapse(self, dt: float) -> SimulationError:
-        return SimulationError(f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) at "
-                               f"step {self.step}, t = {self.t:.6g} s", step=self.step, time=self.t, index=-1)
+        """The error for a collapsing step: names the smallest material cell (a folding grid shows there)."""
+        area = np.zeros(self.shape)
+        G2.cell_volumes(0, self.X, self.Y, area)
+        area = np.where(self.mid >= 0, area, np.inf)
+        i, j = np.unravel_index(int(np.argmin(area)), area.shape)
+        xc, yc = self.centres()
+        return SimulationError(
+            f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) at step {self.step}, "
+            f"t = {self.t:.6g} s; smallest cell ({i}, {j}) at ({xc[i, j]:.6g}, {yc[i, j]:.6g}) m, area "
+            f"{area[i, j]:.3g} m^2: the grid is folding there (node motion, or penetration at a corner)",
+            step=self.step, time=self.t, index=int(i))
 
     # ------------------------------------------------------------------ output
     def pressures(self) -> np.ndarray:

@@ -192,3 +192,19 @@ def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor,
     assert np.max(np.abs(s2.X[skip:, 0] - s1.rf)) <= 1e-14
     assert s1.rf[40] > 0.01  # the interface moved
     assert s2.cons[:, :, 0][rod_cells].sum() == pytest.approx(m_rod, rel=1e-14)  # nothing crosses the surfaces
+
+
+def test_a_2d_run_that_goes_bad_names_the_cell_the_step_and_the_time():
+    """Nodes driven to cross each other (a prescribed motion that folds the grid): the run stops, named."""
+    from soilshock.solver.run1d import SimulationError
+
+    def folding(X, Y):
+        return 3000.0 * np.sin(10 * np.pi * X) * np.sin(np.pi * Y / 0.1), 0.0 * X
+
+    sim = Simulation2D("planar", TABLE1, (0, 1, 40), (0, 0.1, 4), [Region2D(-9, 9, -9, 9, LOW)],
+                       node_velocity=folding, predictor="linearized")
+    with pytest.raises(SimulationError) as exc:
+        sim.run(1e-3)
+    msg = str(exc.value)
+    assert ("cell (" in msg or "face (" in msg) and "step" in msg and "t =" in msg
+    assert exc.value.step >= 1
