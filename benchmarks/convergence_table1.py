@@ -16,6 +16,7 @@ import numpy as np
 
 from soilshock.materials import preset
 from soilshock.riemann import SideState, solve
+from soilshock.solver.cross1d import CrossSimulation1D
 from soilshock.solver.run1d import Block, Region, Simulation1D
 
 
@@ -36,11 +37,7 @@ def main() -> None:
     exact = solve(left, right, m, m, "exact")
     schemes = [("godunov", p) for p in ("linearized", "nonlinear", "adaptive")]
     schemes += [("godunov2", p) for p in ("linearized", "nonlinear")]  # MUSCL-Hancock, order 2
-    try:
-        from soilshock.solver.cross1d import CrossSimulation1D  # noqa: F401
-        schemes.append(("cross", "-"))
-    except ImportError:
-        pass
+    schemes.append(("cross", "-"))
     print(f"{'scheme':8s} {'predictor':10s} {'cells':>6s} {'L1 u [m2/s]':>12s} {'L1 sigma [Pa m]':>16s} "
           f"{'order u':>8s} {'order sigma':>11s} {'wall s':>7s}")
     for scheme, pred in schemes:
@@ -48,8 +45,6 @@ def main() -> None:
         for n in cells:
             blocks = [Block(m, -1.0, 1.0, n, [Region(-1, 0, left), Region(0, 1, right)])]
             if scheme == "cross":
-                from soilshock.solver.cross1d import CrossSimulation1D
-
                 sim = CrossSimulation1D("planar", blocks)
             else:
                 sim = Simulation1D("planar", blocks, predictor=pred, order=2 if scheme == "godunov2" else 1)

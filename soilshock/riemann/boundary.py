@@ -23,6 +23,16 @@ from ..materials.eos import pressure_c2
 from ..materials.strength import longitudinal_speed2
 from . import state as Q
 from .dispatch import decay, LINEARIZED
+from .linearized import linearized
+
+# boundary kinds (kernel codes; the names are those of case files)
+WALL = 0
+FREE = 1
+STRESS = 2      # prescribed normal stress (a pressure history: sigma = -p(t))
+TRANSMIT = 3
+SYMMETRY = 4    # r = 0 of a cylinder or sphere, the axis in 2D: a wall
+BOUNDARY_KINDS = {"wall": WALL, "free": FREE, "pressure": STRESS, "transmitting": TRANSMIT,
+                  "symmetry": SYMMETRY}
 from .nonlinear import _max_density, _wave_speeds, density_at_stress, wave_function
 from .shear import shear_impedance
 
@@ -73,3 +83,23 @@ def wall_boundary(kind, q, m, mat, side, out):
     out[Q.OUT_U] = 0.0
     out[Q.OUT_UR] = 0.0
     out[Q.OUT_T] = 0.0
+
+
+@njit(cache=True)
+def boundary_decay(kind, bkind, q, work, mat, side, sigma_b, out):
+    """Decay at a boundary face of kind ``bkind`` (WALL ... SYMMETRY) for the medium's state q.
+
+    ``work`` is a state vector the wall's mirror (or, transmitting, the copy)
+    is built in; sigma_b the prescribed normal stress of a STRESS face.  The
+    1D and 2D schemes both call this.
+    """
+    if bkind == WALL or bkind == SYMMETRY:
+        wall_boundary(kind, q, work, mat, side, out)
+    elif bkind == FREE:
+        stress_boundary(kind, q, mat, side, 0.0, out)
+    elif bkind == STRESS:
+        stress_boundary(kind, q, mat, side, sigma_b, out)
+    else:  # transmitting: the acoustic decay with a copy of the state
+        for k in range(Q.NQ):
+            work[k] = q[k]
+        linearized(q, work, mat, mat, out)

@@ -143,20 +143,20 @@ from ..materials import material_table
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
 from ..materials.strength import longitudinal_speed2
+from ..riemann import boundary as B
 from ..riemann import state as Q
 from .geometry import cell_volume
 from .plasticity import radial_return_1d
 from .run1d import (Block, Boundary, SimulationError, StepLoop, check_run_options, initial_cell_states,
                     lay_out_blocks)
 
-# boundary kinds (kernel codes)
-BC_WALL = 0
-BC_FREE = 1
-BC_PRESSURE = 2
-BC_TRANSMIT = 3
-BC_SYMMETRY = 4
-BOUNDARIES = {"wall": BC_WALL, "free": BC_FREE, "pressure": BC_PRESSURE,
-              "transmitting": BC_TRANSMIT, "symmetry": BC_SYMMETRY}
+# boundary kinds (riemann/boundary.py)
+BC_WALL = B.WALL
+BC_FREE = B.FREE
+BC_PRESSURE = B.STRESS
+BC_TRANSMIT = B.TRANSMIT
+BC_SYMMETRY = B.SYMMETRY
+BOUNDARIES = B.BOUNDARY_KINDS
 
 # status codes (diag[0]); diag[1] is the cell (or node) index
 OK = 0

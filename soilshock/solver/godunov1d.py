@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from ..kernel import unmanaged
@@ -40,9 +39,10 @@ from ..materials import layout as L
 from ..materials.eos import pressure_c2, unloading_speed2
 from ..materials.strength import longitudinal_speed2
 from ..riemann import state as Q
-from ..riemann.boundary import stress_boundary, wall_boundary
+from ..riemann import boundary as B
+from ..riemann.boundary import boundary_decay
 from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
-from ..riemann.linearized import acoustic_contact, linearized, tension_limit
+from ..riemann.linearized import acoustic_contact, tension_limit
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
 from .geometry import cell_volume, swept_area
 from .plasticity import radial_return_1d
@@ -54,12 +54,12 @@ FIXED = 0
 LAGRANGE = 1
 REDISTRIBUTE = 2
 
-# boundary kinds
-BC_WALL = 0
-BC_FREE = 1
-BC_STRESS = 2     # prescribed normal stress (a pressure history: sigma = -p(t))
-BC_TRANSMIT = 3
-BC_SYMMETRY = 4   # r = 0 of a cylinder or sphere: a wall
+# boundary kinds (riemann/boundary.py)
+BC_WALL = B.WALL
+BC_FREE = B.FREE
+BC_STRESS = B.STRESS
+BC_TRANSMIT = B.TRANSMIT
+BC_SYMMETRY = B.SYMMETRY
 
 # status codes (diag[0]); diag[1] cell or face index
 OK = 0
@@ -302,8 +302,9 @@ def _load_side(Wc, i, ds, q):
 def _general_decay(f, nk, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind, bc_value, ql, qr, out):
     """Decay at face f by the solver nk into out (boundary forms at the end faces).
 
-    ql, qr receive the side states the decay saw (at an end face both are the
-    medium's own state).
+    ql, qr receive the side states the decay saw (at an end face ql is the
+    medium's state and qr the boundary form's work vector: at a transmitting
+    end, a copy of ql).
     """
     n = W.shape[0]
     if 0 < f < n:
@@ -323,17 +324,7 @@ def _general_decay(f, nk, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind, bc_
         _load_side(SR if f == 0 else SL, f, 0.0, ql)
     else:
         _load_side(W, c, equilibrium_shift(nu, rf[c], rf[c + 1], W[c, Q.S], stt[c], rf[f]), ql)
-    for k in range(Q.NQ):
-        qr[k] = ql[k]
-    k = bc_kind[b]
-    if k == BC_WALL or k == BC_SYMMETRY:
-        wall_boundary(nk, ql, qr, mat, side, out)
-    elif k == BC_FREE:
-        stress_boundary(nk, ql, mat, side, 0.0, out)
-    elif k == BC_STRESS:
-        stress_boundary(nk, ql, mat, side, bc_value[b], out)
-    else:  # transmitting: the decay with a copy of the state
-        linearized(ql, qr, mat, mat, out)
+    boundary_decay(nk, bc_kind[b], ql, qr, mat, side, bc_value[b], out)
 
 
 @njit(cache=True, inline="always")

@@ -49,11 +49,11 @@ from numba import njit
 from ..kernel import unmanaged
 from ..materials import layout as L
 from ..riemann import state as Q
-from ..riemann.boundary import stress_boundary, wall_boundary
+from ..riemann.boundary import boundary_decay
 from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
-from ..riemann.linearized import acoustic, linearized, tension_limit
+from ..riemann.linearized import acoustic, tension_limit
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
-from .godunov1d import (ADAPTIVE, BC_FREE, BC_STRESS, BC_SYMMETRY, BC_TRANSMIT, BC_WALL, ERR_DECAY, ERR_NAN,
+from .godunov1d import (ADAPTIVE, BC_FREE, BC_STRESS, BC_TRANSMIT, ERR_DECAY, ERR_NAN,
                         ERR_TANGLED, OK, VOID_FRACTION, compacted_state, eos_state, jump_is_small)
 from .plasticity import radial_return
 
@@ -215,17 +215,7 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
         else:
             q = ql if side > 0 else qr
             other = qr if side > 0 else ql
-            mat = mats[ml]
-            if bkind == BC_WALL or bkind == BC_SYMMETRY:
-                wall_boundary(nk, q, other, mat, side, out)
-            elif bkind == BC_FREE:
-                stress_boundary(nk, q, mat, side, 0.0, out)
-            elif bkind == BC_STRESS:
-                stress_boundary(nk, q, mat, side, bvalue, out)
-            else:  # transmitting: the decay with a copy of the state
-                for k in range(Q.NQ):
-                    other[k] = q[k]
-                linearized(ql, qr, mat, mat, out)
+            boundary_decay(nk, bkind, q, other, mats[ml], side, bvalue, out)  # transmitting: other = q
         U = out[Q.OUT_U]
         sig = out[Q.OUT_SIGMA]
         V = out[Q.OUT_V]
@@ -315,6 +305,35 @@ def _face(kind, tol, nu, X, Y, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir
 
 
 @njit(cache=True)
+def _i_face(kind, tol, nu, dt, moving, X, Y, VX, VY, C, S, Vi, bc_value, mats, mid, W, aux, F, i, j,
+            ql, qr, out, res):
+    """The i-face (i, j), from node (i, j) to (i, j+1), n towards +i: its half-step geometry, then _face.
+
+    ``moving`` False: the face on the current grid, at rest (the decays the
+    node velocities come from).
+    """
+    nx = W.shape[0]
+    vxa, vya, vxb, vyb = (VX[i, j], VY[i, j], VX[i, j + 1], VY[i, j + 1]) if moving else (0.0, 0.0, 0.0, 0.0)
+    nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1], vxa, vya, vxb, vyb)
+    return _face(kind, tol, nu, X, Y, C, S, Vi, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
+                 i if i < nx else nx - 1, j, nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1]), F, i, j,
+                 ql, qr, out, res)
+
+
+@njit(cache=True)
+def _j_face(kind, tol, nu, dt, moving, X, Y, VX, VY, C, S, Vi, bc_value, mats, mid, W, aux, F, i, j,
+            ql, qr, out, res):
+    """The j-face (i, j), from node (i, j) to (i+1, j), n towards +j (see _i_face)."""
+    ny = W.shape[1]
+    vxa, vya, vxb, vyb = (VX[i, j], VY[i, j], VX[i + 1, j], VY[i + 1, j]) if moving else (0.0, 0.0, 0.0, 0.0)
+    nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j], vxa, vya, vxb, vyb)
+    # a -> b runs along +i: its clockwise normal points to -j
+    return _face(kind, tol, nu, X, Y, C, S, Vi, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
+                 i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j]), F, i, j,
+                 ql, qr, out, res)
+
+
+@njit(cache=True)
 def _geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
     """Half-step normal (left of a -> b turned clockwise), length, mean area, swept volume, normal speed.
 
@@ -398,11 +417,8 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
     # i-faces: from node (i, j) to (i, j+1); n points to +i
     for i in range(nx + 1):
         for j in range(ny):
-            nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1],
-                                              VX[i, j], VY[i, j], VX[i, j + 1], VY[i, j + 1])
-            if not _face(kind, tol, nu, X, Y, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
-                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1]), FI,
-                         i, j, ql, qr, out, res):
+            if not _i_face(kind, tol, nu, dt, True, X, Y, VX, VY, CI, SI, VI, bc_value, mats, mid, W, aux, FI, i, j,
+                           ql, qr, out, res):
                 diag[0] = ERR_DECAY
                 diag[1] = i
                 diag[2] = j
@@ -410,12 +426,8 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
     # j-faces: from node (i, j) to (i+1, j); n points to +j
     for i in range(nx):
         for j in range(ny + 1):
-            nx_, ny_, ln, area, w = _geometry(nu, dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j],
-                                              VX[i, j], VY[i, j], VX[i + 1, j], VY[i + 1, j])
-            # a -> b runs along +i: its clockwise normal points to -j
-            if not _face(kind, tol, nu, X, Y, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
-                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j]), FJ,
-                         i, j, ql, qr, out, res):
+            if not _j_face(kind, tol, nu, dt, True, X, Y, VX, VY, CJ, SJ, VJ, bc_value, mats, mid, W, aux, FJ, i, j,
+                           ql, qr, out, res):
                 diag[0] = ERR_DECAY
                 diag[1] = nx + 1 + i
                 diag[2] = j
@@ -610,11 +622,8 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
         for j in range(ny):
             if not _lagrangian(CI[i, j]):
                 continue
-            nx_, ny_, ln, area, w = _geometry(nu, 1.0, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1],
-                                              0.0, 0.0, 0.0, 0.0)
-            if not _face(kind, tol, nu, X, Y, CI, SI, VI, bc_value, mats, mid, W, aux, i - 1 if i > 0 else 0, j,
-                         i if i < nx else nx - 1, j, nx_, ny_, ln, area, 0.0, 0.5 * (Y[i, j] + Y[i, j + 1]), FI,
-                         i, j, ql, qr, out, res):
+            if not _i_face(kind, tol, nu, 1.0, False, X, Y, VX, VY, CI, SI, VI, bc_value, mats, mid, W, aux, FI, i,
+                           j, ql, qr, out, res):
                 return False
             vx = 0.5 * (FI[i, j, F_ULX] + FI[i, j, F_URX])
             vy = 0.5 * (FI[i, j, F_ULY] + FI[i, j, F_URY])
@@ -626,11 +635,8 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
         for j in range(ny + 1):
             if not _lagrangian(CJ[i, j]):
                 continue
-            nx_, ny_, ln, area, w = _geometry(nu, 1.0, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j],
-                                              0.0, 0.0, 0.0, 0.0)
-            if not _face(kind, tol, nu, X, Y, CJ, SJ, VJ, bc_value, mats, mid, W, aux, i, j - 1 if j > 0 else 0,
-                         i, j if j < ny else ny - 1, -nx_, -ny_, ln, area, 0.0, 0.5 * (Y[i, j] + Y[i + 1, j]), FJ,
-                         i, j, ql, qr, out, res):
+            if not _j_face(kind, tol, nu, 1.0, False, X, Y, VX, VY, CJ, SJ, VJ, bc_value, mats, mid, W, aux, FJ, i,
+                           j, ql, qr, out, res):
                 return False
             vx = 0.5 * (FJ[i, j, F_ULX] + FJ[i, j, F_URX])
             vy = 0.5 * (FJ[i, j, F_ULY] + FJ[i, j, F_URY])

@@ -17,14 +17,14 @@ import numpy as np
 from ..materials import Material, material_table
 from ..riemann import SideState
 from ..riemann import state as Q
+from ..riemann.boundary import BOUNDARY_KINDS as BOUNDARIES
 from ..riemann.dispatch import KERNEL_SOLVERS
 from . import godunov1d as G
 from .geometry import GEOMETRIES, cell_volume
 
 PREDICTORS = {**KERNEL_SOLVERS, "adaptive": G.ADAPTIVE}
 MOTIONS = {"euler": G.FIXED, "lagrange": G.LAGRANGE, "redistribute": G.REDISTRIBUTE}
-BOUNDARIES = {"wall": G.BC_WALL, "free": G.BC_FREE, "pressure": G.BC_STRESS,
-              "transmitting": G.BC_TRANSMIT, "symmetry": G.BC_SYMMETRY}
+
 
 
 class SimulationError(RuntimeError):
