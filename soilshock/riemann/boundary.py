@@ -23,7 +23,7 @@ from ..materials.eos import pressure_c2
 from ..materials.strength import longitudinal_speed2
 from . import state as Q
 from .dispatch import decay, LINEARIZED
-from .linearized import linearized
+from .linearized import acoustic_density, linearized
 
 # boundary kinds (kernel codes; the names are those of case files)
 WALL = 0
@@ -53,10 +53,7 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
     if kind == LINEARIZED:
         z = rho * math.sqrt(a2)
         U = q[Q.U] + side * (sigma_b - sig0) / z if z > 0.0 else q[Q.U]
-        R = rho * math.exp(min((sig0 - sigma_b) / (rho * a2), 700.0)) if a2 > 0.0 else rho
-        rmax = mat[L.RHO_MAX]
-        if rmax > rho:
-            R = min(R, rho + (rmax - rho) * (1.0 - 1e-6))
+        R = acoustic_density(rho, a2, sig0, sigma_b, mat[L.RHO_MAX])
         head = q[Q.U] - side * math.sqrt(a2)
         tail = head
     else:
