@@ -54,8 +54,15 @@ def acoustic_contact(ul, sigl, zl, ur, sigr, zr, lim):
     """
     z = zl + zr
     if z > 0.0:
-        sig = (zl * sigr + zr * sigl + zl * zr * (ur - ul)) / z
-        U = (zl * ul + zr * ur + sigr - sigl) / z
+        # (zl sigr + zr sigl + zl zr (ur - ul)) / z and (zl ul + zr ur + sigr - sigl) / z as means
+        # plus jump terms: a uniform state is its own decay to the last bit (as a rigid wall's
+        # mirror decay gives it; else a state at rest between walls gets round-off forces), and
+        # mirrored states give mirrored answers bit for bit
+        dsig = sigr - sigl
+        du = ur - ul
+        dz = 0.5 * (zl - zr)
+        sig = 0.5 * (sigl + sigr) + (zl * zr * du + dz * dsig) / z
+        U = 0.5 * (ul + ur) + (dsig - dz * du) / z
     else:  # two media without stiffness: nothing propagates
         sig = 0.5 * (sigl + sigr)
         U = 0.5 * (ul + ur)

@@ -64,7 +64,7 @@ from numba import njit
 from ..materials import layout as L
 from ..materials.eos import pressure_c2, separation_density, unloading_speed2
 from . import state as Q
-from .linearized import tension_limit
+from .linearized import acoustic_contact, tension_limit
 from .shear import shear_decay, shear_impedance
 
 # 4-point Gauss-Legendre on [-1, 1]
@@ -631,6 +631,182 @@ def _result(ul, ur, vl, vr, taul, taur, mul, mur, left, right, pl, pr, flag):
     return U, V, T, UR, lh, lt, rh, rt
 
 
+# --------------------------------------------------------------------------
+# The fast path: Newton on the two contact densities.
+#
+# The contact equations are two in the densities R1, R2 next to the contact,
+#
+#     G(R1, R2) = Sigma_1(R1) - Sigma_2(R2) = 0        (the stress is continuous)
+#     F(R1, R2) = u2 - u1 + f1(R1) + f2(R2) = 0        (2.13)
+#
+# and Newton's method on both at once needs no inversion of a wave path: an
+# iteration is one evaluation of each path (independent, so the processor
+# overlaps them) and its wave function.  From the acoustic densities it
+# converges quadratically; most faces of a smooth flow are then done after
+# one evaluation: the Newton step from it is accepted unevaluated when the
+# quadratic terms of the paths' models there are well inside the tolerances
+# (see ACCEPT).  It declines -- and the solver below starts afresh -- where
+# the contact may carry the tension limit (separation), an iterate leaves the
+# densities the paths allow, or it does not converge in MAX_CONTACT steps.
+# Tolerances are those of the solver below: F to REL_TOL * uscale, each
+# side's stress to its inversion tolerance REL_TOL (|sigma_k| + rho_k a_k^2)
+# of Sigma, which is the softer side's stress (their mean for sides of like
+# stiffness).
+#
+# Accepting a step unevaluated.  Each path is modelled to second order about
+# its last point P, Sigma_k(R + d) = Sigma_k - a^2 d - (a^2)' d^2/2 and
+# f_k(R + d) = f_k + f_k' d + f_k'' d^2/2, the second derivatives being the
+# secants of a^2 and f_k' through an earlier point of the same smooth piece of
+# the wave (the initial state at first, with the slope of its branch).  The
+# end of the step is accepted when the quadratic terms of both sides are
+# below ACCEPT times the tolerances, and its values are the linear model's
+# (a^2 too, by its secant: it sets the speed of a fan's tail).
+# The model is not trusted -- the step is evaluated -- where a wave may change
+# its smooth piece between these points: it crosses its initial density
+# (rarefaction/shock; loading/unloading at rho_k = rho*_k), the compaction
+# memory rho*_k, or comes near the tension cut-off (p_cut, where c^2 jumps to
+# 0).  A kink the model cannot see is a knot of a tabulated loading curve (a
+# jump of dc^2/drho): there the secant averages the curvatures on both sides,
+# which ACCEPT leaves room for.
+# --------------------------------------------------------------------------
+MAX_CONTACT = 6
+ACCEPT = 0.25
+
+
+@njit(cache=True, inline="always")
+def _model_terms(mat, side, R, a2, df, prev, d):
+    """Quadratic terms (of Sigma_k, of f_k) of the path's model for the step d from R (inf: no model).
+
+    prev = (R', a^2(R'), f_k'(R')) an earlier point; see the notes above.
+    """
+    rho_k, s_k, rs_k, sig0, a20, rmax, a2x = side
+    Rp, a2p, dfp = prev
+    Rn = R + d
+    expands = R < rho_k
+    if R == rho_k or R == Rp or (Rn < rho_k) != expands or (Rp != rho_k and (Rp < rho_k) != expands):
+        return math.inf, math.inf  # rarefaction and shock, loading and unloading meet at rho_k
+    if (Rp < rs_k) != (R < rs_k) or (Rn < rs_k) != (R < rs_k):
+        return math.inf, math.inf  # the wave reaches the loading curve (or leaves it) in between
+    if mat[L.P_CUT] > -L.NO_BOUND:
+        mu43 = 4.0 * mat[L.SHEAR_MODULUS] / 3.0
+        if not (a2 > mu43 / R and a2p > mu43 / Rp):
+            return math.inf, math.inf  # at the cut-off
+        if d < 0.0:  # expanding: p falls by c^2 |d| < a^2 |d|
+            p = pressure_c2(mat, R, rs_k)[0]
+            if p - mat[L.P_CUT] <= 2.0 * a2 * abs(d):
+                return math.inf, math.inf
+    h = 0.5 * d * d / (R - Rp)
+    return abs((a2 - a2p) * h), abs((df - dfp) * h)
+
+
+@njit(cache=True, inline="always")
+def _contact_newton(ul, ur, matl, matr, left, right, twin, lim, sig, a2bl, a2br, ftol):
+    """The fast path (see the notes above): (ok, Sigma, point_l, point_r, evaluations).
+
+    ``sig`` is the acoustic Sigma, a2bl and a2br the a^2 of the branches
+    its waves leave the initial states by.
+    """
+    rl, sl, rsl, sig_l0, a2l0, rmaxl, _ = left
+    rr, sr, rsr, sig_r0, a2r0, rmaxr, _ = right
+    pl = (rl, sig_l0, a2l0, 0.0)
+    pr = (rr, sig_r0, a2r0, 0.0)
+    if not (sig < lim and a2bl > 0.0 and a2br > 0.0):
+        return False, sig, pl, pr, 0
+    tol_l = REL_TOL * (abs(sig_l0) + rl * a2l0)
+    tol_r = REL_TOL * (abs(sig_r0) + rr * a2r0)
+    stol = min(tol_l, tol_r)
+    # Sigma: the softer side's, each point then within its tolerance of it if
+    # |G| <= gtol; between sides of like stiffness their mean (a choice by the
+    # smaller tolerance would flip with round-off there, and Sigma with it, by
+    # up to the tolerance)
+    if tol_l <= 0.5 * tol_r:
+        wl = 1.0
+        gtol = tol_r
+    elif tol_r <= 0.5 * tol_l:
+        wl = 0.0
+        gtol = tol_l
+    else:
+        wl = 0.5
+        gtol = 2.0 * stol
+    if abs(sig - sig_l0) <= tol_l and abs(sig - sig_r0) <= tol_r:
+        # the states differ by round-off: the linear waves of _wave_at (their
+        # second-order error is far below the tolerance), with the slopes of their branches
+        zl = rl * math.sqrt(a2bl)
+        zr = rr * math.sqrt(a2br)
+        sn = acoustic_contact(ul, sig_l0, zl, ur, sig_r0, zr, lim)[1]
+        if ((sn > sig_l0) == (sig > sig_l0) and (sn > sig_r0) == (sig > sig_r0) and sn < lim
+                and abs(sn - sig_l0) <= tol_l and abs(sn - sig_r0) <= tol_r):
+            pl = (rl + (sig_l0 - sn) / a2bl, sn, a2bl, (sig_l0 - sn) / zl)
+            pr = (rr + (sig_r0 - sn) / a2br, sn, a2br, (sig_r0 - sn) / zr)
+            return True, sn, pl, pr, 1
+    RL = rl + (sig_l0 - sig) / a2bl
+    RR = rr + (sig_r0 - sig) / a2br
+    prev_l = (rl, a2bl, math.sqrt(a2bl) / rl)
+    prev_r = (rr, a2br, math.sqrt(a2br) / rr)
+    for it in range(1, MAX_CONTACT + 1):
+        if not (1e-12 * rl < RL < rmaxl and 1e-12 * rr < RR < rmaxr):
+            break
+        sL, a2L = path_stress(matl, rl, sl, rsl, RL)
+        pl, dfl = _wave_point(matl, left, RL, sL, a2L, pl)
+        if twin:
+            sR, a2R, pr, dfr = sL, a2L, pl, dfl
+        else:
+            sR, a2R = path_stress(matr, rr, sr, rsr, RR)
+            pr, dfr = _wave_point(matr, right, RR, sR, a2R, pr)
+        sig = wl * sL + (1.0 - wl) * sR
+        if not sig < lim:
+            break
+        F = ur - ul + pl[3] + pr[3]
+        G = sL - sR
+        if abs(F) <= ftol and abs(G) <= gtol:
+            return True, sig, pl, pr, it
+        if twin:
+            if not dfl > 0.0:
+                break
+            dL = -0.5 * F / dfl
+            dR = dL
+        else:
+            det = -a2L * dfr - a2R * dfl
+            if not det < 0.0:
+                break
+            dL = (a2R * F - G * dfr) / det
+            dR = (a2L * F + G * dfl) / det
+        qsl, qfl = _model_terms(matl, left, RL, a2L, dfl, prev_l, dL)
+        if twin:
+            qsr, qfr = qsl, qfl
+        else:
+            qsr, qfr = _model_terms(matr, right, RR, a2R, dfr, prev_r, dR)
+        if qsl + qsr <= ACCEPT * stol and qfl + qfr <= ACCEPT * ftol:
+            sn = wl * (sL - a2L * dL) + (1.0 - wl) * (sR - a2R * dR)
+            if sn < lim:
+                # a^2 by its secant too (it sets the fan's tail speed): its error is second order
+                pl = (RL + dL, sn, a2L + (a2L - prev_l[1]) / (RL - prev_l[0]) * dL, pl[3] + dfl * dL)
+                if twin:
+                    pr = pl
+                else:
+                    pr = (RR + dR, sn, a2R + (a2R - prev_r[1]) / (RR - prev_r[0]) * dR, pr[3] + dfr * dR)
+                return True, sn, pl, pr, it
+        prev_l = (RL, a2L, dfl)
+        prev_r = (RR, a2R, dfr)
+        RL += dL
+        RR += dR
+    return False, sig, pl, pr, 0
+
+
+@njit(cache=True, inline="always")
+def linear_waves_suffice(sigl, rl, al, sigr, rr, ar, sig):
+    """The contact stress sig is within the inversion tolerance of both sides' stresses (a = longitudinal speed).
+
+    Then this decay takes both waves as linear (_wave_at): the acoustic
+    decay with contact stress sig is this one to its tolerance, and a scheme
+    may take it instead (from values it has at hand).  The branch a wave
+    leaves its state by (loading or unloading at rho = rho*) then changes U
+    and the densities by less than the tolerance too.
+    """
+    return (abs(sig - sigl) <= REL_TOL * (abs(sigl) + rl * al * al)
+            and abs(sig - sigr) <= REL_TOL * (abs(sigr) + rr * ar * ar))
+
+
 @njit(cache=True)
 def nonlinear(ql, qr, matl, matr, out):
     """Nonlinear decay (2.10)-(2.14) of the discontinuity between ``ql`` and ``qr``.
@@ -668,18 +844,22 @@ def nonlinear(ql, qr, matl, matr, out):
     zl = rl * math.sqrt(a2l)
     zr = rr * math.sqrt(a2r)
     zsum = zl + zr
-    if zsum > 0.0:
-        sig = (zl * sig_r0 + zr * sig_l0 + zl * zr * (ur - ul)) / zsum
-    else:
-        sig = 0.5 * (sig_l0 + sig_r0)
-    if sig > lim:
-        sig = lim
+    sig = acoustic_contact(ul, sig_l0, zl, ur, sig_r0, zr, lim)[1]  # at most lim
     left = _side(matl, ql, pl0, c2l, sig > sig_l0)
     right = _side(matr, qr, pr0, c2r, sig > sig_r0)
     pscale = abs(sig_l0) + abs(sig_r0) + rl * a2l + rr * a2r
     uscale = abs(ul) + abs(ur) + math.sqrt(a2l) + math.sqrt(a2r)
     init_l = (rl, sig_l0, a2l, 0.0)
     init_r = (rr, sig_r0, a2r, 0.0)
+    ok, fsig, fpl, fpr, fit = _contact_newton(ul, ur, matl, matr, left, right, twin, lim, sig,
+                                              _branch_slope(matl, left, sig > sig_l0),
+                                              _branch_slope(matr, right, sig > sig_r0), REL_TOL * uscale)
+    if ok:
+        U, V, T, UR, lh, lt, rh, rt = _result(ul, ur, ql[Q.V], qr[Q.V], ql[Q.TAU], qr[Q.TAU],
+                                              matl[L.SHEAR_MODULUS], matr[L.SHEAR_MODULUS], left, right,
+                                              fpl, fpr, Q.FLAG_OK)
+        Q.store_result(out, U, fsig, V, T, fpl[0], fpr[0], UR, lh, lt, rh, rt, Q.FLAG_OK, fit)
+        return
     # Newton from the acoustic guess, keeping the bracket the signs of F give
     # (F decreases with Sigma).  Each iterate is taken where the left path
     # puts it: the Newton step in Sigma is turned into one of the left density

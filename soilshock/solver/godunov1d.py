@@ -43,6 +43,7 @@ from ..riemann import boundary as B
 from ..riemann.boundary import boundary_decay
 from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
 from ..riemann.linearized import acoustic_contact, tension_limit
+from ..riemann.nonlinear import linear_waves_suffice
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
 from .geometry import cell_volume, swept_area
 from .plasticity import radial_return_1d
@@ -182,6 +183,24 @@ def jump_is_small(rl, ul, sl, rsl, al, rr, ur, sr, rsr, ar, tol):
     if a <= 0.0:
         return False
     return abs(sr - sl) / (rho * a * a) < tol and abs(ur - ul) / a < tol and abs(rsr - rsl) / rho < tol
+
+
+@njit(cache=True, inline="always")
+def acoustic_is_taken(kind, tol, rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, sl, sr, sig, flag):
+    """Does predictor ``kind`` take the acoustic decay (contact stress sig, flag) at an interior face?
+
+    The side scalars are those of :func:`jump_is_small` (sigma at the cells)
+    and sl, sr the stresses the decay saw.  Linearized: always; adaptive:
+    where the jump is small; nonlinear (and adaptive): where the acoustic
+    decay is the nonlinear one to that solver's tolerance, both waves being
+    linear to it -- the faces of uniform and nearly uniform flow, which then
+    cost what the linearized predictor costs.
+    """
+    if kind == LINEARIZED:
+        return True
+    if kind == ADAPTIVE and jump_is_small(rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, tol):
+        return True
+    return flag == Q.FLAG_OK and linear_waves_suffice(sl, rl, al, sr, rr, ar, sig)
 
 
 @njit(cache=True)
@@ -337,8 +356,8 @@ def _side(Wc, auxc, i):
 def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind, bc_value, ql, qr, out):
     """Decay at face f: (acoustic, U, U_R, Sigma, flag) and the acoustic side scalars.
 
-    Interior faces with the linearized predictor, or the adaptive one on a
-    small jump, take the acoustic contact from the cells' cached p and a
+    Interior faces where the predictor takes the acoustic decay
+    (:func:`acoustic_is_taken`) get it from the cells' cached p and a
     (``acoustic`` True; the side scalars rho, u, sigma at the cell, sigma at
     the face, a follow, for sampling).  Every other face (the nonlinear
     decay, boundary forms) fills out, ql and qr.  Order 1 reads the cells
@@ -346,7 +365,7 @@ def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR,
     """
     n = W.shape[0]
     rl = ul = sl_face = sl = al = rr = ur = sr_face = sr = ar = 0.0
-    if 0 < f < n and kind != NONLINEAR:
+    if 0 < f < n:
         cl = f - 1
         cr = f
         if order == 2:
@@ -359,9 +378,9 @@ def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR,
             rr, ur, sr_face, rsr, ar = _side(W, aux, cr)
             sl = sl_face + equilibrium_shift(nu, rf[cl], rf[f], W[cl, Q.S], stt[cl], rf[f])
             sr = sr_face + equilibrium_shift(nu, rf[f], rf[f + 1], W[cr, Q.S], stt[cr], rf[f])
-        if kind == LINEARIZED or jump_is_small(rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, tol):
-            U, sig, UR, flag = acoustic_contact(ul, sl, rl * al, ur, sr, rr * ar,
-                                                tension_limit(mats[mid[cl], L.P_CUT], mats[mid[cr], L.P_CUT]))
+        U, sig, UR, flag = acoustic_contact(ul, sl, rl * al, ur, sr, rr * ar,
+                                            tension_limit(mats[mid[cl], L.P_CUT], mats[mid[cr], L.P_CUT]))
+        if acoustic_is_taken(kind, tol, rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, sl, sr, sig, flag):
             return True, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar
     _general_decay(f, kind if kind != ADAPTIVE else NONLINEAR, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind,
                    bc_value, ql, qr, out)

@@ -50,11 +50,11 @@ from ..kernel import unmanaged
 from ..materials import layout as L
 from ..riemann import state as Q
 from ..riemann.boundary import boundary_decay
-from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
+from ..riemann.dispatch import NONLINEAR, decay
 from ..riemann.linearized import acoustic, tension_limit
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
 from .godunov1d import (ADAPTIVE, BC_FREE, BC_STRESS, BC_TRANSMIT, ERR_DECAY, ERR_NAN,
-                        ERR_TANGLED, OK, VOID_FRACTION, compacted_state, eos_state, jump_is_small)
+                        ERR_TANGLED, OK, VOID_FRACTION, acoustic_is_taken, compacted_state, eos_state)
 from .plasticity import radial_return
 
 # cell state W[i, j, k]
@@ -197,14 +197,15 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
     sigl = sigl_cell + dsl
     sigr = sigr_cell + dsr
     material_surface = (bkind >= 0 and bkind != BC_TRANSMIT) or bkind == FACE_INTERFACE
-    fast = bkind < 0 and kind != NONLINEAR and (
-        kind == LINEARIZED or jump_is_small(rl, unl, sigl_cell, rsl, al, rr, unr, sigr_cell, rsr, ar, tol))
-    if fast:
+    fast = False
+    if bkind < 0:
         U, sig, V, T, RL, RR, UR, flag = acoustic(
             rl, unl, utl, sigl, stl, al * al, mats[ml, L.SHEAR_MODULUS],
             rr, unr, utr, sigr, str_, ar * ar, mats[mr, L.SHEAR_MODULUS],
             tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]), mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
-    else:
+        fast = acoustic_is_taken(kind, tol, rl, unl, sigl_cell, rsl, al, rr, unr, sigr_cell, rsr, ar, sigl, sigr,
+                                 sig, flag)
+    if not fast:
         nk = kind if kind != ADAPTIVE else NONLINEAR
         if side > 0 or bkind < 0:
             _load(ql, rl, unl, utl, snl, stl, rsl)

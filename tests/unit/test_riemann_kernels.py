@@ -243,3 +243,56 @@ def test_contact_densities_stay_below_the_limit_of_the_shock_adiabat(solver):
     """Products at 12 GPa against sand at rest (a = 275 m/s): the acoustic estimate is kept physical."""
     sol = solve(SideState(1600.0), SideState(1760.0), TNT, SAND, solver)
     assert 1760.0 < sol.R_right < SAND.max_density
+
+
+@st.composite
+def neighbouring_states(draw):
+    """Two states a smooth flow puts side by side: jumps of relative size 1e-12 to 0.3."""
+    (left, m) = draw(side_states())
+    eps = 10.0 ** draw(st.floats(-12.0, -0.5))
+    a = m.longitudinal_speed(left.rho, left.memory(m))
+    rho = left.rho * (1.0 + eps * draw(st.floats(-1.0, 1.0)))
+    rho_star = None
+    if m.has_memory:
+        rho = max(rho, m.reference_density)
+        # on the loading curve (rho = rho*), or unloaded with the left side's memory
+        rho_star = rho if draw(st.booleans()) else max(rho, left.memory(m))
+    right = SideState(rho, left.u + eps * a * draw(st.floats(-1.0, 1.0)),
+                      left.s + 0.01 * eps * left.rho * a * a * draw(st.floats(-1.0, 1.0)), left.v, left.tau,
+                      rho_star)
+    return (left, right, m) if draw(st.booleans()) else (right, left, m)
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(neighbouring_states())
+def test_nonlinear_contact_of_close_states_lies_on_both_wave_curves(states):
+    """The decay's fast path (Newton on the contact densities, steps accepted on their quadratic model)
+    meets the solver's tolerances: the contact stress on each wave path to 1e-13 of that side's
+    stiffness, the contact velocity on each wave curve to 1e-13 of the velocity scale -- checked by
+    evaluating the paths afresh (path_stress, wave_function) at the densities returned."""
+    left, right, m = states
+    out = decay_vector(left, right, m, m, "nonlinear")
+    if int(out[Q.OUT_FLAG]) != Q.FLAG_OK:
+        return
+    sig = out[Q.OUT_SIGMA]
+    uscale = sum(abs(s.u) + m.longitudinal_speed(s.rho, s.memory(m)) for s in (left, right))
+    for st_, R, sign in ((left, out[Q.OUT_RL], -1), (right, out[Q.OUT_RR], 1)):
+        rs = st_.memory(m)
+        s_path, _ = path_stress(m.params, st_.rho, st_.s, rs, R)
+        f, _ = wave_function(m.params, st_.rho, st_.s, rs, R)
+        stiffness = abs(st_.s - m.pressure(st_.rho, rs)) + st_.rho * m.longitudinal_speed(st_.rho, rs) ** 2
+        # REL_TOL of the inversion, and the 4-point Gauss fan integral's 1e-14
+        assert abs(s_path - sig) <= 1.2e-13 * stiffness
+        assert abs(st_.u + sign * f - out[Q.OUT_U]) <= 1.2e-13 * uscale
+
+
+def test_acoustic_contact_of_a_uniform_state_is_that_state_to_the_last_bit():
+    """A state at rest between walls feels no force: the interior decay of equal states returns them
+    exactly, as the wall's mirror decay does (in 2D, an ulp here grew into a shear mode)."""
+    from soilshock.riemann.linearized import acoustic_contact
+    for u, sig, z in ((70.72598039313421, -58248413.15244961, 781221.7), (-3.1e-5, 1.0e5 / 3.0, 0.1)):
+        U, S, UR, flag = acoustic_contact(u, sig, z, u, sig, z, math.inf)
+        assert (U, S, UR) == (u, sig, u)
+        a = acoustic_contact(u, sig, z, -u, 0.7 * sig, 2.3 * z, math.inf)
+        b = acoustic_contact(u, 0.7 * sig, 2.3 * z, -u, sig, z, math.inf)
+        assert a[1] == b[1] and a[0] == -b[0]  # mirrored sides, mirrored answer, bit for bit
