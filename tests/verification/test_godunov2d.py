@@ -43,7 +43,7 @@ def test_a_plane_problem_in_2d_is_the_1d_scheme_to_round_off(predictor, along):
     """Table 1 between walls, stepped with the 1D steps: every row equals the 1D solution."""
     s1, s2 = _table1_pair(predictor, along=along)
     for _ in range(120):
-        dt = s1.stable_dt()
+        dt = min(s1.stable_dt(), s2.stable_dt())  # the 2D limit: its cells are as small across
         s1.advance(dt)
         s2.advance(dt)
     normal, across = (G2.UX, G2.UY) if along == "x" else (G2.UY, G2.UX)
@@ -73,7 +73,7 @@ def test_an_axisymmetric_radial_problem_is_the_1d_cylindrical_scheme_to_round_of
                       [Region2D(-1, 1, 0, 0.5, HIGH, "y"), Region2D(-1, 1, 0.5, 2, LOW, "y")],
                       boundaries={"top": Boundary("wall")}, predictor=predictor)
     while s1.t < 0.4e-3:
-        dt = s1.stable_dt()
+        dt = min(s1.stable_dt(), s2.stable_dt())  # the 2D limit: its cells are as small across
         s1.advance(dt)
         s2.advance(dt)
     for col in range(2):
@@ -84,6 +84,23 @@ def test_an_axisymmetric_radial_problem_is_the_1d_cylindrical_scheme_to_round_of
         assert np.max(np.abs(W[:, G2.STT] - s1.stt)) <= 1e-11 * 1e8
         assert np.max(np.abs(W[:, G2.UX])) < 1e-9
     assert np.abs(s1.W[:, 1]).max() > 20.0
+
+
+def test_the_2d_step_damps_the_shortest_grid_mode_at_its_stable_time_step():
+    """A +-1e-12 m/s across velocity, alternating between the two rows of the Table 1 band, does not
+    grow at the 2D step's CFL limit (Courant number 1; runs use 0.5).  At 1.4 times it (the 1D step on rows half as tall as the
+    cells are long, which an earlier version of these tests used) it grew by 1.29 per step, from an
+    ulp to 6e-4 m/s in 120 steps -- for the elastic medium and the linearized predictor alike: a
+    Courant limit, not a physical instability."""
+    for courant, grows in ((1.0, False), (1.4, True)):
+        s2 = _table1_pair("nonlinear")[1]
+        s2.W[:, 0, G2.UY] += 1e-12
+        s2.W[:, 1, G2.UY] -= 1e-12
+        G2.conservative_from_primitive(s2.nu, s2.X, s2.Y, s2.W, s2.cons)
+        s2.refresh()
+        for _ in range(120):
+            s2.advance(courant / s2.cfl * s2.stable_dt())
+        assert (np.max(np.abs(s2.W[:, :, G2.UY])) > 1e-9) == grows
 
 
 def _skewed_nodes(nx, ny, Lx, Ly, y0=0.0):
@@ -180,8 +197,8 @@ def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor,
                       boundaries={"left": left, "right": Boundary("wall")}, predictor=predictor, motion="surfaces")
     rod_cells = s2.mid == s2.materials.index(steel)
     m_rod = s2.cons[:, :, 0][rod_cells].sum()
-    for _ in range(300):
-        dt = s1.stable_dt()
+    while s1.t < 0.12e-3:
+        dt = min(s1.stable_dt(), s2.stable_dt())  # the 2D limit: its cells are as small across
         s1.advance(dt)
         s2.advance(dt)
     for row in range(2):
