@@ -436,7 +436,9 @@ class _Run:
 # --------------------------------------------------------------------------
 def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
              figure: bool = True, simulation=None, callbacks: Sequence[Callable] = ()) -> RunResult:
-    """Run a 1D case from its start, writing its outputs into ``out_dir``.
+    """Run a case from its start, writing its outputs into ``out_dir``.
+
+    1D problems here; a 2D one (``rod_impact``) by :mod:`soilshock.runner2d`.
 
     Parameters
     ----------
@@ -468,6 +470,12 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
         Input that passed validation but cannot be run (e.g. a snapshot time
         after the end).
     """
+    if getattr(case.problem, "type", None) == "rod_impact":
+        from .runner2d import run_rod_impact_case
+
+        if simulation is not None or callbacks:
+            raise ValueError("a rod_impact run builds its own simulation and takes no callbacks")
+        return run_rod_impact_case(case, out_dir, progress=progress, figure=figure, stop_after_steps=stop_after_steps)
     out = Path(out_dir)
     t0 = time.perf_counter()
     sim = simulation_from_case(case) if simulation is None else simulation

@@ -55,7 +55,7 @@ from ..materials.presets import PRESETS, preset_names
 __all__ = [
     "Case", "CaseError", "Issue", "Section", "RiemannProblem", "LayersProblem", "LayerSpec", "StateSpec",
     "RiemannOptions",
-    "SolverOptions", "BoundarySpec", "BoundaryOptions", "GaugeSpec", "OutputOptions",
+    "RodImpactProblem", "SolverOptions", "BoundarySpec", "BoundaryOptions", "GaugeSpec", "OutputOptions",
     "PROBLEM_TYPES", "SolverName", "load_case", "read_case_dict", "apply_overrides",
     "validate_case", "case_to_dict", "expand_preset", "field_dimension", "format_path",
 ]
@@ -411,8 +411,64 @@ class LayersProblem(Section):
         return self
 
 
+class RodImpactProblem(Section):
+    """A flat-ended rod striking a soil half-space head on, axisymmetric 2D (the paper's Fig. 4).
+
+    The rod (x < 0, r < rod_radius) moves at ``velocity`` into the soil
+    (x > 0) at rest; beside the rod is void.  One structured grid of square
+    cells of side ``cell``; the contact is a Lagrangian interface, the rod's
+    side and rear and the soil's surface are free surfaces, the soil's far
+    sides transmitting (docs/models.md, section 15).  Recorded every step:
+    the contact force on the rod's end, the force across the rod at
+    ``section`` from its end, the penetration on the axis.
+    """
+
+    type: Literal["rod_impact"] = Field(..., description="problem type")
+    rod_material: MaterialRef = Field("steel", description="material of the rod: a name defined in [materials], a "
+                                      "preset name, or an inline material table", json_schema_extra={"kind": "material"})
+    soil_material: MaterialRef = Field("sand", description="material of the soil: a name defined in [materials], a "
+                                       "preset name, or an inline material table",
+                                       json_schema_extra={"kind": "material"})
+    velocity: Velocity = Field(200.0, gt=0, description="impact velocity (the paper gives none)")
+    rod_radius: Length = Field(0.010, gt=0, description="rod radius (the paper: 20 mm diameter)")
+    rod_length: Length = Field(0.200, gt=0, description="modelled length of the rod (the paper's is 1 m; the "
+                               "reflection from the modelled rear reaches the end after 2 L / c, 68 us in steel)")
+    soil_depth: Length = Field(0.060, gt=0, description="depth of the soil along the axis")
+    soil_radius: Length = Field(0.040, gt=0, description="radius of the soil")
+    cell: Length = Field(1e-3, gt=0, description="cell size (square cells)")
+    section: Length | None = Field(None, gt=0, description="distance from the rod's end of the section whose "
+                                   "force is recorded (default five diameters, the paper's)")
+    time: Time = Field(25e-6, gt=0, description="end time of the run")
+
+    @model_validator(mode="after")
+    def _check(self):
+        h = self.cell
+        errors = []
+        if round(self.rod_radius / h) < 2:
+            errors.append(_err(("cell",), f"must give the rod at least 2 cells across its radius "
+                               f"({self.rod_radius:g} m)", h))
+        if round(self.soil_radius / h) <= round(self.rod_radius / h):
+            errors.append(_err(("soil_radius",), f"must exceed the rod radius ({self.rod_radius:g} m) by a cell "
+                               f"({h:g} m) at least", self.soil_radius))
+        for name in ("rod_length", "soil_depth"):
+            if round(getattr(self, name) / h) < 2:
+                errors.append(_err((name,), f"must hold at least 2 cells of {h:g} m", getattr(self, name)))
+        if not self.section_distance <= self.rod_length - 2 * h:
+            errors.append(_err(("section",), f"{self.section_distance:g} m from the rod's end must lie inside the "
+                               f"modelled rod, two cells from its rear at least (rod_length {self.rod_length:g} m)",
+                               self.section if self.section is not None else "five diameters (the default)"))
+        if errors:
+            _raise(errors)
+        return self
+
+    @property
+    def section_distance(self) -> float:
+        return 10.0 * self.rod_radius if self.section is None else self.section
+
+
 #: Problem types by the value of ``problem.type``.
-PROBLEM_TYPES: dict[str, type[Section]] = {"riemann": RiemannProblem, "layers": LayersProblem}
+PROBLEM_TYPES: dict[str, type[Section]] = {"riemann": RiemannProblem, "layers": LayersProblem,
+                                           "rod_impact": RodImpactProblem}
 
 
 def _validate_problem(value: Any):
@@ -431,7 +487,7 @@ def _validate_problem(value: Any):
 
 
 # Later problem types join the Union (and PROBLEM_TYPES).
-Problem = Annotated[Union[RiemannProblem, LayersProblem], PlainValidator(_validate_problem),
+Problem = Annotated[Union[RiemannProblem, LayersProblem, RodImpactProblem], PlainValidator(_validate_problem),
                     Field(json_schema_extra={"kind": "problem"})]
 
 
@@ -579,6 +635,28 @@ class Case(Section):
                 mat = self._state_material(side, errors)
                 if mat is not None:
                     errors += _check_state(getattr(self.problem, side), mat, ("problem", side))
+        elif isinstance(self.problem, RodImpactProblem):
+            for role in ("rod", "soil"):
+                self._resolve(getattr(self.problem, f"{role}_material"), ("problem", f"{role}_material"),
+                              _inline_key(role), errors)
+            if self.solver.scheme != "godunov":
+                errors.append(_err(("solver", "scheme"), "a rod_impact problem runs with the godunov scheme only",
+                                   self.solver.scheme))
+            for key in ("cells", "motion"):
+                if key in self.solver.model_fields_set:
+                    errors.append(_err(("solver", key), "not used by a rod_impact problem (its grid is set by "
+                                       "problem.cell, its nodes follow the surfaces)", getattr(self.solver, key)))
+            for key in sorted(self.boundaries.model_fields_set):
+                errors.append(_err(("boundaries", key), "not used by a rod_impact problem (the rod's sides are "
+                                   "free, the soil's far sides transmitting)", NO_VALUE))
+            if self.solver.order != 1:
+                errors.append(_err(("solver", "order"), "the 2D scheme is first order (order = 1)", self.solver.order))
+            if self.output.gauges:
+                errors.append(_err(("output", "gauges"), "gauges are 1D; a rod_impact run records its forces "
+                                   "every step instead", NO_VALUE))
+            for key in ("checkpoint_every_steps", "checkpoint_every_seconds"):
+                if getattr(self.output, key):
+                    errors.append(_err(("output", key), "2D runs write no checkpoints yet", getattr(self.output, key)))
         elif isinstance(self.problem, LayersProblem):
             for k, layer in enumerate(self.problem.layers):
                 mat = self._resolve(layer.material, ("problem", "layers", k, "material"), _layer_key(k), errors)
@@ -665,6 +743,18 @@ class Case(Section):
         if st.stress is not None:
             return SideState.from_stress(mat, st.density, st.stress, **kw), mat
         return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
+
+    def problem_material(self, role: Literal["rod", "soil"]) -> Material:
+        """The built rod or soil material of a rod_impact problem."""
+        if not isinstance(self.problem, RodImpactProblem):
+            raise TypeError(f"problem type {self.problem.type!r} has no {role} material")
+        ref = getattr(self.problem, f"{role}_material")
+        if isinstance(ref, MaterialSpec):
+            key = _inline_key(role)
+            if key not in self._built:
+                self._built[key] = build_material(ref, f"problem.{role}_material")
+            return self._built[key]
+        return self.material(ref)
 
     def _state(self, side: str) -> StateSpec:
         if not isinstance(self.problem, RiemannProblem):

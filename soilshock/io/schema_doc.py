@@ -10,6 +10,8 @@ page and fails if the committed file differs.
 
 from __future__ import annotations
 
+import inspect
+
 import sys
 from typing import Any, Literal, Union, get_args, get_origin
 import types
@@ -263,21 +265,21 @@ def render() -> str:
     lines = [INTRO.rstrip("\n"), "", "# Reference", ""]
     lines += ["## Top level", "", *_table(C.Case), ""]
     for kind, model in C.PROBLEM_TYPES.items():
-        lines += [f'## `[problem]` with `type = "{kind}"`', "", (model.__doc__ or "").strip(), "",
+        lines += [f'## `[problem]` with `type = "{kind}"`', "", inspect.cleandoc(model.__doc__ or ""), "",
                   *_table(model), ""]
-    lines += ["## `[problem.left]`, `[problem.right]`", "", (C.StateSpec.__doc__ or "").strip(),
+    lines += ["## `[problem.left]`, `[problem.right]`", "", inspect.cleandoc(C.StateSpec.__doc__ or ""),
               "Give at most one of `stress` and `deviator`; with neither, the deviator is 0.", "",
               *_table(C.StateSpec), ""]
-    lines += ["## `[[problem.layers]]`", "", (C.LayerSpec.__doc__ or "").strip(),
+    lines += ["## `[[problem.layers]]`", "", inspect.cleandoc(C.LayerSpec.__doc__ or ""),
               "The state keys are those of `[problem.left]` above, plus:", "",
               *[row for row in _table(C.LayerSpec) if row.startswith(("| key", "|---", "| `outer`", "| `cells`"))],
               ""]
-    lines += ["## `[riemann]`", "", (C.RiemannOptions.__doc__ or "").strip(), "",
+    lines += ["## `[riemann]`", "", inspect.cleandoc(C.RiemannOptions.__doc__ or ""), "",
               *_table(C.RiemannOptions), ""]
     for title, model in (("`[solver]`", C.SolverOptions), ("`[boundaries]`", C.BoundaryOptions),
                          ("`[boundaries.left]`, `[boundaries.right]`", C.BoundarySpec),
                          ("`[output]`", C.OutputOptions), ("`[[output.gauges]]`", C.GaugeSpec)):
-        lines += [f"## {title}", "", (model.__doc__ or "").strip(), "", *_table(model), ""]
+        lines += [f"## {title}", "", inspect.cleandoc(model.__doc__ or ""), "", *_table(model), ""]
     lines += ["## `[materials.NAME]`", "",
               "Either `preset = NAME` with any of the parameters below as overrides, or the full "
               "parameter set. The parameters a material takes depend on its kinds (`eos`, "

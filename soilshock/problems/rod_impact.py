@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..materials import preset
+from ..materials.model import Material
 from ..riemann import SideState
 from ..solver import godunov2d as G2
 from ..solver.run1d import Boundary, SimulationError
@@ -38,12 +39,23 @@ class RodImpact:
 
     velocity: float = 200.0        # impact velocity [m/s] (at 200 m/s the two predictors' first forces differ 3.5x)
     rod_radius: float = 0.010      # [m], the paper's 20 mm diameter
-    rod_length: float = 0.100      # modelled length [m]: waves from the rear return after 2 L / c = 34 us
+    rod_length: float = 0.200      # modelled length [m]: the rear's reflection reaches the end after 2 L / c = 68 us
     sand_depth: float = 0.060      # [m] along the axis
     sand_radius: float = 0.040     # [m]
     cell: float = 0.5e-3           # cell size [m]
     predictor: str = "nonlinear"
     cfl: float = 0.5
+    section: float | None = None   # distance of the recorded section from the rod's end [m] (None: 5 diameters)
+    rod_material: Material | None = None    # None: the preset "steel"
+    sand_material: Material | None = None   # None: the preset "sand"
+
+    @property
+    def section_distance(self) -> float:
+        return 10.0 * self.rod_radius if self.section is None else self.section
+
+    def materials(self) -> tuple[Material, Material]:
+        """(rod, soil) materials."""
+        return (self.rod_material or preset("steel"), self.sand_material or preset("sand"))
 
 
 @dataclass
@@ -58,7 +70,9 @@ class ForceHistory:
 
 def rod_impact_simulation(case: RodImpact) -> Simulation2D:
     """The Simulation2D of the problem (x: the axis, y: the radius)."""
-    steel, sand = preset("steel"), preset("sand")
+    steel, sand = case.materials()
+    if steel.name == sand.name:
+        raise ValueError(f"the rod and the soil must be different materials, got {steel.name!r} for both")
     h = case.cell
     nx_rod = round(case.rod_length / h)
     nx_sand = round(case.sand_depth / h)
@@ -84,9 +98,9 @@ def contact_force(sim: Simulation2D) -> float:
     return float(2.0 * math.pi * np.sum(-sim.FI[:, :, G2.F_SIGMA][inter] * sim.FI[:, :, G2.F_AREA][inter]))
 
 
-def section_force(sim: Simulation2D, x: float) -> float:
-    """Compressive force across the rod's cells whose column holds x: 2 pi sum(-sigma_xx y dy) [N]."""
-    steel_id = next(k for k, m in enumerate(sim.materials) if m.name == "steel")
+def section_force(sim: Simulation2D, x: float, rod: str = "steel") -> float:
+    """Compressive force across the cells of material ``rod`` whose column holds x: 2 pi sum(-sigma_xx y dy) [N]."""
+    steel_id = next(k for k, m in enumerate(sim.materials) if m.name == rod)
     xc, _ = sim.centres()
     col = int(np.argmin(np.abs(xc[:, 0] - x)))
     F = 0.0
@@ -100,6 +114,21 @@ def section_force(sim: Simulation2D, x: float) -> float:
     return 2.0 * math.pi * F
 
 
+def force_recorder(case: RodImpact, hist: ForceHistory, every: int = 1):
+    """The ``on_step`` function that appends the forces to ``hist`` after every ``every`` steps (and the first)."""
+    i_contact = round(case.rod_length / case.cell)
+    x_section = -case.section_distance
+    rod = case.materials()[0].name
+
+    def record(s):
+        if s.step == 1 or s.step % every == 0:
+            hist.t.append(s.t)
+            hist.contact.append(contact_force(s))
+            hist.section.append(section_force(s, x_section, rod))
+            hist.penetration.append(float(s.X[i_contact, 0]))
+    return record
+
+
 def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistory:
     """Run to t_end and record the forces after every ``every`` steps (and after the first).
 
@@ -108,20 +137,19 @@ def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistor
     recorded and ``stopped`` says why, with the step and time.
     """
     sim = rod_impact_simulation(case)
-    hist_sim = sim
-    i_contact = round(case.rod_length / case.cell)
-    x_section = -5.0 * 2.0 * case.rod_radius
-    hist = ForceHistory(simulation=hist_sim)
-
-    def record(s):
-        if s.step == 1 or s.step % every == 0:
-            hist.t.append(s.t)
-            hist.contact.append(contact_force(s))
-            hist.section.append(section_force(s, x_section))
-            hist.penetration.append(float(s.X[i_contact, 0]))
-
+    hist = ForceHistory(simulation=sim)
     try:
-        sim.run(t_end, on_step=record)
+        sim.run(t_end, on_step=force_recorder(case, hist, every))
     except SimulationError as err:
         hist.stopped = str(err)
     return hist
+
+
+def rod_impact_from_case(case) -> RodImpact:
+    """The RodImpact of a validated case whose problem is ``rod_impact`` (soilshock.io.case)."""
+    prob = case.problem
+    return RodImpact(velocity=prob.velocity, rod_radius=prob.rod_radius, rod_length=prob.rod_length,
+                     sand_depth=prob.soil_depth, sand_radius=prob.soil_radius, cell=prob.cell,
+                     predictor=case.solver.predictor, cfl=0.5 if case.solver.cfl is None else case.solver.cfl,
+                     section=prob.section, rod_material=case.problem_material("rod"),
+                     sand_material=case.problem_material("soil"))

@@ -172,6 +172,10 @@ class Simulation2D(StepLoop):
     def shape(self) -> tuple[int, int]:
         return self.W.shape[0], self.W.shape[1]
 
+    @property
+    def cells(self) -> int:
+        return self.shape[0] * self.shape[1]
+
     def stable_dt(self) -> float:
         return G2.stable_dt(self.cfl, self.nu, self.X, self.Y, self.VX, self.VY, self.mid, self.W, self.aux)
 

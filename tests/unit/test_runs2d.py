@@ -1,0 +1,99 @@
+"""2D runs from a case file: the rod striking sand (problem type rod_impact), its outputs and errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from soilshock.cli import main
+from soilshock.io.case import CaseError, load_case
+from soilshock.problems.rod_impact import RodImpact, run_rod_impact
+from soilshock.runner import run_case
+from soilshock.runner2d import FORCE_COLUMNS, read_forces
+from soilshock.solver.run1d import SimulationError
+
+ROOT = Path(__file__).resolve().parents[2]
+FIG4 = ROOT / "examples" / "rod_impact" / "fig4.toml"
+QUICK = ["problem.cell='2 mm'", "problem.time='3 us'", "output.times=['1 us']"]
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rod") / "out"
+    res = run_case(load_case(FIG4, QUICK), out, progress=False)
+    return res, out
+
+
+def test_the_case_file_run_is_the_python_problem_to_the_last_bit(tmp_path):
+    """The forces of `soilshock run fig4.toml` are those of problems.rod_impact with the same data
+    (no snapshot times in between: a step that lands on one changes the steps after it)."""
+    res = run_case(load_case(FIG4, QUICK[:2] + ["output.times=[]"]), tmp_path, progress=False, figure=False)
+    assert res.completed and res.t == pytest.approx(3e-6, rel=1e-12)
+    f = read_forces(tmp_path / "forces.csv")
+    ref = run_rod_impact(RodImpact(cell=2e-3), 3e-6)
+    assert f["t"] == ref.t and f["contact"] == ref.contact and f["section"] == ref.section
+    assert 100e3 < f["contact"][0] < 110e3  # the 1D decay of steel on sand times pi R^2 (105.2 kN)
+    # the section five diameters up the rod is reached by the elastic front only after 17 us
+    assert max(abs(x) for x in f["section"]) < 1e-3 * f["contact"][0]
+
+
+def test_outputs_are_self_describing(quick_run):
+    res, out = quick_run
+    lines = (out / "forces.csv").read_text().splitlines()
+    assert lines[0].startswith("# title: Steel rod striking sand")
+    assert any(line.startswith("# status: completed") for line in lines)
+    assert next(line for line in lines if not line.startswith("#")) == ",".join(FORCE_COLUMNS)
+    snaps = sorted(out.glob("fields_*.h5"))
+    assert len(snaps) == 3 == len(res.snapshot_times)  # t = 0, 1 us, the end
+    with h5py.File(snaps[1], "r") as h:
+        assert h.attrs["time"] == pytest.approx(1e-6, rel=1e-12)
+        assert h.attrs["problem"] == "rod_impact" and "rod_impact" in h.attrs["case"]
+        rho = h["cells/density"][...]
+        assert np.nanmax(rho) > 7800.0
+    assert (out / "fields_0001.xmf").is_file() and (out / "forces.png").is_file()
+    assert "contact force: first" in res.summary()
+
+
+def test_a_run_that_folds_stops_named_with_its_history_written(tmp_path):
+    """The grid folds at the rod's edge after about two cells of penetration: the run stops naming
+    the step, the time and the cell, and forces.csv (status failed) and the last fields stay readable."""
+    case = load_case(FIG4, ["problem.cell='2 mm'", "problem.time='80 us'", "solver.predictor='linearized'"])
+    with pytest.raises(SimulationError, match=r"step \d+, t = .* smallest cell"):
+        run_case(case, tmp_path, progress=False)
+    text = (tmp_path / "forces.csv").read_text()
+    assert "# status: failed" in text
+    f = read_forces(tmp_path / "forces.csv")
+    assert len(f["t"]) > 10 and f["penetration"][-1] > 2e-3
+    last = sorted(tmp_path.glob("fields_*.h5"))[-1]
+    with h5py.File(last, "r") as h:
+        assert h.attrs["time"] == pytest.approx(f["t"][-1], rel=1e-12)
+
+
+@pytest.mark.parametrize("override,path,words", [
+    ("problem.cell='8 mm'", "problem.cell", "2 cells across"),
+    ("problem.velocity='-5 m/s'", "problem.velocity", "greater than 0"),
+    ("problem.section='199 mm'", "problem.section", "inside the modelled rod"),
+    ("problem.rod_length='100 mm'", "problem.section", "five diameters"),
+    ("problem.soil_material='clay'", "problem.soil_material", "unknown material"),
+    ("solver.cells=100", "solver.cells", "not used by a rod_impact"),
+    ("output.checkpoint_every_steps=10", "output.checkpoint_every_steps", "no checkpoints"),
+    ("problem.velocity='200 MPa'", "problem.velocity", "velocity"),
+])
+def test_bad_rod_impact_input_is_named(override, path, words):
+    with pytest.raises(CaseError) as exc:
+        load_case(FIG4, [override])
+    msg = str(exc.value)
+    assert path in msg and words in msg, msg
+
+
+def test_cli_runs_the_example_and_rejects_a_stop_request(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["run", str(FIG4), "--out", str(out), "--quiet", "--set", "problem.cell='2 mm'",
+                 "--set", "problem.time='0.5 us'", "--set", "output.times=[]"]) == 0
+    assert (out / "forces.csv").is_file()
+    code = main(["run", str(FIG4), "--out", str(out), "--quiet", "--stop-after", "3", "--set", "problem.cell='2 mm'"])
+    assert code != 0
+    assert "checkpoint" in capsys.readouterr().err
