@@ -11,8 +11,9 @@ contact force on the rod's end, the force across the rod's section, the
 penetration), ``fields_NNNN.h5`` with ``fields_NNNN.xmf`` for ParaView at
 every snapshot time (the resolved case embedded as JSON), ``forces.png``.
 
-A run that goes bad (the grid folds at the rod's edge after about two cells
-of penetration: docs/models.md, section 15) ends with a
+A run that goes bad (without the slide line, the grid folds at the rod's
+edge after about four cells of penetration: docs/models.md, section 15)
+ends with a
 :class:`~soilshock.solver.run1d.SimulationError` naming the cell, the step and
 the time, after writing the forces recorded so far and the fields of the last
 state.  2D runs write no checkpoints yet.

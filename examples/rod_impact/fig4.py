@@ -1,16 +1,19 @@
-"""The paper's Fig. 4, its first microseconds: the contact force of a steel rod striking sand.
+"""The paper's Fig. 4: the resistance to a steel rod penetrating sand, both predictors.
 
-    python examples/rod_impact/fig4.py [--velocity 200] [--cell 1mm] [--time 15us] [--out fig4]
+    python examples/rod_impact/fig4.py [--velocity 200m/s] [--cell 1mm] [--time 100us] [--out fig4]
 
-Runs soilshock.problems.rod_impact (axisymmetric 2D) with both predictors
-and draws the contact force on the rod's end against time, with the first
-decay's force of the exact elastoplastic solution at t = 0, and a close-up
-of the first 3 us; writes forces_<predictor>.csv and the last fields as
-fields_<predictor>.h5 with fields_<predictor>.xmf (open that in ParaView).  Prints the forces and their ratio at chosen times (the
-paper: more than 3x apart at t = 0, equal by 2 us) and the wall times.
-The run stops by itself when the grid next to the rod's edge folds (about
-two cells of penetration; docs/models.md, section 15): what was recorded
-is drawn.
+Runs soilshock.problems.rod_impact (axisymmetric 2D, with the slide line
+along the rod's radius) with the nonlinear and the linearized predictor and
+draws the contact force on the rod's end and the force across the rod five
+diameters from its end (the paper's "inverse experiment" reading, dash-dot)
+against time, with the first decay's force of the exact elastoplastic
+solution at t = 0, and a close-up of the first 3 us. Writes
+forces_<predictor>.csv and the last fields as fields_<predictor>.h5 with
+fields_<predictor>.xmf (open that in ParaView). Prints the forces and their
+ratio at chosen times (the paper: more than 3x apart at t = 0, equal by
+2 us), the section force against the contact force one bar-wave transit
+earlier, and the wall times. The same run from a case file:
+``soilshock run examples/rod_impact/fig4.toml``.
 """
 
 from __future__ import annotations
@@ -51,7 +54,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--velocity", default="200 m/s")
     ap.add_argument("--cell", default="1 mm")
-    ap.add_argument("--time", default="15 us")
+    ap.add_argument("--time", default="100 us")
     ap.add_argument("--out", default="fig4")
     args = ap.parse_args(argv)
     v, h, t_end = (to_si(args.velocity, "velocity"), to_si(args.cell, "length"), to_si(args.time, "time"))
@@ -65,12 +68,19 @@ def main(argv=None) -> int:
         note = f" (stopped: {res['stops'][pred]})" if res["stops"][pred] else ""
         print(f"{pred}: {len(hist.t)} steps to {hist.t[-1] * 1e6:.2f} us, wall {res['walls'][pred]:.1f} s{note}")
     a, b = runs["nonlinear"], runs["linearized"]
-    for tt in (0.0, 0.5e-6, 1e-6, 2e-6, 5e-6, 10e-6):
+    for tt in (0.0, 0.5e-6, 1e-6, 2e-6, 5e-6, 10e-6, 20e-6, 50e-6, 100e-6):
         if tt > min(a.t[-1], b.t[-1]):
             break
         fa, fb = np.interp(tt, a.t, a.contact), np.interp(tt, b.t, b.contact)
-        print(f"t = {tt * 1e6:4.1f} us: nonlinear {fa / 1e3:8.2f} kN, linearized {fb / 1e3:8.2f} kN, "
+        print(f"t = {tt * 1e6:5.1f} us: nonlinear {fa / 1e3:8.2f} kN, linearized {fb / 1e3:8.2f} kN, "
               f"ratio {fa / fb:.3f}")
+    delay = RodImpact().section_distance / math.sqrt(200e9 / 7800.0)  # one bar-wave transit
+    for tt in (40e-6, 60e-6, 80e-6, 100e-6):
+        if tt > a.t[-1]:
+            break
+        print(f"t = {tt * 1e6:5.1f} us: nonlinear section force {np.interp(tt, a.t, a.section) / 1e3:8.2f} kN, "
+              f"contact force {delay * 1e6:.1f} us earlier {np.interp(tt - delay, a.t, a.contact) / 1e3:8.2f} kN, "
+              f"penetration {np.interp(tt, a.t, a.penetration) * 1e3:.2f} mm")
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
@@ -79,12 +89,15 @@ def main(argv=None) -> int:
             t = np.array(hist.t)
             sel = slice(None) if tmax is None else t <= tmax
             ax.plot(t[sel] * 1e6, np.array(hist.contact)[sel] / 1e3, label=f"contact, {pred}", **STYLE[pred])
+            if tmax is None:
+                ax.plot(t * 1e6, np.array(hist.section) / 1e3, color=STYLE[pred]["color"], ls="-.",
+                        lw=0.8 if pred == "linearized" else 1.4, label=f"section 5 D up the rod, {pred}")
         ax.plot([0.0], [res["exact_first_force"] / 1e3], "o", color="k", mfc="none",
                 label="first decay, exact solution")
         ax.set_xlabel("t [us]")
-        ax.set_ylabel("force on the rod's end [kN]")
+        ax.set_ylabel("force [kN]")
         ax.grid(alpha=0.3)
-    axes[0].set_title(f"steel rod into sand at {v:g} m/s")
+    axes[0].set_title(f"steel rod into sand at {v:g} m/s, {h * 1e3:g} mm cells")
     axes[1].set_title("the first 3 us")
     axes[0].legend(fontsize=8)
     save_figure(fig, out / "fig4_contact_force.png")

@@ -431,8 +431,14 @@ class RodImpactProblem(Section):
                                        json_schema_extra={"kind": "material"})
     velocity: Velocity = Field(200.0, gt=0, description="impact velocity (the paper gives none)")
     rod_radius: Length = Field(0.010, gt=0, description="rod radius (the paper: 20 mm diameter)")
-    rod_length: Length = Field(0.200, gt=0, description="modelled length of the rod (the paper's is 1 m; the "
-                               "reflection from the modelled rear reaches the end after 2 L / c, 68 us in steel)")
+    rod_length: Length = Field(0.400, gt=0, description="modelled length of the rod (the paper's is 1 m; the "
+                               "reflection from a free rear reaches the end after 2 L / c, 158 us in steel)")
+    rear: Literal["free", "transmitting"] = Field("free", description="the modelled rod's rear: its free end, or "
+                                                  "transmitting (the rod goes on; in 2D about 10 % of a bar wave "
+                                                  "comes back from it)")
+    slide_line: bool = Field(True, strict=True, description="a slide line along the rod's radius (free slip of "
+                             "rod on soil, soil flowing across it ahead of the rod), so the rod can penetrate; "
+                             "without it the grid folds at the rod's edge after about four cells")
     soil_depth: Length = Field(0.060, gt=0, description="depth of the soil along the axis")
     soil_radius: Length = Field(0.040, gt=0, description="radius of the soil")
     cell: Length = Field(1e-3, gt=0, description="cell size (square cells)")

@@ -1,21 +1,21 @@
-"""The steel rod striking sand (the paper's Fig. 4), axisymmetric: its first microseconds.
+"""The steel rod striking sand (the paper's Fig. 4), axisymmetric.
 
-A flat-ended steel rod (20 mm diameter in the paper, 1000 mm long) strikes
-sand at rest. The paper gives no impact velocity (seed-notes: the group's
-experiments span 50-450 m/s); ``velocity`` sets it. One structured grid in
-(x, r): the rod for x < 0, r < R; void beside it; the sand for x > 0. The
-contact is a Lagrangian interface, and the rod's side and rear and the
-sand's surface are free surfaces (``motion = "surfaces"``).
+A flat-ended steel rod (20 mm diameter in the paper, 1000 mm long; 400 mm
+modelled) strikes sand at rest. The paper gives no impact velocity
+(seed-notes: the group's experiments span 50-450 m/s); ``velocity`` sets it.
+One structured grid in (x, r): the rod for x < 0, r < R; void beside it; the
+sand for x > 0. The contact is a Lagrangian interface; the rod's side and
+rear and the sand's surface are free surfaces (``motion = "surfaces"``).
 
-What this covers: the contact force from the first decay on, for each
-predictor, and the force from the stresses across the rod five diameters
-from its end (the paper's "inverse experiment" reading) -- the part of
-Fig. 4 where the paper reports that the linearized and nonlinear contact
-forces differ by more than 3x at t = 0 and agree by 2 us. What it does not
-cover yet: penetration beyond about a cell (the grid's redistribution
-concentrates the shear at the rod's edge in one row of sand cells;
-docs/models.md, section 15), and so the force maximum the paper compares
-with its experiment.
+A slide line along r = R (``slide``, godunov2d.slide_line) splits the grid
+into the rod with the sand ahead of it, and the void with the sand around.
+Along the rod's side the rod slips freely on the sand; ahead of the rod the
+sand flows out across the line. Without it the grid folds at the rod's edge
+once the rod has penetrated about four cells.
+
+Recorded every step: the contact force on the rod's end, the force across
+the rod five diameters from its end (the paper's "inverse experiment"
+reading), and the penetration on the axis.
 """
 
 from __future__ import annotations
@@ -39,13 +39,17 @@ class RodImpact:
 
     velocity: float = 200.0        # impact velocity [m/s] (at 200 m/s the two predictors' first forces differ 3.5x)
     rod_radius: float = 0.010      # [m], the paper's 20 mm diameter
-    rod_length: float = 0.200      # modelled length [m]: the rear's reflection reaches the end after 2 L / c = 68 us
+    rod_length: float = 0.400      # modelled length [m]: the rear's reflection reaches the section five diameters
+                                   # up after (2 L - 0.1 m) / c_bar = 138 us, the end after 158 us
     sand_depth: float = 0.060      # [m] along the axis
     sand_radius: float = 0.040     # [m]
     cell: float = 0.5e-3           # cell size [m]
     predictor: str = "nonlinear"
     cfl: float = 0.5
     section: float | None = None   # distance of the recorded section from the rod's end [m] (None: 5 diameters)
+    slide: bool = True   # a slide line along r = R (free slip rod/soil), so the rod can penetrate
+    rear: str = "free"   # the modelled rod's rear: "free" (its end) or "transmitting" (the rod goes on; in 2D
+                         # about 10 % of the bar wave comes back from it: docs/verification.md, section 8)
     rod_material: Material | None = None    # None: the preset "steel"
     sand_material: Material | None = None   # None: the preset "sand"
 
@@ -71,6 +75,8 @@ class ForceHistory:
 def rod_impact_simulation(case: RodImpact) -> Simulation2D:
     """The Simulation2D of the problem (x: the axis, y: the radius)."""
     steel, sand = case.materials()
+    if case.rear not in ("transmitting", "free"):
+        raise ValueError(f"rear must be 'transmitting' or 'free', got {case.rear!r}")
     if steel.name == sand.name:
         raise ValueError(f"the rod and the soil must be different materials, got {steel.name!r} for both")
     h = case.cell
@@ -87,9 +93,10 @@ def rod_impact_simulation(case: RodImpact) -> Simulation2D:
                Region2D(x0 - 1, 0.0, ny_rod * h, 1.0, None, void=True),
                Region2D(0.0, 1.0, -1.0, 1.0, SideState(sand.reference_density), material=sand)]
     return Simulation2D("axisymmetric", sand, (x0, nx_sand * h, nx_rod + nx_sand), (0.0, ny * h, ny), regions,
-                        boundaries={"left": Boundary("free"), "right": Boundary("transmitting"),
+                        boundaries={"left": Boundary(case.rear), "right": Boundary("transmitting"),
                                     "top": Boundary("transmitting")},
-                        predictor=case.predictor, cfl=case.cfl, motion="surfaces")
+                        predictor=case.predictor, cfl=case.cfl, motion="surfaces",
+                        slide_y=ny_rod * h if case.slide else None)
 
 
 def contact_force(sim: Simulation2D) -> float:
@@ -132,9 +139,9 @@ def force_recorder(case: RodImpact, hist: ForceHistory, every: int = 1):
 def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistory:
     """Run to t_end and record the forces after every ``every`` steps (and after the first).
 
-    A run that goes bad (the grid folds at the rod's edge once it has
-    penetrated about two cells) ends early: the history keeps what was
-    recorded and ``stopped`` says why, with the step and time.
+    A run that goes bad (without the slide line, the grid folds at the rod's
+    edge after about four cells of penetration) ends early: the history
+    keeps what was recorded and ``stopped`` says why, with the step and time.
     """
     sim = rod_impact_simulation(case)
     hist = ForceHistory(simulation=sim)
@@ -151,5 +158,6 @@ def rod_impact_from_case(case) -> RodImpact:
     return RodImpact(velocity=prob.velocity, rod_radius=prob.rod_radius, rod_length=prob.rod_length,
                      sand_depth=prob.soil_depth, sand_radius=prob.soil_radius, cell=prob.cell,
                      predictor=case.solver.predictor, cfl=0.5 if case.solver.cfl is None else case.solver.cfl,
-                     section=prob.section, rod_material=case.problem_material("rod"),
+                     section=prob.section, slide=prob.slide_line, rear=prob.rear,
+                     rod_material=case.problem_material("rod"),
                      sand_material=case.problem_material("soil"))

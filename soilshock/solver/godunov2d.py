@@ -101,6 +101,7 @@ NF = 18
 FACE_FLOW = -1        # the same material on both sides: mass crosses it
 FACE_INTERFACE = -2   # two materials: a Lagrangian contact (no mass crosses it)
 FACE_NONE = -3        # void on both sides
+FACE_SLIDE = -4       # a face of a slide line: its decays are taken by slide_line (non-matching nodes)
 
 # boundary sides (bc_kind[side], bc_value[side])
 LEFT = 0     # i = 0
@@ -269,6 +270,185 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
     return True
 
 
+# --------------------------------------------------------------------------
+# Slide line
+#
+# A slide line runs along a grid line j = const between two blocks whose
+# nodes need not match: the node row js is the top of the lower block, the
+# node row js + 1 the bottom of the upper block, and the cell row js between
+# them is empty (void, of no area).  The upper row's nodes are kept on the
+# lower row's polyline (run2d snaps them there) and slide along it.  The
+# faces of the two rows (code FACE_SLIDE) get their decays here, one for
+# each pair of a lower and an upper face that overlap, in the lower face's
+# frame; each pair's fluxes enter both faces' records, so the exchange is
+# conservative.  A pair of the same material is an interior face of the
+# flow (face_flux: mass crosses it, shear included): the soil ahead of a rod
+# flows out across the line around the rod's corner.  A pair of two
+# materials is a contact that slips freely (no mass crosses; T = 0, each
+# side keeps its tangential velocity: a rod sliding in soil without
+# friction).  Against void, or where a face has no partner, a free surface.
+# --------------------------------------------------------------------------
+@njit(cache=True)
+def _slide_pair(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, js, a, b, fa, fb, nx_, ny_,
+                frec, ql, qr, out, res):
+    """One overlapping pair: lower face a (fraction fa of it), upper face b (fraction fb). False: failed.
+
+    The pair's mass flux is added to F_MASS and its donor terms (mass flux
+    times the donor's s_xx, s_yy, s_xy, s_tt, rho*) to F_DONOR of both
+    records; slide_line turns those into donor values at the end.
+    """
+    nk = kind if kind != ADAPTIVE else NONLINEAR
+    tx = -ny_
+    ty = nx_
+    ma = mid[a, js - 1] if a >= 0 else -1
+    mb = mid[b, js + 1] if b >= 0 else -1
+    if ma < 0 and mb < 0:
+        return True
+    if a >= 0:
+        ya = 0.5 * (Y[a, js] + Y[a + 1, js])
+        area = fa * FJ[a, js, F_AREA]
+        ln = fa * FJ[a, js, F_LEN]
+    else:
+        ya = 0.5 * (Y[b, js + 1] + Y[b + 1, js + 1])
+        area = fb * FJ[b, js + 1, F_AREA]
+        ln = fb * FJ[b, js + 1, F_LEN]
+    if ma >= 0 and ma == mb:
+        # the same material: an interior face of the flow, moving with the lower face's nodes
+        w = 0.0
+        if moving:
+            w = 0.5 * ((VX[a, js] + VX[a + 1, js]) * nx_ + (VY[a, js] + VY[a + 1, js]) * ny_)
+        dsl = radial_shift(nu, X, Y, W, a, js - 1, ny_, ya)
+        dsr = radial_shift(nu, X, Y, W, b, js + 1, ny_, ya)
+        frec[0, 0, F_NX] = nx_
+        frec[0, 0, F_NY] = ny_
+        if not face_flux(kind, tol, FACE_FLOW, 0, 0.0, mats, mid, W, aux, a, js - 1, b, js + 1, nx_, ny_, ln, area,
+                         w, dsl, dsr, frec, 0, 0, ql, qr, out, res):
+            return False
+        fm = frec[0, 0, F_MASS]
+        for fi, fj, wgt, lo in ((a, js, fa, True), (b, js + 1, fb, False)):
+            FJ[fi, fj, F_MASS] += fm
+            FJ[fi, fj, F_PX] += frec[0, 0, F_PX]
+            FJ[fi, fj, F_PY] += frec[0, 0, F_PY]
+            for k in range(5):
+                FJ[fi, fj, F_DONOR + k] += fm * frec[0, 0, F_DONOR + k]
+            FJ[fi, fj, F_ULX if lo else F_URX] += wgt * frec[0, 0, F_ULX if lo else F_URX]
+            FJ[fi, fj, F_ULY if lo else F_URY] += wgt * frec[0, 0, F_ULY if lo else F_URY]
+            FJ[fi, fj, F_SIGMA] += wgt * frec[0, 0, F_SIGMA]
+            FJ[fi, fj, F_TAU] += wgt * frec[0, 0, F_TAU]
+        return True
+    if ma >= 0:
+        rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, a, js - 1, nx_, ny_, tx, ty)
+        _load(ql, rl, unl, utl, snl + radial_shift(nu, X, Y, W, a, js - 1, ny_, ya), stl, rsl)
+    if mb >= 0:
+        rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, b, js + 1, nx_, ny_, tx, ty)
+        _load(qr, rr, unr, utr, snr + radial_shift(nu, X, Y, W, b, js + 1, ny_, ya), str_, rsr)
+    if ma >= 0 and mb >= 0:
+        decay(nk, ql, qr, mats[ma], mats[mb], out)
+    elif ma >= 0:
+        boundary_decay(nk, BC_FREE, ql, qr, mats[ma], 1, 0.0, out)
+    else:
+        boundary_decay(nk, BC_FREE, qr, ql, mats[mb], -1, 0.0, out)
+    if int(out[Q.OUT_FLAG]) == Q.FLAG_FAILED or not math.isfinite(out[Q.OUT_SIGMA]):
+        return False
+    U = out[Q.OUT_U]
+    UR = out[Q.OUT_UR]
+    sig = out[Q.OUT_SIGMA]
+    v_lo = out[Q.OUT_V]
+    v_up = v_lo
+    T = out[Q.OUT_T]
+    if ma >= 0 and mb >= 0:  # free slip between two materials
+        T = 0.0
+        v_lo = ql[Q.V]
+        v_up = qr[Q.V]
+    px = -area * (sig * nx_ + T * tx)
+    py = -area * (sig * ny_ + T * ty)
+    if ma >= 0:
+        FJ[a, js, F_PX] += px
+        FJ[a, js, F_PY] += py
+        FJ[a, js, F_ULX] += fa * (U * nx_ + v_lo * tx)
+        FJ[a, js, F_ULY] += fa * (U * ny_ + v_lo * ty)
+        FJ[a, js, F_SIGMA] += fa * sig
+        FJ[a, js, F_TAU] += fa * T
+    if mb >= 0:
+        FJ[b, js + 1, F_PX] += px
+        FJ[b, js + 1, F_PY] += py
+        FJ[b, js + 1, F_URX] += fb * (UR * nx_ + v_up * tx)
+        FJ[b, js + 1, F_URY] += fb * (UR * ny_ + v_up * ty)
+        FJ[b, js + 1, F_SIGMA] += fb * sig
+        FJ[b, js + 1, F_TAU] += fb * T
+    return True
+
+
+@njit(cache=True)
+def slide_line(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, js, cover, frec, ql, qr, out, res):
+    """The decays and fluxes of the slide line between node rows js and js + 1 (see above) into FJ.
+
+    The records of the two face rows hold their geometry already (_face);
+    cover (3, nx) receives the fraction of each lower and upper face the
+    pairs cover, and of each lower face the pairs of one material cover
+    (where mass crosses); frec (1, 1, NF) is a work record.  ``moving`` False: on the current
+    grid (the decays the node velocities come from).  Returns False if a
+    decay failed.
+    """
+    nx = W.shape[0]
+    h = 0.5 * dt if moving else 0.0
+    for jr in (js, js + 1):
+        for i in range(nx):
+            for k in range(F_NX):
+                FJ[i, jr, k] = 0.0
+    for i in range(nx):
+        cover[0, i] = 0.0
+        cover[1, i] = 0.0
+        cover[2, i] = 0.0
+    b = 0
+    for a in range(nx):
+        xa0 = X[a, js] + h * VX[a, js]
+        xa1 = X[a + 1, js] + h * VX[a + 1, js]
+        la = xa1 - xa0
+        if not la > 0.0:
+            continue
+        while b < nx:
+            xb0 = X[b, js + 1] + h * VX[b, js + 1]
+            xb1 = X[b + 1, js + 1] + h * VX[b + 1, js + 1]
+            ov = min(xa1, xb1) - max(xa0, xb0)
+            if ov > 0.0 and xb1 > xb0:
+                fa = ov / la
+                fb = ov / (xb1 - xb0)
+                if not _slide_pair(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, js, a, b, fa,
+                                   fb, FJ[a, js, F_NX], FJ[a, js, F_NY], frec, ql, qr, out, res):
+                    return False
+                cover[0, a] += fa
+                cover[1, b] += fb
+                if mid[a, js - 1] >= 0 and mid[a, js - 1] == mid[b, js + 1]:
+                    cover[2, a] += fa  # soil flows across here
+            if xb1 >= xa1:
+                break
+            b += 1
+    # what no partner covers (beyond the other row's ends) is a free surface
+    for a in range(nx):
+        rest = 1.0 - cover[0, a]
+        if rest > 1e-12 and mid[a, js - 1] >= 0:
+            if not _slide_pair(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, js, a, -1, rest,
+                               0.0, FJ[a, js, F_NX], FJ[a, js, F_NY], frec, ql, qr, out, res):
+                return False
+    for b in range(nx):
+        rest = 1.0 - cover[1, b]
+        if rest > 1e-12 and mid[b, js + 1] >= 0:
+            if not _slide_pair(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, js, -1, b, 0.0,
+                               rest, FJ[b, js + 1, F_NX], FJ[b, js + 1, F_NY], frec, ql, qr, out, res):
+                return False
+    for i in range(nx):
+        for jr in (js, js + 1):
+            fm = FJ[i, jr, F_MASS]
+            for k in range(5):  # the pairs' donor terms as the face's donor values (fm * donor = their sum)
+                FJ[i, jr, F_DONOR + k] = FJ[i, jr, F_DONOR + k] / fm if fm != 0.0 else 0.0
+        FJ[i, js, F_URX] = FJ[i, js, F_ULX]  # each record serves one cell: the other side is the empty row
+        FJ[i, js, F_URY] = FJ[i, js, F_ULY]
+        FJ[i, js + 1, F_ULX] = FJ[i, js + 1, F_URX]
+        FJ[i, js + 1, F_ULY] = FJ[i, js + 1, F_URY]
+    return True
+
+
 @njit(cache=True)
 def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
     """Change of the normal stress from the centre of cell (i, j) to a face at radius y_face.
@@ -293,7 +473,7 @@ def _face(kind, tol, nu, X, Y, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir
     F[fi, fj, F_LEN] = ln
     F[fi, fj, F_AREA] = area
     code = C[fi, fj]
-    if code == FACE_NONE:
+    if code == FACE_NONE or code == FACE_SLIDE:  # a slide face: slide_line fills it
         for k in range(F_NX):
             F[fi, fj, k] = 0.0
         return True
@@ -348,6 +528,8 @@ def _geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
     hx = 0.5 * (xa + xa1) - 0.5 * (xb + xb1)
     hy = 0.5 * (ya + ya1) - 0.5 * (yb + yb1)
     length = math.sqrt(hx * hx + hy * hy)
+    if not length > 0.0:  # the side of an empty cell of a slide line's row
+        return 0.0, 0.0, 0.0, 0.0, 0.0
     tx = -hx / length
     ty = -hy / length
     nx_ = ty
@@ -400,12 +582,13 @@ def stable_dt(cfl, nu, X, Y, VX, VY, mid, W, aux):
 
 @unmanaged
 def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI, SI, VI, CJ, SJ, VJ, bc_value,
-                   FI, FJ, scratch, diag):
+                   FI, FJ, js, cover, frec, scratch, diag):
     """Advance the 2D state by one step of length dt (arrays updated in place).
 
     X, Y nodes (moved by dt VX, dt VY); W, cons, aux cell arrays (mid < 0:
     void, not updated); CI, SI, VI and CJ, SJ, VJ the face codes (FACE_FLOW);
     FI (nx+1, ny, NF) and FJ (nx, ny+1, NF) receive the faces' records;
+    js >= 0: a slide line between node rows js and js + 1 (slide_line; -1: none);
     scratch is a work array (4, NOUT).  Returns the status code (godunov1d's codes, also
     in diag[0]) and the offending cell or face as diag[1], diag[2].
     """
@@ -433,6 +616,12 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
                 diag[1] = nx + 1 + i
                 diag[2] = j
                 return ERR_DECAY
+    if js >= 0 and not slide_line(kind, tol, nu, dt, True, X, Y, VX, VY, mid, mats, W, aux, FJ, js, cover, frec,
+                                  ql, qr, out, res):
+        diag[0] = ERR_DECAY
+        diag[1] = nx + 1
+        diag[2] = js
+        return ERR_DECAY
     # corrector
     cur = -1
     mat = mats[0]
@@ -596,7 +785,7 @@ def _lagrangian(code):
 
 @unmanaged
 def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, CJ, SJ, VJ, bc_kind, bc_value,
-                            FI, FJ, VX, VY, cnt, scratch):
+                            FI, FJ, js, cover, frec, VX, VY, cnt, cnty, scratch):
     """Node velocities of a grid whose material surfaces move with the material.
 
     Nodes on an interface or a free or loaded surface (Lagrangian faces)
@@ -606,7 +795,12 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
     other node is redistributed, as the 1D grid's interior faces are: its x
     velocity interpolated along its grid row between the nearest nodes that
     are Lagrangian or on the left/right side, its y velocity along its column
-    likewise (the combined Lagrange-Euler grid of the paper).
+    likewise (the combined Lagrange-Euler grid of the paper).  A slide line
+    (js >= 0): the nodes of both its rows are redistributed along their rows
+    (unless another Lagrangian face holds them); the lower row's move
+    normally with their faces' contact velocities, the upper row's with the
+    lower row's polyline (run2d keeps them on it).  cnt and
+    cnty are work arrays (the anchors of the rows and of the columns).
     """
     nx = W.shape[0]
     ny = W.shape[1]
@@ -634,22 +828,48 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
                 cnt[i, jj] += 1.0
     for i in range(nx):
         for j in range(ny + 1):
-            if not _lagrangian(CJ[i, j]):
+            slide = CJ[i, j] == FACE_SLIDE
+            if not (_lagrangian(CJ[i, j]) or slide):
                 continue
             if not _j_face(kind, tol, nu, 1.0, False, X, Y, VX, VY, CJ, SJ, VJ, bc_value, mats, mid, W, aux, FJ, i,
                            j, ql, qr, out, res):
                 return False
+            if slide:  # its geometry, for slide_line below
+                continue
             vx = 0.5 * (FJ[i, j, F_ULX] + FJ[i, j, F_URX])
             vy = 0.5 * (FJ[i, j, F_ULY] + FJ[i, j, F_URY])
             for ii in (i, i + 1):
                 VX[ii, j] += vx
                 VY[ii, j] += vy
                 cnt[ii, j] += 1.0
+    if js >= 0 and not slide_line(kind, tol, nu, 1.0, False, X, Y, VX, VY, mid, mats, W, aux, FJ, js, cover, frec,
+                                  ql, qr, out, res):
+        return False
     for i in range(nx + 1):
         for j in range(ny + 1):
             if cnt[i, j] > 0.0:
                 VX[i, j] /= cnt[i, j]
                 VY[i, j] /= cnt[i, j]
+            cnty[i, j] = cnt[i, j]
+    if js >= 0:
+        # the slide line's lower row moves normally with its material surfaces (y: the mean of
+        # their contact velocities; where the soil flows across, the nodes are redistributed as
+        # interior ones); along the line its nodes are redistributed like interior ones.
+        # A node another Lagrangian face holds (the rod's corner, on its end face) moves with
+        # that face: the mean with the slide faces would carry the corner out with the soil
+        # that flows around it.  Along the line, a node that
+        # followed the rod's side would shear the rod's top row of cells against the rows below,
+        # which are redistributed between the rear and the end face
+        for i in range(nx + 1):
+            vy = 0.0
+            n = 0.0
+            for a in (i - 1, i):
+                if 0 <= a < nx and mid[a, js - 1] >= 0 and cover[2, a] == 0.0:  # a material surface
+                    vy += FJ[a, js, F_ULY]
+                    n += 1.0
+            if n > 0.0 and cnt[i, js] == 0.0:  # (a node another Lagrangian face holds keeps its motion)
+                VY[i, js] = vy / n
+                cnty[i, js] = 1.0
     # no motion through the fixed sides
     for j in range(ny + 1):
         if bc_kind[LEFT] != BC_FREE and bc_kind[LEFT] != BC_STRESS:
@@ -661,11 +881,29 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
             VY[i, 0] = 0.0
         if bc_kind[TOP] != BC_FREE and bc_kind[TOP] != BC_STRESS:
             VY[i, ny] = 0.0
+    if js >= 0:
+        # the upper row slides: its x velocity is redistributed along it, its y velocity follows
+        # the lower row's polyline (at the node's x, with the slope of the line)
+        for i in range(nx + 1):
+            cnty[i, js + 1] = 1.0
     # redistribution along rows (x velocity) and columns (y velocity)
     for j in range(ny + 1):
         _redistribute(X[:, j], VX[:, j], cnt[:, j])
+    if js >= 0:
+        k = 0
+        for i in range(nx + 1):
+            x = X[i, js + 1]
+            while k < nx - 1 and X[k + 1, js] < x:
+                k += 1
+            dx = X[k + 1, js] - X[k, js]
+            w = (x - X[k, js]) / dx if dx > 0.0 else 0.0
+            w = min(max(w, 0.0), 1.0)
+            slope = (Y[k + 1, js] - Y[k, js]) / dx if dx > 0.0 else 0.0
+            vy_line = VY[k, js] + w * (VY[k + 1, js] - VY[k, js])
+            vx_line = VX[k, js] + w * (VX[k + 1, js] - VX[k, js])
+            VY[i, js + 1] = vy_line + slope * (VX[i, js + 1] - vx_line)
     for i in range(nx + 1):
-        _redistribute(Y[i, :], VY[i, :], cnt[i, :])
+        _redistribute(Y[i, :], VY[i, :], cnty[i, :])
     return True
 
 

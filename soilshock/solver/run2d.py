@@ -79,6 +79,7 @@ class Simulation2D(StepLoop):
     node_velocity: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None
     nodes: tuple[np.ndarray, np.ndarray] | None = None   # given node positions instead of a rectangle
     motion: str = "euler"                                # "euler" | "surfaces" (ignored with node_velocity)
+    slide_y: float | None = None   # a slide line along the node row at this y (motion "surfaces"; godunov2d)
 
     def __post_init__(self):
         if self.geometry not in GEOMETRIES_2D:
@@ -111,6 +112,20 @@ class Simulation2D(StepLoop):
             X, Y = np.ascontiguousarray(X), np.ascontiguousarray(Y)
         if self.nu == 1 and Y.min() < -1e-14 * max(1.0, float(np.abs(Y).max())):
             raise ValueError(f"axisymmetric: y is the radius and must be >= 0, got {Y.min():g}")
+        self.slide_j = -1
+        if self.slide_y is not None:
+            # the slide line: the node row at slide_y twice (the lower block's top, the upper
+            # block's bottom) with an empty cell row between them
+            if self.motion != "surfaces" or self.node_velocity is not None:
+                raise ValueError("slide_y needs motion = 'surfaces' (its lower nodes follow the contact)")
+            rows = np.flatnonzero(np.abs(Y[0, :] - self.slide_y) <= 1e-9 * max(1.0, float(np.abs(Y).max())))
+            if len(rows) != 1 or not 0 < rows[0] < Y.shape[1] - 1 or np.ptp(Y[:, rows[0]]) > 0:
+                raise ValueError(f"slide_y = {self.slide_y!r} m must be an inner, straight node row of the grid "
+                                 f"(rows at y = {', '.join(f'{v:g}' for v in Y[0, :])})")
+            js = int(rows[0])
+            X = np.ascontiguousarray(np.insert(X, js + 1, X[:, js], axis=1))
+            Y = np.ascontiguousarray(np.insert(Y, js + 1, Y[:, js], axis=1))
+            self.slide_j = js
         self.X, self.Y = X, Y
         nx, ny = X.shape[0] - 1, X.shape[1] - 1
         self.VX = np.zeros_like(X)
@@ -131,6 +146,9 @@ class Simulation2D(StepLoop):
             raise ValueError("regions: at least one initial region is needed")
         for i in range(nx):
             for j in range(ny):
+                if j == self.slide_j:
+                    self.mid[i, j] = -1  # the empty row of the slide line
+                    continue
                 reg = next((r for r in self.regions if r.x0 <= xc[i, j] < r.x1 and r.y0 <= yc[i, j] < r.y1), None)
                 if reg is None:
                     raise ValueError(f"cell ({i}, {j}) at ({xc[i, j]:.6g}, {yc[i, j]:.6g}) lies in no region")
@@ -157,7 +175,15 @@ class Simulation2D(StepLoop):
         self.bc_kind = np.array([BOUNDARIES[b.kind] for b in sides], dtype=np.int64)
         self.bc_value = np.zeros(4)
         self.CI, self.SI, self.VI, self.CJ, self.SJ, self.VJ = face_codes(self.mid, self.bc_kind)
+        if self.slide_j >= 0:
+            for jr in (self.slide_j, self.slide_j + 1):
+                self.CJ[:, jr] = G2.FACE_SLIDE
+                self.SJ[:, jr] = 0
+                self.VJ[:, jr] = -1
         self.node_count = np.zeros_like(X)
+        self.node_count_y = np.zeros_like(X)
+        self.slide_cover = np.zeros((3, nx))
+        self.slide_record = np.zeros((1, 1, G2.NF))
         self.kind = PREDICTORS[self.predictor]
         self.t = 0.0
         self.step = 0
@@ -183,17 +209,21 @@ class Simulation2D(StepLoop):
         """One step of length dt; raises SimulationError if the state goes bad."""
         for k, b in enumerate(self._sides):
             self.bc_value[k] = -b.pressure(self.t + 0.5 * dt)
+        if self.slide_j >= 0:  # the upper row of the slide line back onto the lower one (drift of O(dt^2))
+            js = self.slide_j
+            self.Y[:, js + 1] = np.interp(self.X[:, js + 1], self.X[:, js], self.Y[:, js])
         if self.motion == "surfaces" and self.node_velocity is None:
             if not G2.surface_node_velocities(self.kind, self.adaptive_tolerance, self.nu, self.X, self.Y, self.mid,
                                               self.mats, self.W, self.aux, self.CI, self.SI, self.VI, self.CJ,
                                               self.SJ, self.VJ, self.bc_kind, self.bc_value, self.FI, self.FJ,
-                                              self.VX, self.VY, self.node_count, self.scratch):
+                                              self.slide_j, self.slide_cover, self.slide_record, self.VX,
+                                              self.VY, self.node_count, self.node_count_y, self.scratch):
                 raise SimulationError(f"a surface decay failed at step {self.step + 1}, t = {self.t:.6g} s",
                                       step=self.step + 1, time=self.t, index=-1)
         status = G2.godunov2d_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.X, self.Y, self.VX,
                                    self.VY, self.mid, self.mats, self.W, self.cons, self.aux, self.CI, self.SI,
                                    self.VI, self.CJ, self.SJ, self.VJ, self.bc_value, self.FI, self.FJ,
-                                   self.scratch, self.diag)
+                                   self.slide_j, self.slide_cover, self.slide_record, self.scratch, self.diag)
         self.t += dt
         self.step += 1
         if status != G2.OK:

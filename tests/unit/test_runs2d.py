@@ -58,9 +58,11 @@ def test_outputs_are_self_describing(quick_run):
 
 
 def test_a_run_that_folds_stops_named_with_its_history_written(tmp_path):
-    """The grid folds at the rod's edge after about two cells of penetration: the run stops naming
-    the step, the time and the cell, and forces.csv (status failed) and the last fields stay readable."""
-    case = load_case(FIG4, ["problem.cell='2 mm'", "problem.time='80 us'", "solver.predictor='linearized'"])
+    """Without the slide line the grid folds at the rod's edge after about four cells of penetration:
+    the run stops naming the step, the time and the cell, and forces.csv (status failed) and the
+    last fields stay readable."""
+    case = load_case(FIG4, ["problem.cell='2 mm'", "problem.time='80 us'", "solver.predictor='linearized'",
+                            "problem.slide_line=false"])
     with pytest.raises(SimulationError, match=r"step \d+, t = .* smallest cell"):
         run_case(case, tmp_path, progress=False)
     text = (tmp_path / "forces.csv").read_text()
@@ -75,8 +77,9 @@ def test_a_run_that_folds_stops_named_with_its_history_written(tmp_path):
 @pytest.mark.parametrize("override,path,words", [
     ("problem.cell='8 mm'", "problem.cell", "2 cells across"),
     ("problem.velocity='-5 m/s'", "problem.velocity", "greater than 0"),
-    ("problem.section='199 mm'", "problem.section", "inside the modelled rod"),
+    ("problem.section='399 mm'", "problem.section", "inside the modelled rod"),
     ("problem.rod_length='100 mm'", "problem.section", "five diameters"),
+    ("problem.rear='open'", "problem.rear", "free"),
     ("problem.soil_material='clay'", "problem.soil_material", "unknown material"),
     ("solver.cells=100", "solver.cells", "not used by a rod_impact"),
     ("output.checkpoint_every_steps=10", "output.checkpoint_every_steps", "no checkpoints"),

@@ -8,6 +8,8 @@ symmetry of the axes) on skewed and moving grids.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -225,3 +227,97 @@ def test_a_2d_run_that_goes_bad_names_the_cell_the_step_and_the_time():
     msg = str(exc.value)
     assert ("cell (" in msg or "face (" in msg) and "step" in msg and "t =" in msg
     assert exc.value.step >= 1
+
+
+# ------------------------------------------------------------------------------------------ slide line
+def _band_along_y(slide, predictor, upper_material):
+    regions = [Region2D(-1, 1, -1, 0, HIGH, "y"), Region2D(-1, 1, 0, 1, LOW, "y", material=upper_material)]
+    return Simulation2D("planar", TABLE1, (0.0, 0.02, 2), (-1.0, 1.0, 100), regions,
+                        boundaries={"bottom": Boundary("wall"), "top": Boundary("wall")},
+                        predictor=predictor, motion="surfaces", slide_y=0.0 if slide else None)
+
+
+def _without_slide_row(a, js, nodes=False):
+    """The arrays of a run with a slide line without its empty cell row (or its second node row)."""
+    k = js + 1 if nodes else js
+    return np.concatenate([a[:, :k], a[:, k + 1:]], axis=1)
+
+
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_a_wave_across_a_slide_line_between_two_materials_is_the_interface_to_the_last_bit(predictor):
+    """Table 1 along y, the lower half and the upper half different materials (equal parameters): with
+    the slide line at the interface the run is the one with an ordinary Lagrangian interface there.
+    (Nothing slides: both decays and both node motions must be the same, bit for bit.)"""
+    other = dataclasses.replace(TABLE1, name="table1-upper")
+    a, b = _band_along_y(False, predictor, other), _band_along_y(True, predictor, other)
+    for _ in range(150):
+        dt = min(a.stable_dt(), b.stable_dt())
+        a.advance(dt)
+        b.advance(dt)
+    assert np.array_equal(_without_slide_row(b.W, b.slide_j), a.W)
+    assert np.array_equal(_without_slide_row(b.Y, b.slide_j, nodes=True), a.Y)
+    assert a.Y[0, 50] > 0.05  # the interface moved
+
+
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_a_problem_along_a_slide_line_in_one_material_is_the_plain_grid_to_the_last_bit(predictor):
+    """Table 1 along x in a band of 4 rows, a slide line between rows 2 and 3: one material on both
+    sides, so the line is an interior face of the flow, and the run is the one without it."""
+    def make(slide):
+        regions = [Region2D(-1, 0, -1, 1, HIGH, "x"), Region2D(0, 1, -1, 1, LOW, "x")]
+        return Simulation2D("planar", TABLE1, (-1.0, 1.0, 100), (0.0, 0.08, 4), regions,
+                            boundaries={"left": Boundary("wall"), "right": Boundary("wall")},
+                            predictor=predictor, motion="surfaces", slide_y=0.04 if slide else None)
+    a, b = make(False), make(True)
+    for _ in range(120):
+        dt = min(a.stable_dt(), b.stable_dt())
+        a.advance(dt)
+        b.advance(dt)
+    assert np.array_equal(_without_slide_row(b.W, b.slide_j), a.W)
+    assert np.array_equal(_without_slide_row(b.X, b.slide_j, nodes=True), a.X)
+    assert a.W[:, :, G2.UX].max() > 50.0
+
+
+def test_a_block_slides_freely_along_a_slide_line_between_two_materials():
+    """A steel block at 50 m/s slides over sand at rest (free slip): after it has moved more than half
+    a cell along the line, the steel still moves at 50 m/s and the sand is at rest, to round-off;
+    mass and momentum are those of the start."""
+    steel, sand = preset("steel"), preset("sand")
+    regions = [Region2D(-1, 1, -1, 0.0, SideState(7800.0, u=50.0), "x", material=steel),
+               Region2D(-1, 1, 0.0, 1, SideState(1760.0), "x", material=sand)]
+    s = Simulation2D("planar", sand, (0.0, 0.1, 20), (-0.02, 0.02, 8), regions,
+                     boundaries={"left": Boundary("free"), "right": Boundary("free"), "bottom": Boundary("wall"),
+                                 "top": Boundary("wall")}, predictor="nonlinear", motion="surfaces", slide_y=0.0)
+    m0, px0, _ = s.totals()
+    for _ in range(300):
+        s.advance(s.stable_dt())
+    js = s.slide_j
+    assert s.X[0, js] - s.X[0, js + 1] > 0.6 * 0.005  # slid by more than half a cell
+    st, sd = s.mid == s.materials.index(steel), s.mid == s.materials.index(sand)
+    assert np.max(np.abs(s.W[:, :, G2.UX][st] - 50.0)) < 1e-10
+    assert np.max(np.abs(s.W[:, :, G2.UX][sd])) < 1e-10 and np.max(np.abs(s.W[:, :, G2.UY])) < 1e-9
+    m1, px1, _ = s.totals()
+    assert m1 == pytest.approx(m0, rel=1e-14) and px1 == pytest.approx(px0, rel=1e-13)
+
+
+def test_mass_and_momentum_cross_a_sliding_slide_line_conservatively():
+    """Sand over sand, the lower layer moving at 30 m/s: across the line the layers exchange mass and
+    momentum through faces that no longer match (the shear decay (2.14) drags the upper layer along).
+    Between free sides and slip walls the totals of mass and of x-momentum stay those of the start."""
+    sand = preset("sand")
+    regions = [Region2D(-1, 1, -1, 0.0, SideState(1800.0, u=30.0), "x"),
+               Region2D(-1, 1, 0.0, 1, SideState(1800.0, u=-10.0), "x")]
+    s = Simulation2D("planar", sand, (0.0, 0.1, 25), (-0.02, 0.02, 8), regions,
+                     boundaries={"left": Boundary("free"), "right": Boundary("free"), "bottom": Boundary("wall"),
+                                 "top": Boundary("wall")}, predictor="nonlinear", motion="surfaces", slide_y=0.0)
+    m0, px0, _ = s.totals()
+    for _ in range(200):
+        s.advance(s.stable_dt())
+    m1, px1, _ = s.totals()
+    js = s.slide_j
+    assert abs(s.X[5, js] - s.X[5, js + 1]) > 0.25 * 0.004  # the rows no longer match
+    assert m1 == pytest.approx(m0, rel=1e-13)
+    assert abs(px1 - px0) <= 1e-13 * m0 * 30.0
+    lower = s.W[:, :js, G2.UX]
+    upper = s.W[:, js + 1:, G2.UX]
+    assert lower.mean() < 30.0 and upper.mean() > -10.0  # the layers drag each other

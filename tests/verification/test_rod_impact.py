@@ -54,3 +54,29 @@ def test_the_predictors_differ_threefold_at_first_and_agree_by_two_microseconds(
         gaps.append(abs(np.interp(2e-6, a.t, a.contact) / np.interp(2e-6, b.t, b.contact) - 1.0))
     assert gaps[0] < 0.05, gaps
     assert gaps[1] < 0.5 * gaps[0], gaps
+
+
+def test_the_rod_penetrates_and_the_section_five_diameters_up_reads_the_contact_force():
+    """The paper's "inverse experiment": the force from the stresses across the rod five diameters
+    from its end is the resistance. With the slide line the run goes on past where the grid folded
+    without it (about four cells of penetration). The section force then equals the contact force
+    one bar-wave transit earlier (0.1 m / sqrt(E / rho) = 19.7 us), within 3 %. The rod is slowed
+    by little, so it penetrates nearly V t."""
+    case = RodImpact(velocity=200.0, cell=2e-3)
+    hist = run_rod_impact(case, 70e-6)
+    assert hist.stopped is None
+    delay = 0.1 / math.sqrt(200e9 / 7800.0)
+    for t in (45e-6, 55e-6, 65e-6, 70e-6):
+        section = np.interp(t, hist.t, hist.section)
+        earlier = np.interp(t - delay, hist.t, hist.contact)
+        assert section == pytest.approx(earlier, rel=0.03), (t, section, earlier)
+    assert 0.95 * 200.0 * 70e-6 < hist.penetration[-1] < 200.0 * 70e-6
+    assert hist.penetration[-1] > 3.5 * case.cell  # well past the fold
+
+
+def test_without_the_slide_line_the_grid_folds_at_the_rods_edge():
+    """The reason for the slide line: the node at the rod's corner follows the rod, the soil's surface
+    nodes beside it do not, and the one row of soil cells between them folds."""
+    hist = run_rod_impact(RodImpact(velocity=200.0, cell=2e-3, slide=False, predictor="linearized"), 80e-6)
+    assert hist.stopped is not None and "smallest cell" in hist.stopped
+    assert hist.penetration[-1] < 5.0 * 2e-3  # about four cells
