@@ -173,6 +173,11 @@ def _results(path: str) -> Path:
     try:
         return results_path(path)
     except FileNotFoundError as exc:
+        folder = Path(path).parent if Path(path).suffix else Path(path)
+        if (folder / "forces.csv").is_file():
+            raise InputError(f"{folder} holds a 2D run (forces.csv, fields_*.h5/.xmf): plot and export read the "
+                             f"results.h5 of a 1D run; open the .xmf files in ParaView and read forces.csv with "
+                             f"soilshock.runner2d.read_forces, or see its forces.png") from None
         raise InputError(str(exc)) from None
 
 

@@ -100,3 +100,10 @@ def test_cli_runs_the_example_and_rejects_a_stop_request(tmp_path, capsys):
     code = main(["run", str(FIG4), "--out", str(out), "--quiet", "--stop-after", "3", "--set", "problem.cell='2 mm'"])
     assert code != 0
     assert "checkpoint" in capsys.readouterr().err
+
+
+def test_plot_and_export_of_a_2d_run_say_what_it_holds(quick_run, capsys):
+    _, out = quick_run
+    assert main(["plot", str(out)]) != 0
+    err = capsys.readouterr().err
+    assert "2D run" in err and "forces.csv" in err and "Traceback" not in err
