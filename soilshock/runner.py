@@ -501,6 +501,12 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
         out = out.parent
     t0 = time.perf_counter()
     ckpt = read_checkpoint(out)
+    if ckpt.bookkeeping.get("kind") == "rod_impact":
+        from .runner2d import restart_rod_impact
+
+        if callbacks:
+            raise ValueError("a rod_impact run takes no callbacks")
+        return restart_rod_impact(ckpt, out, progress=progress, figure=figure, stop_after_steps=stop_after_steps)
     case = load_case(ckpt.case_dict)
     sim = simulation_from_case(case)
     restore_simulation(sim, ckpt)

@@ -16,7 +16,9 @@ edge after about four cells of penetration: docs/models.md, section 15)
 ends with a
 :class:`~soilshock.solver.run1d.SimulationError` naming the cell, the step and
 the time, after writing the forces recorded so far and the fields of the last
-state.  2D runs write no checkpoints yet.
+state.  Checkpoints (``checkpoint.h5``, every ``output.checkpoint_every_steps``
+or ``_seconds``, and at ``--stop-after``) hold the whole simulation and the
+force history; ``soilshock restart`` continues bit for bit.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from pathlib import Path
 
 from . import __version__
 from .io.case import Case
+from .io.checkpoint import CHECKPOINT_NAME, CheckpointError, restore_simulation, write_checkpoint
 from .io.fields2d import write_fields2d
 from .io.hdf5 import case_json, now_iso
 from .problems.rod_impact import ForceHistory, force_recorder, rod_impact_from_case, rod_impact_simulation
@@ -82,84 +85,191 @@ def plot_forces(path: Path, hist: ForceHistory, title: str, section_mm: float) -
     return path
 
 
+class _Run2D:
+    """One rod_impact run (fresh or restarted): its simulation, force history and output plugins."""
+
+    def __init__(self, case: Case, out: Path, progress: bool):
+        self.case = case
+        self.out = out
+        self.problem = rod_impact_from_case(case)
+        self.sim = rod_impact_simulation(self.problem)
+        self.t_end = end_time(case)
+        self.times = snapshot_plan(case, self.t_end)
+        self.hist = ForceHistory(simulation=self.sim)
+        self.record = force_recorder(self.problem, self.hist)
+        self.resolved = case_json(case)
+        self.progress = progress
+        self.written: list[float] = []   # times of the fields snapshots fields_0000 ...
+        self.paths: dict[str, Path] = {}
+        self.wall_before = 0.0
+        self.restarts = 0
+        self.created = now_iso()
+
+    # ---- outputs ----
+    def header(self, status: str) -> dict:
+        pb = self.problem
+        return {"title": self.case.title, "soilshock": __version__, "created": self.created,
+                "velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
+                "section [m from the rod's end]": pb.section_distance, "restarts": self.restarts,
+                "case": json.dumps(json.loads(self.resolved), separators=(",", ":")), "status": status}
+
+    def snapshot(self, s) -> None:
+        k = len(self.written)
+        _, xmf = write_fields2d(s, self.out / fields_name(k), attrs={
+            "case": self.resolved, "title": self.case.title, "soilshock": __version__, "problem": "rod_impact",
+            "predictor": self.problem.predictor, "snapshot": k})
+        self.written.append(float(s.t))
+        self.paths.setdefault("fields", xmf)
+        self.paths["last fields"] = xmf
+
+    def bookkeeping(self, wall_now: float) -> dict:
+        h = self.hist
+        return {"kind": "rod_impact", "planned_times": self.times, "snapshots": self.written, "t_end": self.t_end,
+                "forces": {"t": h.t, "contact": h.contact, "section": h.section, "penetration": h.penetration},
+                "wall_time": self.wall_before + wall_now, "restarts": self.restarts, "created": self.created}
+
+    def checkpoint(self, wall_now: float, complete: bool = False) -> Path:
+        path = write_checkpoint(self.out / CHECKPOINT_NAME, self.sim, case_text=self.resolved,
+                                bookkeeping=self.bookkeeping(wall_now), complete=complete, version=__version__)
+        self.paths["checkpoint"] = path
+        return path
+
+    def resume(self, ckpt) -> None:
+        book = ckpt.bookkeeping
+        if book.get("kind") != "rod_impact":
+            raise CheckpointError(f"{ckpt.path} is not the checkpoint of a rod_impact run")
+        if [float(t) for t in book["planned_times"]] != self.times:
+            raise CheckpointError("the checkpoint's snapshot times differ from the case's")
+        restore_simulation(self.sim, ckpt)
+        f = book["forces"]
+        self.hist.t[:], self.hist.contact[:] = f["t"], f["contact"]
+        self.hist.section[:], self.hist.penetration[:] = f["section"], f["penetration"]
+        self.written = [float(t) for t in book["snapshots"]]
+        self.wall_before = float(book.get("wall_time", 0.0))
+        self.restarts = int(book.get("restarts", 0)) + 1
+        self.created = str(book.get("created", self.created))
+        for old in self.out.glob("fields_*.*"):  # fields written after the checkpoint are written again
+            try:
+                k = int(old.stem.split("_")[1])
+            except (IndexError, ValueError):
+                continue
+            if k >= len(self.written):
+                old.unlink()
+        if self.written:
+            self.paths["fields"] = self.out / fields_name(0).replace(".h5", ".xmf")
+            self.paths["last fields"] = self.out / fields_name(len(self.written) - 1).replace(".h5", ".xmf")
+
+    # ---- the loop ----
+    def execute(self, stop_after_steps: int | None, figure: bool) -> tuple[str, float, int, list[str]]:
+        sim, case = self.sim, self.case
+        limit = case.solver.max_steps
+        if stop_after_steps is not None:
+            limit = min(limit, sim.step + int(stop_after_steps))
+        every_steps = case.output.checkpoint_every_steps
+        every_seconds = case.output.checkpoint_every_seconds
+        bar = _Progress(sim.t, self.t_end, self.progress)
+        step0 = sim.step
+        w0 = time.perf_counter()
+        clock = {"ckpt": time.monotonic(), "t": sim.t}
+
+        def on_step(s) -> None:
+            self.record(s)
+            dt = s.t - clock["t"]
+            clock["t"] = s.t
+            now = time.monotonic()
+            bar.update(s, dt, now)
+            if (every_steps and s.step % every_steps == 0) or (every_seconds and now - clock["ckpt"] >= every_seconds):
+                self.checkpoint(time.perf_counter() - w0)
+                clock["ckpt"] = time.monotonic()
+
+        pending = [t for t in self.times if t > sim.t]  # (one landed on was written when it was)
+        notes: list[str] = []
+        try:
+            if sim.step < limit:
+                sim.run(self.t_end, stop_times=pending, on_step=on_step, on_stop_time=self.snapshot, max_steps=limit)
+        except SimulationError:
+            bar.close()
+            self.snapshot(sim)
+            self.paths["forces"] = write_forces(self.out / FORCES_NAME, self.hist, self.header("failed"))
+            raise
+        finally:
+            bar.close()
+        wall = time.perf_counter() - w0
+        done = sim.t >= self.t_end * (1 - 1e-12)
+        if done:
+            status = "completed"
+        elif stop_after_steps is not None and sim.step >= limit:
+            status = "stopped"
+            notes.append(f"stopped after {sim.step - step0} steps as asked; continue with soilshock restart "
+                         f"{self.out}")
+        else:
+            status = "stopped"
+            notes.append(f"stopped after solver.max_steps = {case.solver.max_steps} steps")
+        if status == "stopped" or every_steps or every_seconds or (self.out / CHECKPOINT_NAME).exists():
+            self.checkpoint(wall, complete=done)
+        if status == "stopped" and not (stop_after_steps is not None and sim.step >= limit):
+            self.snapshot(sim)
+        self.paths["forces"] = write_forces(self.out / FORCES_NAME, self.hist, self.header(status))
+        if figure and done and len(self.hist.t) > 1:
+            self.paths["figure"] = plot_forces(self.out / "forces.png", self.hist, case.title,
+                                               self.problem.section_distance * 1e3)
+        h = self.hist
+        if h.contact:
+            k = max(range(len(h.contact)), key=lambda i: h.contact[i])
+            notes.append(f"contact force: first {h.contact[0] / 1e3:.4g} kN, largest {h.contact[k] / 1e3:.4g} kN "
+                         f"at {format_time(h.t[k])}, last {h.contact[-1] / 1e3:.4g} kN; penetration "
+                         f"{h.penetration[-1] * 1e3:.3g} mm")
+        return status, wall, sim.step - step0, notes
+
+    def result(self, status, wall, steps, setup, notes, restarted_from=None) -> RunResult:
+        return RunResult(case=self.case, simulation=self.sim, out_dir=self.out, paths=self.paths, status=status,
+                         t=float(self.sim.t), t_end=self.t_end, step=int(self.sim.step), steps=steps, wall_time=wall,
+                         setup_time=setup, snapshot_times=list(self.written), restarted_from=restarted_from,
+                         notes=notes)
+
+
 def run_rod_impact_case(case: Case, out_dir: str | Path, *, progress: bool = True, figure: bool = True,
                         stop_after_steps: int | None = None) -> RunResult:
     """Run a ``rod_impact`` case from its start, writing its outputs into ``out_dir``.
 
-    Raises SimulationError when the run goes bad, after writing what was
-    recorded (forces.csv and the fields of the last state); ValueError for
-    a stop request (2D runs have no checkpoints to continue from).
+    ``stop_after_steps``: stop after that many steps and write a checkpoint
+    (continue with :func:`restart_rod_impact`).  Raises SimulationError when
+    the run goes bad, after writing what was recorded (forces.csv with
+    ``status: failed`` and the fields of the last state).
     """
-    if stop_after_steps is not None:
-        raise ValueError("--stop-after needs a checkpoint to continue from; 2D runs write none yet")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    for old in list(out.glob("fields_*.h5")) + list(out.glob("fields_*.xmf")):
-        old.unlink()
+    for old in list(out.glob("fields_*.h5")) + list(out.glob("fields_*.xmf")) + [out / CHECKPOINT_NAME]:
+        old.unlink(missing_ok=True)
     t0 = time.perf_counter()
-    problem = rod_impact_from_case(case)
-    sim = rod_impact_simulation(problem)
-    t_end = end_time(case)
-    times = snapshot_plan(case, t_end)
-    hist = ForceHistory(simulation=sim)
-    record = force_recorder(problem, hist)
-    resolved = case_json(case)
-    header = {"title": case.title, "soilshock": __version__, "created": now_iso(),
-              "velocity [m/s]": problem.velocity, "predictor": problem.predictor, "cell [m]": problem.cell,
-              "section [m from the rod's end]": problem.section_distance,
-              "case": json.dumps(json.loads(resolved), separators=(",", ":"))}
-    paths: dict[str, Path] = {}
-    written: list[float] = []
-
-    def snapshot(s) -> None:
-        k = len(written)
-        h5, xmf = write_fields2d(s, out / fields_name(k), attrs={
-            "case": resolved, "title": case.title, "soilshock": __version__, "problem": "rod_impact",
-            "predictor": problem.predictor, "snapshot": k})
-        written.append(float(s.t))
-        paths.setdefault("fields", xmf)
-        paths["last fields"] = xmf
-
-    bar = _Progress(0.0, t_end, progress)
-
-    def on_step(s) -> None:
-        record(s)
-        bar.update(s, hist.t[-1] - hist.t[-2] if len(hist.t) > 1 else s.t, time.perf_counter())
-
-    snapshot(sim)  # t = 0
+    run = _Run2D(case, out, progress)
+    run.snapshot(run.sim)  # t = 0
     setup = time.perf_counter() - t0
-    w0 = time.perf_counter()
-    notes: list[str] = []
-    try:
-        sim.run(t_end, stop_times=times, on_step=on_step, on_stop_time=snapshot,
-                max_steps=case.solver.max_steps)
-    except SimulationError:
-        bar.close()
-        snapshot(sim)
-        paths["forces"] = write_forces(out / FORCES_NAME, hist, {**header, "status": "failed"})
-        raise
-    finally:
-        bar.close()
-    wall = time.perf_counter() - w0
-    status = "completed" if sim.t >= t_end * (1 - 1e-12) else "stopped"
-    if status == "stopped":
-        notes.append(f"stopped after solver.max_steps = {case.solver.max_steps} steps")
-        snapshot(sim)
-    paths["forces"] = write_forces(out / FORCES_NAME, hist, {**header, "status": status})
-    if figure and len(hist.t) > 1:
-        paths["figure"] = plot_forces(out / "forces.png", hist, case.title, problem.section_distance * 1e3)
-    peak = max(range(len(hist.contact)), key=lambda k: hist.contact[k]) if hist.contact else None
-    if peak is not None:
-        notes.append(f"contact force: first {hist.contact[0] / 1e3:.4g} kN, largest {hist.contact[peak] / 1e3:.4g} kN "
-                     f"at {format_time(hist.t[peak])}; penetration {hist.penetration[-1] * 1e3:.3g} mm")
-    return RunResult(case=case, simulation=sim, out_dir=out, paths=paths, status=status, t=float(sim.t),
-                     t_end=t_end, step=int(sim.step), steps=int(sim.step), wall_time=wall, setup_time=setup,
-                     snapshot_times=written, notes=notes)
+    status, wall, steps, notes = run.execute(stop_after_steps, figure)
+    return run.result(status, wall, steps, setup, notes)
+
+
+def restart_rod_impact(ckpt, out_dir: str | Path, *, progress: bool = True, figure: bool = True,
+                       stop_after_steps: int | None = None) -> RunResult:
+    """Continue a rod_impact run from its checkpoint (read by the caller): bit for bit the uninterrupted run."""
+    from .io.case import load_case
+
+    out = Path(out_dir)
+    t0 = time.perf_counter()
+    run = _Run2D(load_case(ckpt.case_dict), out, progress)
+    run.resume(ckpt)
+    step0 = run.sim.step
+    if ckpt.complete:
+        note = f"the run was already complete (t = {run.sim.t!r} s, step {run.sim.step}); nothing done"
+        return run.result("completed", 0.0, 0, time.perf_counter() - t0, [note], restarted_from=step0)
+    setup = time.perf_counter() - t0
+    status, wall, steps, notes = run.execute(stop_after_steps, figure)
+    return run.result(status, wall, steps, setup, notes, restarted_from=step0)
 
 
 def is_2d(case: Case) -> bool:
     return getattr(case.problem, "type", None) == "rod_impact"
 
 
-__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "fields_name", "is_2d", "read_forces", "run_rod_impact_case",
-           "write_forces"]
+__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "fields_name", "is_2d", "read_forces", "restart_rod_impact",
+           "run_rod_impact_case", "write_forces"]

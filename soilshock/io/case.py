@@ -648,21 +648,21 @@ class Case(Section):
             if self.solver.scheme != "godunov":
                 errors.append(_err(("solver", "scheme"), "a rod_impact problem runs with the godunov scheme only",
                                    self.solver.scheme))
+            # (compared with the defaults, not with what was set: a resolved case lists every key)
             for key in ("cells", "motion"):
-                if key in self.solver.model_fields_set:
+                if getattr(self.solver, key) != SolverOptions.model_fields[key].default:
                     errors.append(_err(("solver", key), "not used by a rod_impact problem (its grid is set by "
                                        "problem.cell, its nodes follow the surfaces)", getattr(self.solver, key)))
-            for key in sorted(self.boundaries.model_fields_set):
-                errors.append(_err(("boundaries", key), "not used by a rod_impact problem (the rod's sides are "
-                                   "free, the soil's far sides transmitting)", NO_VALUE))
+            default_ends = BoundaryOptions()
+            for key in ("left", "right"):
+                if getattr(self.boundaries, key) != getattr(default_ends, key):
+                    errors.append(_err(("boundaries", key), "not used by a rod_impact problem (the rod's sides "
+                                       "are free, the soil's far sides transmitting)", NO_VALUE))
             if self.solver.order != 1:
                 errors.append(_err(("solver", "order"), "the 2D scheme is first order (order = 1)", self.solver.order))
             if self.output.gauges:
                 errors.append(_err(("output", "gauges"), "gauges are 1D; a rod_impact run records its forces "
                                    "every step instead", NO_VALUE))
-            for key in ("checkpoint_every_steps", "checkpoint_every_seconds"):
-                if getattr(self.output, key):
-                    errors.append(_err(("output", key), "2D runs write no checkpoints yet", getattr(self.output, key)))
         elif isinstance(self.problem, LayersProblem):
             for k, layer in enumerate(self.problem.layers):
                 mat = self._resolve(layer.material, ("problem", "layers", k, "material"), _layer_key(k), errors)

@@ -82,7 +82,6 @@ def test_a_run_that_folds_stops_named_with_its_history_written(tmp_path):
     ("problem.rear='open'", "problem.rear", "free"),
     ("problem.soil_material='clay'", "problem.soil_material", "unknown material"),
     ("solver.cells=100", "solver.cells", "not used by a rod_impact"),
-    ("output.checkpoint_every_steps=10", "output.checkpoint_every_steps", "no checkpoints"),
     ("problem.velocity='200 MPa'", "problem.velocity", "velocity"),
 ])
 def test_bad_rod_impact_input_is_named(override, path, words):
@@ -92,14 +91,29 @@ def test_bad_rod_impact_input_is_named(override, path, words):
     assert path in msg and words in msg, msg
 
 
-def test_cli_runs_the_example_and_rejects_a_stop_request(tmp_path, capsys):
-    out = tmp_path / "o"
-    assert main(["run", str(FIG4), "--out", str(out), "--quiet", "--set", "problem.cell='2 mm'",
-                 "--set", "problem.time='0.5 us'", "--set", "output.times=[]"]) == 0
-    assert (out / "forces.csv").is_file()
-    code = main(["run", str(FIG4), "--out", str(out), "--quiet", "--stop-after", "3", "--set", "problem.cell='2 mm'"])
-    assert code != 0
-    assert "checkpoint" in capsys.readouterr().err
+def test_a_run_stopped_and_restarted_is_the_uninterrupted_run_bit_for_bit(tmp_path):
+    """`soilshock run --stop-after` writes checkpoint.h5 (the whole simulation and the forces so far);
+    `soilshock restart` continues: forces.csv and every fields snapshot equal the uninterrupted run's."""
+    args = ["--quiet", "--set", "problem.cell='2 mm'", "--set", "problem.time='6 us'",
+            "--set", "output.times=['2 us', '4 us']"]
+    whole, parts = tmp_path / "whole", tmp_path / "parts"
+    assert main(["run", str(FIG4), "--out", str(whole)] + args) == 0
+    assert main(["run", str(FIG4), "--out", str(parts), "--stop-after", "30"] + args) == 0
+    assert (parts / "checkpoint.h5").is_file()
+    assert "# status: stopped" in (parts / "forces.csv").read_text()
+    assert main(["restart", str(parts), "--quiet", "--stop-after", "25"]) == 0
+    assert main(["restart", str(parts), "--quiet"]) == 0
+    a, b = read_forces(whole / "forces.csv"), read_forces(parts / "forces.csv")
+    assert a == b and len(a["t"]) > 55
+    snaps = sorted(p.name for p in whole.glob("fields_*.h5"))
+    assert snaps == sorted(p.name for p in parts.glob("fields_*.h5")) and len(snaps) == 4
+    for name in snaps:
+        with h5py.File(whole / name, "r") as fa, h5py.File(parts / name, "r") as fb:
+            assert fa.attrs["time"] == fb.attrs["time"]
+            for key in ("nodes/x", "nodes/y", "cells/density", "cells/velocity_x", "cells/sigma_xx"):
+                assert np.array_equal(fa[key][...], fb[key][...], equal_nan=True), (name, key)
+    assert "restarts: 2" in (parts / "forces.csv").read_text()
+    assert main(["restart", str(parts), "--quiet"]) == 0  # complete already: nothing to do
 
 
 def test_plot_and_export_of_a_2d_run_say_what_it_holds(quick_run, capsys):
