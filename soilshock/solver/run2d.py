@@ -79,7 +79,8 @@ class Simulation2D(StepLoop):
     node_velocity: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None
     nodes: tuple[np.ndarray, np.ndarray] | None = None   # given node positions instead of a rectangle
     motion: str = "euler"                                # "euler" | "surfaces" (ignored with node_velocity)
-    slide_y: float | None = None   # a slide line along the node row at this y (motion "surfaces"; godunov2d)
+    slide_y: float | None = None   # a slide line along the node row at this y (godunov2d.slide_line; with
+                                   # motion "surfaces" or a node_velocity, whose two rows may then differ)
 
     def __post_init__(self):
         if self.geometry not in GEOMETRIES_2D:
@@ -116,8 +117,9 @@ class Simulation2D(StepLoop):
         if self.slide_y is not None:
             # the slide line: the node row at slide_y twice (the lower block's top, the upper
             # block's bottom) with an empty cell row between them
-            if self.motion != "surfaces" or self.node_velocity is not None:
-                raise ValueError("slide_y needs motion = 'surfaces' (its lower nodes follow the contact)")
+            if self.motion != "surfaces" and self.node_velocity is None:
+                raise ValueError("slide_y needs motion = 'surfaces' (its lower nodes follow the contact) or a "
+                                 "node_velocity")
             rows = np.flatnonzero(np.abs(Y[0, :] - self.slide_y) <= 1e-9 * max(1.0, float(np.abs(Y).max())))
             if len(rows) != 1 or not 0 < rows[0] < Y.shape[1] - 1 or np.ptp(Y[:, rows[0]]) > 0:
                 raise ValueError(f"slide_y = {self.slide_y!r} m must be an inner, straight node row of the grid "

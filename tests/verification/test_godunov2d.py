@@ -321,3 +321,28 @@ def test_mass_and_momentum_cross_a_sliding_slide_line_conservatively():
     lower = s.W[:, :js, G2.UX]
     upper = s.W[:, js + 1:, G2.UX]
     assert lower.mean() < 30.0 and upper.mean() > -10.0  # the layers drag each other
+
+
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+def test_a_uniform_state_stays_uniform_across_a_sliding_slide_line(geometry):
+    """Geometric conservation across faces that do not match: the lower row of the line slides by
+    more than half a cell under the upper one (and the lower block shears with it). A stream at
+    (30, -20) m/s crossing the line (planar), and a state at rest under pressure (axisymmetric:
+    the hoop source and the radial shift too), stay as they were to round-off."""
+    planar = geometry == "planar"
+    st = SideState(1100.0, u=30.0, v=-20.0) if planar else SideState(1100.0)
+    y0 = -0.5 if planar else 0.0
+    sides = {k: Boundary("transmitting") for k in (("left", "right", "top", "bottom") if planar
+                                                     else ("left", "right", "top"))}
+    sim = Simulation2D(geometry, TABLE1, (0, 1, 12), (y0, y0 + 1, 10), [Region2D(-9, 9, -9, 9, st, "x")],
+                       boundaries=sides, node_velocity=lambda X, Y: (np.zeros_like(X), np.zeros_like(Y)),
+                       predictor="nonlinear", slide_y=y0 + 0.5)
+    js = sim.slide_j
+    sim.VX[1:-1, :js + 1] = 23.0 * np.linspace(0.0, 1.0, js + 1)[None, :]  # the lower block shears and slides
+    sim.run(2e-3)
+    assert sim.X[5, js] - sim.X[5, js + 1] > 0.5 / 12
+    W = np.delete(sim.W, js, axis=1)
+    assert np.max(np.abs(W[:, :, G2.RHO] - 1100.0)) < 1e-12 * 1100.0
+    assert np.max(np.abs(W[:, :, G2.UX] - st.u)) < 1e-12 * 30.0
+    assert np.max(np.abs(W[:, :, G2.UY] - st.v)) < 1e-12 * 30.0
+    assert np.max(np.abs(W[:, :, G2.SXX:G2.STT + 1])) < 1e-13 * TABLE1.pressure(1100.0)
