@@ -177,6 +177,16 @@ class Simulation2D(StepLoop):
         self.bc_kind = np.array([BOUNDARIES[b.kind] for b in sides], dtype=np.int64)
         self.bc_value = np.zeros(4)
         self.CI, self.SI, self.VI, self.CJ, self.SJ, self.VJ = face_codes(self.mid, self.bc_kind)
+        if self.motion == "euler" and self.node_velocity is None:
+            lagrangian = [G2.FACE_INTERFACE, BOUNDARIES["free"], BOUNDARIES["pressure"]]
+            for name, C in (("i", self.CI), ("j", self.CJ)):
+                hit = np.argwhere(np.isin(C, lagrangian))
+                if len(hit):
+                    f = tuple(int(v) for v in hit[0])
+                    raise ValueError(
+                        f"motion = 'euler' keeps every node fixed, but the {name}-face {f} is a material surface "
+                        f"(a contact between two materials, a free or loaded side, or a face against void) that "
+                        f"must move with the material: use motion = 'surfaces'")
         if self.slide_j >= 0:
             for jr in (self.slide_j, self.slide_j + 1):
                 self.CJ[:, jr] = G2.FACE_SLIDE

@@ -346,3 +346,15 @@ def test_a_uniform_state_stays_uniform_across_a_sliding_slide_line(geometry):
     assert np.max(np.abs(W[:, :, G2.UX] - st.u)) < 1e-12 * 30.0
     assert np.max(np.abs(W[:, :, G2.UY] - st.v)) < 1e-12 * 30.0
     assert np.max(np.abs(W[:, :, G2.SXX:G2.STT + 1])) < 1e-13 * TABLE1.pressure(1100.0)
+
+
+def test_a_fixed_grid_with_a_free_surface_is_refused():
+    """A free surface on a fixed grid cannot move with the material: the velocity at it then strains the
+    cells while their volumes stay, and a 50 MPa pulse in a steel bar grew to 60 m/s within 10 us.
+    Such a set-up is refused, naming the face, unless the nodes follow the surfaces."""
+    steel = preset("steel")
+    kw = dict(boundaries={"top": Boundary("free")}, predictor="linearized")
+    region = [Region2D(-1, 1, -1, 1, SideState(7800.0), "x")]
+    with pytest.raises(ValueError, match=r"j-face \(0, 4\) is a material surface.*motion = 'surfaces'"):
+        Simulation2D("axisymmetric", steel, (-0.2, 0.0, 20), (0.0, 0.01, 4), region, motion="euler", **kw)
+    Simulation2D("axisymmetric", steel, (-0.2, 0.0, 20), (0.0, 0.01, 4), region, motion="surfaces", **kw)
