@@ -438,7 +438,7 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
              figure: bool = True, simulation=None, callbacks: Sequence[Callable] = ()) -> RunResult:
     """Run a case from its start, writing its outputs into ``out_dir``.
 
-    1D problems here; a 2D one (``rod_impact``) by :mod:`soilshock.runner2d`.
+    1D problems here; a 2D one (``rod_impact``, ``grid2d``) by :mod:`soilshock.runner2d`.
 
     Parameters
     ----------
@@ -470,12 +470,12 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
         Input that passed validation but cannot be run (e.g. a snapshot time
         after the end).
     """
-    if getattr(case.problem, "type", None) == "rod_impact":
-        from .runner2d import run_rod_impact_case
+    if getattr(case.problem, "type", None) in ("rod_impact", "grid2d"):
+        from .runner2d import run_case_2d
 
         if simulation is not None or callbacks:
-            raise ValueError("a rod_impact run builds its own simulation and takes no callbacks")
-        return run_rod_impact_case(case, out_dir, progress=progress, figure=figure, stop_after_steps=stop_after_steps)
+            raise ValueError("a 2D run builds its own simulation and takes no callbacks")
+        return run_case_2d(case, out_dir, progress=progress, figure=figure, stop_after_steps=stop_after_steps)
     out = Path(out_dir)
     t0 = time.perf_counter()
     sim = simulation_from_case(case) if simulation is None else simulation
@@ -501,12 +501,12 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
         out = out.parent
     t0 = time.perf_counter()
     ckpt = read_checkpoint(out)
-    if ckpt.bookkeeping.get("kind") == "rod_impact":
-        from .runner2d import restart_rod_impact
+    if ckpt.bookkeeping.get("kind") in ("rod_impact", "grid2d"):
+        from .runner2d import restart_2d
 
         if callbacks:
-            raise ValueError("a rod_impact run takes no callbacks")
-        return restart_rod_impact(ckpt, out, progress=progress, figure=figure, stop_after_steps=stop_after_steps)
+            raise ValueError("a 2D run takes no callbacks")
+        return restart_2d(ckpt, out, progress=progress, figure=figure, stop_after_steps=stop_after_steps)
     case = load_case(ckpt.case_dict)
     sim = simulation_from_case(case)
     restore_simulation(sim, ckpt)

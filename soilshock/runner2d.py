@@ -1,39 +1,47 @@
-"""Running a 2D case (problem type ``rod_impact``): fields snapshots and force histories.
+"""Running a 2D case (problem types ``rod_impact`` and ``grid2d``): fields snapshots and histories.
 
 Pipeline::
 
-    Case --rod_impact_from_case--> RodImpact --rod_impact_simulation--> Simulation2D
-         --run(snapshot times, on_step)--> every step: forces appended, progress bar;
-                                           at each snapshot time: fields_NNNN.h5 + .xmf
+    Case --setup--> Simulation2D --run(snapshot times, on_step)--> every step: a history row, progress bar;
+                                                                   at each snapshot time: fields_NNNN.h5 + .xmf
 
-Outputs in the output folder (``docs/outputs.md``): ``forces.csv`` (time, the
-contact force on the rod's end, the force across the rod's section, the
-penetration), ``fields_NNNN.h5`` with ``fields_NNNN.xmf`` for ParaView at
-every snapshot time (the resolved case embedded as JSON), ``forces.png``.
+Outputs in the output folder (``docs/outputs.md``): the history CSV --
+``forces.csv`` for a rod impact (time, the contact force on the rod's end,
+the force across the rod's section, the penetration), ``history.csv`` for a
+grid (time, the totals of mass and momentum, the force on each side) -- and
+``fields_NNNN.h5`` with ``fields_NNNN.xmf`` for ParaView at every snapshot
+time (the resolved case embedded as JSON), and a figure of the history.
 
-A run that goes bad (without the slide line, the grid folds at the rod's
-edge after about four cells of penetration: docs/models.md, section 15)
-ends with a
-:class:`~soilshock.solver.run1d.SimulationError` naming the cell, the step and
-the time, after writing the forces recorded so far and the fields of the last
-state.  Checkpoints (``checkpoint.h5``, every ``output.checkpoint_every_steps``
-or ``_seconds``, and at ``--stop-after``) hold the whole simulation and the
-force history; ``soilshock restart`` continues bit for bit.
+A run that goes bad (for a rod impact without the slide line, the grid folds
+at the rod's edge after about four cells of penetration: docs/models.md,
+section 15) ends with a :class:`~soilshock.solver.run1d.SimulationError`
+naming the cell, the step and the time, after writing the history recorded
+so far and the fields of the last state.  Checkpoints (``checkpoint.h5``,
+every ``output.checkpoint_every_steps`` or ``_seconds``, and at
+``--stop-after``) hold the whole simulation and the history; ``soilshock
+restart`` continues bit for bit.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import math
 import time
 from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
 
 from . import __version__
 from .io.case import Case
 from .io.checkpoint import CHECKPOINT_NAME, CheckpointError, restore_simulation, write_checkpoint
 from .io.fields2d import write_fields2d
 from .io.hdf5 import case_json, now_iso
-from .problems.rod_impact import ForceHistory, force_recorder, rod_impact_from_case, rod_impact_simulation
+from .problems.rod_impact import (ForceHistory, RodImpact, force_recorder, rod_impact_from_case,
+                                  rod_impact_simulation)
+from .problems.setup2d import grid2d_simulation
+from .solver import godunov2d as G2
 from .problems.setup1d import end_time
 from .runner import RunResult, _Progress, format_time, snapshot_plan
 from .solver.run1d import SimulationError
@@ -46,26 +54,121 @@ def fields_name(k: int) -> str:
     return f"fields_{k:04d}.h5"
 
 
-def write_forces(path: Path, hist: ForceHistory, header: dict) -> Path:
-    """forces.csv: '#' lines with what the run was, then the columns of FORCE_COLUMNS (SI)."""
+def write_history(path: Path, columns: Sequence[str], rows: Mapping[str, list], header: dict) -> Path:
+    """A history CSV: '#' lines with what the run was, then ``columns`` (SI), one row per step."""
     tmp = path.with_suffix(".csv.tmp")
     with open(tmp, "w", newline="") as fh:
         for key, value in header.items():
             fh.write(f"# {key}: {value}\n")
         w = csv.writer(fh)
-        w.writerow(FORCE_COLUMNS)
-        for row in zip(hist.t, hist.contact, hist.section, hist.penetration):
+        w.writerow(columns)
+        for row in zip(*rows.values()):
             w.writerow([repr(float(v)) for v in row])
     tmp.replace(path)  # a killed run never leaves a half-written file
     return path
 
 
-def read_forces(path: str | Path) -> dict[str, list[float]]:
-    """The columns of a forces.csv by name (t, contact, section, penetration)."""
+def read_history(path: str | Path) -> dict[str, list[float]]:
+    """The columns of a history CSV (forces.csv, history.csv) by their headers."""
     with open(path) as fh:
         rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
-    keys = ("t", "contact", "section", "penetration")
-    return {k: [float(r[i]) for r in rows[1:]] for i, k in enumerate(keys)}
+    return {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}
+
+
+class _RodHistory:
+    """forces.csv of a rod impact: the contact and section forces and the penetration."""
+
+    name = FORCES_NAME
+    columns = FORCE_COLUMNS
+
+    def __init__(self, problem: RodImpact, sim):
+        self.problem = problem
+        self.hist = ForceHistory(simulation=sim)
+        self.record = force_recorder(problem, self.hist)
+
+    @property
+    def rows(self) -> dict[str, list]:
+        h = self.hist
+        return {"t": h.t, "contact": h.contact, "section": h.section, "penetration": h.penetration}
+
+    def header(self) -> dict:
+        pb = self.problem
+        return {"velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
+                "section [m from the rod's end]": pb.section_distance}
+
+    def notes(self) -> list[str]:
+        h = self.hist
+        if not h.contact:
+            return []
+        k = max(range(len(h.contact)), key=lambda i: h.contact[i])
+        return [f"contact force: first {h.contact[0] / 1e3:.4g} kN, largest {h.contact[k] / 1e3:.4g} kN at "
+                f"{format_time(h.t[k])}, last {h.contact[-1] / 1e3:.4g} kN; penetration "
+                f"{h.penetration[-1] * 1e3:.3g} mm"]
+
+    def plot(self, path: Path, title: str) -> Path:
+        return plot_forces(path, self.hist, title, self.problem.section_distance * 1e3)
+
+
+GRID_COLUMNS = ("t [s]", "mass [kg]", "momentum x [kg m/s]", "momentum y [kg m/s]", "force left [N]",
+                "force right [N]", "force bottom [N]", "force top [N]")
+
+
+class _GridHistory:
+    """history.csv of a grid2d run: totals of mass and momentum, and the force of the medium on each side.
+
+    A side's force is the integral of -Sigma over its faces that hold material (compression positive);
+    in the axisymmetric geometry the totals and forces are over the whole circle (2 pi per radian).
+    """
+
+    name = "history.csv"
+    columns = GRID_COLUMNS
+    keys = ("t", "mass", "momentum_x", "momentum_y", "force_left", "force_right", "force_bottom", "force_top")
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.rows = {k: [] for k in self.keys}
+        self.scale = 2.0 * math.pi if sim.nu == 1 else 1.0
+
+    def record(self, s) -> None:
+        m, px, py = s.totals()
+        faces = ((s.FI[0], s.CI[0]), (s.FI[-1], s.CI[-1]), (s.FJ[:, 0], s.CJ[:, 0]), (s.FJ[:, -1], s.CJ[:, -1]))
+        forces = [float(np.sum(-F[:, G2.F_SIGMA] * F[:, G2.F_AREA] * (C >= 0))) for F, C in faces]
+        for k, v in zip(self.keys, [s.t, m, px, py] + forces):
+            self.rows[k].append(float(v) * (1.0 if k == "t" else self.scale))
+
+    def header(self) -> dict:
+        return {"geometry": self.sim.geometry, "predictor": self.sim.predictor}
+
+    def notes(self) -> list[str]:
+        r = self.rows
+        if not r["t"]:
+            return []
+        return [f"mass {r['mass'][0]:.6g} kg at the start, {r['mass'][-1]:.6g} kg at the end"]
+
+    def plot(self, path: Path, title: str) -> Path | None:
+        from .plot import save_figure
+        import matplotlib.pyplot as plt
+
+        r = self.rows
+        t_us = [t * 1e6 for t in r["t"]]
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for side in ("left", "right", "bottom", "top"):
+            f = r[f"force_{side}"]
+            if any(v != 0.0 for v in f):
+                ax.plot(t_us, [v / 1e3 for v in f], label=f"force on the {side} side")
+        ax.set_xlabel("t [us]")
+        ax.set_ylabel("force [kN]")
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        save_figure(fig, path)
+        return path
+
+
+def read_forces(path: str | Path) -> dict[str, list[float]]:
+    """The columns of a rod impact's forces.csv by short name (t, contact, section, penetration)."""
+    cols = read_history(path)
+    return dict(zip(("t", "contact", "section", "penetration"), (cols[c] for c in FORCE_COLUMNS)))
 
 
 def plot_forces(path: Path, hist: ForceHistory, title: str, section_mm: float) -> Path:
@@ -86,17 +189,21 @@ def plot_forces(path: Path, hist: ForceHistory, title: str, section_mm: float) -
 
 
 class _Run2D:
-    """One rod_impact run (fresh or restarted): its simulation, force history and output plugins."""
+    """One 2D run (fresh or restarted): its simulation, history and output plugins."""
 
     def __init__(self, case: Case, out: Path, progress: bool):
         self.case = case
         self.out = out
-        self.problem = rod_impact_from_case(case)
-        self.sim = rod_impact_simulation(self.problem)
+        self.kind = case.problem.type
+        if self.kind == "rod_impact":
+            problem = rod_impact_from_case(case)
+            self.sim = rod_impact_simulation(problem)
+            self.history = _RodHistory(problem, self.sim)
+        else:
+            self.sim = grid2d_simulation(case)
+            self.history = _GridHistory(self.sim)
         self.t_end = end_time(case)
         self.times = snapshot_plan(case, self.t_end)
-        self.hist = ForceHistory(simulation=self.sim)
-        self.record = force_recorder(self.problem, self.hist)
         self.resolved = case_json(case)
         self.progress = progress
         self.written: list[float] = []   # times of the fields snapshots fields_0000 ...
@@ -107,25 +214,28 @@ class _Run2D:
 
     # ---- outputs ----
     def header(self, status: str) -> dict:
-        pb = self.problem
         return {"title": self.case.title, "soilshock": __version__, "created": self.created,
-                "velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
-                "section [m from the rod's end]": pb.section_distance, "restarts": self.restarts,
+                **self.history.header(), "restarts": self.restarts,
                 "case": json.dumps(json.loads(self.resolved), separators=(",", ":")), "status": status}
+
+    def write_history(self, status: str) -> Path:
+        h = self.history
+        path = write_history(self.out / h.name, h.columns, h.rows, self.header(status))
+        self.paths["history"] = path
+        return path
 
     def snapshot(self, s) -> None:
         k = len(self.written)
         _, xmf = write_fields2d(s, self.out / fields_name(k), attrs={
-            "case": self.resolved, "title": self.case.title, "soilshock": __version__, "problem": "rod_impact",
-            "predictor": self.problem.predictor, "snapshot": k})
+            "case": self.resolved, "title": self.case.title, "soilshock": __version__, "problem": self.kind,
+            "predictor": self.sim.predictor, "snapshot": k})
         self.written.append(float(s.t))
         self.paths.setdefault("fields", xmf)
         self.paths["last fields"] = xmf
 
     def bookkeeping(self, wall_now: float) -> dict:
-        h = self.hist
-        return {"kind": "rod_impact", "planned_times": self.times, "snapshots": self.written, "t_end": self.t_end,
-                "forces": {"t": h.t, "contact": h.contact, "section": h.section, "penetration": h.penetration},
+        return {"kind": self.kind, "planned_times": self.times, "snapshots": self.written, "t_end": self.t_end,
+                "history": {k: list(v) for k, v in self.history.rows.items()},
                 "wall_time": self.wall_before + wall_now, "restarts": self.restarts, "created": self.created}
 
     def checkpoint(self, wall_now: float, complete: bool = False) -> Path:
@@ -136,14 +246,13 @@ class _Run2D:
 
     def resume(self, ckpt) -> None:
         book = ckpt.bookkeeping
-        if book.get("kind") != "rod_impact":
-            raise CheckpointError(f"{ckpt.path} is not the checkpoint of a rod_impact run")
+        if book.get("kind") != self.kind:
+            raise CheckpointError(f"{ckpt.path} is not the checkpoint of a {self.kind} run")
         if [float(t) for t in book["planned_times"]] != self.times:
             raise CheckpointError("the checkpoint's snapshot times differ from the case's")
         restore_simulation(self.sim, ckpt)
-        f = book["forces"]
-        self.hist.t[:], self.hist.contact[:] = f["t"], f["contact"]
-        self.hist.section[:], self.hist.penetration[:] = f["section"], f["penetration"]
+        for key, column in self.history.rows.items():
+            column[:] = [float(v) for v in book["history"][key]]
         self.written = [float(t) for t in book["snapshots"]]
         self.wall_before = float(book.get("wall_time", 0.0))
         self.restarts = int(book.get("restarts", 0)) + 1
@@ -173,7 +282,7 @@ class _Run2D:
         clock = {"ckpt": time.monotonic(), "t": sim.t}
 
         def on_step(s) -> None:
-            self.record(s)
+            self.history.record(s)
             dt = s.t - clock["t"]
             clock["t"] = s.t
             now = time.monotonic()
@@ -190,7 +299,7 @@ class _Run2D:
         except SimulationError:
             bar.close()
             self.snapshot(sim)
-            self.paths["forces"] = write_forces(self.out / FORCES_NAME, self.hist, self.header("failed"))
+            self.write_history("failed")
             raise
         finally:
             bar.close()
@@ -209,16 +318,11 @@ class _Run2D:
             self.checkpoint(wall, complete=done)
         if status == "stopped" and not (stop_after_steps is not None and sim.step >= limit):
             self.snapshot(sim)
-        self.paths["forces"] = write_forces(self.out / FORCES_NAME, self.hist, self.header(status))
-        if figure and done and len(self.hist.t) > 1:
-            self.paths["figure"] = plot_forces(self.out / "forces.png", self.hist, case.title,
-                                               self.problem.section_distance * 1e3)
-        h = self.hist
-        if h.contact:
-            k = max(range(len(h.contact)), key=lambda i: h.contact[i])
-            notes.append(f"contact force: first {h.contact[0] / 1e3:.4g} kN, largest {h.contact[k] / 1e3:.4g} kN "
-                         f"at {format_time(h.t[k])}, last {h.contact[-1] / 1e3:.4g} kN; penetration "
-                         f"{h.penetration[-1] * 1e3:.3g} mm")
+        self.write_history(status)
+        if figure and done and len(self.history.rows["t"]) > 1:
+            self.paths["figure"] = self.history.plot(self.out / self.history.name.replace(".csv", ".png"),
+                                                     case.title)
+        notes += self.history.notes()
         return status, wall, sim.step - step0, notes
 
     def result(self, status, wall, steps, setup, notes, restarted_from=None) -> RunResult:
@@ -228,18 +332,19 @@ class _Run2D:
                          notes=notes)
 
 
-def run_rod_impact_case(case: Case, out_dir: str | Path, *, progress: bool = True, figure: bool = True,
-                        stop_after_steps: int | None = None) -> RunResult:
-    """Run a ``rod_impact`` case from its start, writing its outputs into ``out_dir``.
+def run_case_2d(case: Case, out_dir: str | Path, *, progress: bool = True, figure: bool = True,
+                stop_after_steps: int | None = None) -> RunResult:
+    """Run a 2D case (``rod_impact`` or ``grid2d``) from its start, writing its outputs into ``out_dir``.
 
     ``stop_after_steps``: stop after that many steps and write a checkpoint
-    (continue with :func:`restart_rod_impact`).  Raises SimulationError when
-    the run goes bad, after writing what was recorded (forces.csv with
-    ``status: failed`` and the fields of the last state).
+    (continue with :func:`restart_2d`).  Raises SimulationError when the run
+    goes bad, after writing what was recorded (the history with ``status:
+    failed`` and the fields of the last state).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    for old in list(out.glob("fields_*.h5")) + list(out.glob("fields_*.xmf")) + [out / CHECKPOINT_NAME]:
+    for old in (list(out.glob("fields_*.h5")) + list(out.glob("fields_*.xmf"))
+                + [out / CHECKPOINT_NAME, out / FORCES_NAME, out / _GridHistory.name]):
         old.unlink(missing_ok=True)
     t0 = time.perf_counter()
     run = _Run2D(case, out, progress)
@@ -249,9 +354,9 @@ def run_rod_impact_case(case: Case, out_dir: str | Path, *, progress: bool = Tru
     return run.result(status, wall, steps, setup, notes)
 
 
-def restart_rod_impact(ckpt, out_dir: str | Path, *, progress: bool = True, figure: bool = True,
-                       stop_after_steps: int | None = None) -> RunResult:
-    """Continue a rod_impact run from its checkpoint (read by the caller): bit for bit the uninterrupted run."""
+def restart_2d(ckpt, out_dir: str | Path, *, progress: bool = True, figure: bool = True,
+               stop_after_steps: int | None = None) -> RunResult:
+    """Continue a 2D run from its checkpoint (read by the caller): bit for bit the uninterrupted run."""
     from .io.case import load_case
 
     out = Path(out_dir)
@@ -267,9 +372,17 @@ def restart_rod_impact(ckpt, out_dir: str | Path, *, progress: bool = True, figu
     return run.result(status, wall, steps, setup, notes, restarted_from=step0)
 
 
+KINDS_2D = ("rod_impact", "grid2d")
+
+
 def is_2d(case: Case) -> bool:
-    return getattr(case.problem, "type", None) == "rod_impact"
+    return getattr(case.problem, "type", None) in KINDS_2D
 
 
-__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "fields_name", "is_2d", "read_forces", "restart_rod_impact",
-           "run_rod_impact_case", "write_forces"]
+# the names of the first version (rod impact only)
+run_rod_impact_case = run_case_2d
+restart_rod_impact = restart_2d
+
+
+__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "GRID_COLUMNS", "KINDS_2D", "fields_name", "is_2d", "read_forces",
+           "read_history", "restart_2d", "run_case_2d", "write_history"]

@@ -55,7 +55,7 @@ from ..materials.presets import PRESETS, preset_names
 __all__ = [
     "Case", "CaseError", "Issue", "Section", "RiemannProblem", "LayersProblem", "LayerSpec", "StateSpec",
     "RiemannOptions",
-    "RodImpactProblem", "SolverOptions", "BoundarySpec", "BoundaryOptions", "GaugeSpec", "OutputOptions",
+    "RodImpactProblem", "Grid2DProblem", "RegionSpec", "SolverOptions", "BoundarySpec", "BoundaryOptions", "GaugeSpec", "OutputOptions",
     "PROBLEM_TYPES", "SolverName", "load_case", "read_case_dict", "apply_overrides",
     "validate_case", "case_to_dict", "expand_preset", "field_dimension", "format_path",
 ]
@@ -472,9 +472,104 @@ class RodImpactProblem(Section):
         return 10.0 * self.rod_radius if self.section is None else self.section
 
 
+class RegionSpec(Section):
+    """A rectangle of the initial state of a 2D grid (a cell belongs to the first region holding its centre).
+
+    Either ``void = true``, or a material state as in `[problem.left]`: its velocity, stress and
+    deviator along ``direction``, the tangential velocity and shear stress across it.
+    """
+
+    x: tuple[Length, Length] = Field(..., description="x range [x0, x1) of the rectangle")
+    y: tuple[Length, Length] = Field(..., description="y range [y0, y1) of the rectangle (the radius, "
+                                     "axisymmetric)")
+    void: bool = Field(False, strict=True, description="empty: no material (its faces against material are "
+                       "free surfaces)")
+    material: MaterialRef | None = Field(None, description="a name defined in [materials], a preset name, or an "
+                                         "inline material table (not with void)",
+                                         json_schema_extra={"kind": "material"})
+    density: Density | None = Field(None, gt=0, description="density rho (required unless void)")
+    direction: Literal["x", "y"] = Field("x", description="the normal of the state: velocity, stress and "
+                                          "deviator along it (uniaxial strain)")
+    velocity: Velocity = Field(0.0, description="velocity along direction")
+    tangential_velocity: Velocity = Field(0.0, description="velocity across direction")
+    stress: Pressure | None = Field(None, description="normal stress sigma = s - p along direction (tension "
+                                    "positive); the deviator follows as s = sigma + p")
+    deviator: Pressure | None = Field(None, description="normal stress deviator s along direction")
+    shear_stress: Pressure = Field(0.0, description="shear stress tau")
+    max_density: Density | None = Field(None, gt=0, description="compaction memory rho* (absent: the "
+                                        "material's default)")
+
+    @model_validator(mode="after")
+    def _check(self):
+        errors = []
+        for name in ("x", "y"):
+            a, b = getattr(self, name)
+            if not b > a:
+                errors.append(_err((name,), "the end must exceed the start", [a, b]))
+        if self.void:
+            for name in ("material", "density", "stress", "deviator", "max_density"):
+                if getattr(self, name) is not None:
+                    errors.append(_err((name,), "not with void = true", getattr(self, name)))
+        else:
+            for name in ("material", "density"):
+                if getattr(self, name) is None:
+                    errors.append(_err((name,), "required unless void = true", NO_VALUE))
+        if self.stress is not None and self.deviator is not None:
+            errors.append(_err(("deviator",), "give at most one of stress and deviator", self.deviator))
+        if errors:
+            _raise(errors)
+        return self
+
+
+class Grid2DProblem(Section):
+    """A 2D problem on one structured grid, planar or axisymmetric: rectangles of material or void.
+
+    The sides' boundaries are `[boundaries]` left, right, bottom and top (an axisymmetric grid
+    from y = 0 has the axis at its bottom). Written: fields at the snapshot times, and every
+    step history.csv (the totals of mass and momentum and the force on each side).
+    """
+
+    type: Literal["grid2d"] = Field(..., description="problem type")
+    geometry: Literal["planar", "axisymmetric"] = Field("planar", description="plane strain, or axisymmetric "
+                                                       "(x the axis, y the radius)")
+    x: tuple[Length, Length] = Field(..., description="x extent of the grid")
+    y: tuple[Length, Length] = Field(..., description="y extent of the grid (the radius, axisymmetric)")
+    cells: tuple[int, int] = Field(..., description="cells along x and along y")
+    time: Time = Field(..., gt=0, description="end time of the run")
+    motion: Literal["euler", "surfaces"] = Field(
+        "surfaces", description="node motion: fixed (no material surfaces allowed), or following contacts "
+        "and free surfaces with the other nodes redistributed along rows and columns")
+    slide_y: Length | None = Field(None, description="a slide line along the grid row at this y (free slip "
+                                   "between materials, flow across it in one material)")
+    regions: list[RegionSpec] = Field(..., min_length=1, description="the initial state: [[problem.regions]]")
+
+    @model_validator(mode="after")
+    def _check(self):
+        errors = []
+        for name in ("x", "y"):
+            a, b = getattr(self, name)
+            if not b > a:
+                errors.append(_err((name,), "the end must exceed the start", [a, b]))
+        for k, n in enumerate(self.cells):
+            if not (isinstance(n, int) and 1 <= n <= 100_000_000):
+                errors.append(_err(("cells", k), "must be a whole number of cells, 1 .. 1e8", n))
+        if self.geometry == "axisymmetric" and self.y[0] < 0:
+            errors.append(_err(("y",), "the radius must be >= 0 in the axisymmetric geometry", list(self.y)))
+        if all(r.void for r in self.regions):
+            errors.append(_err(("regions",), "at least one region must hold a material", NO_VALUE))
+        if self.slide_y is not None and not errors:
+            rows = [self.y[0] + (self.y[1] - self.y[0]) * j / self.cells[1] for j in range(1, self.cells[1])]
+            if not any(abs(r - self.slide_y) <= 1e-9 * max(1.0, abs(r)) for r in rows):
+                errors.append(_err(("slide_y",), f"must be an inner grid row: y0 + k (y1 - y0) / {self.cells[1]}",
+                                   self.slide_y))
+        if errors:
+            _raise(errors)
+        return self
+
+
 #: Problem types by the value of ``problem.type``.
 PROBLEM_TYPES: dict[str, type[Section]] = {"riemann": RiemannProblem, "layers": LayersProblem,
-                                           "rod_impact": RodImpactProblem}
+                                           "rod_impact": RodImpactProblem, "grid2d": Grid2DProblem}
 
 
 def _validate_problem(value: Any):
@@ -493,7 +588,8 @@ def _validate_problem(value: Any):
 
 
 # Later problem types join the Union (and PROBLEM_TYPES).
-Problem = Annotated[Union[RiemannProblem, LayersProblem, RodImpactProblem], PlainValidator(_validate_problem),
+Problem = Annotated[Union[RiemannProblem, LayersProblem, RodImpactProblem, Grid2DProblem],
+                    PlainValidator(_validate_problem),
                     Field(json_schema_extra={"kind": "problem"})]
 
 
@@ -566,8 +662,11 @@ BoundaryInput = Annotated[BoundarySpec, BeforeValidator(_boundary_shorthand)]
 class BoundaryOptions(Section):
     """The two ends of a 1D domain (a kind name, or a table with kind and a history)."""
 
-    left: BoundaryInput = Field(default_factory=BoundarySpec, description="left end")
-    right: BoundaryInput = Field(default_factory=BoundarySpec, description="right end")
+    left: BoundaryInput = Field(default_factory=BoundarySpec, description="left end (2D: the side x = x0)")
+    right: BoundaryInput = Field(default_factory=BoundarySpec, description="right end (2D: the side x = x1)")
+    bottom: BoundaryInput = Field(default_factory=BoundarySpec, description="2D only: the side y = y0 (the axis "
+                                  "of an axisymmetric grid from y = 0 is a symmetry side whatever is given)")
+    top: BoundaryInput = Field(default_factory=BoundarySpec, description="2D only: the side y = y1")
 
 
 class GaugeSpec(Section):
@@ -654,7 +753,7 @@ class Case(Section):
                     errors.append(_err(("solver", key), "not used by a rod_impact problem (its grid is set by "
                                        "problem.cell, its nodes follow the surfaces)", getattr(self.solver, key)))
             default_ends = BoundaryOptions()
-            for key in ("left", "right"):
+            for key in ("left", "right", "bottom", "top"):
                 if getattr(self.boundaries, key) != getattr(default_ends, key):
                     errors.append(_err(("boundaries", key), "not used by a rod_impact problem (the rod's sides "
                                        "are free, the soil's far sides transmitting)", NO_VALUE))
@@ -663,7 +762,27 @@ class Case(Section):
             if self.output.gauges:
                 errors.append(_err(("output", "gauges"), "gauges are 1D; a rod_impact run records its forces "
                                    "every step instead", NO_VALUE))
-        elif isinstance(self.problem, LayersProblem):
+        elif isinstance(self.problem, Grid2DProblem):
+            for k, reg in enumerate(self.problem.regions):
+                if reg.void:
+                    continue
+                mat = self._resolve(reg.material, ("problem", "regions", k, "material"), _region_key(k), errors)
+                if mat is not None:
+                    errors += _check_state(reg, mat, ("problem", "regions", k))
+            for key in ("scheme", "order", "cells", "motion"):
+                if getattr(self.solver, key) != SolverOptions.model_fields[key].default:
+                    errors.append(_err(("solver", key), "not used by a grid2d problem (the scheme is Godunov's, "
+                                       "first order; the grid and its motion are problem.cells and "
+                                       "problem.motion)", getattr(self.solver, key)))
+            if self.output.gauges:
+                errors.append(_err(("output", "gauges"), "gauges are 1D; a grid2d run writes history.csv and "
+                                   "fields", NO_VALUE))
+        if not isinstance(self.problem, (Grid2DProblem, RodImpactProblem)):
+            default_ends = BoundaryOptions()
+            for key in ("bottom", "top"):
+                if getattr(self.boundaries, key) != getattr(default_ends, key):
+                    errors.append(_err(("boundaries", key), "only for 2D problems (grid2d)", NO_VALUE))
+        if isinstance(self.problem, LayersProblem):
             for k, layer in enumerate(self.problem.layers):
                 mat = self._resolve(layer.material, ("problem", "layers", k, "material"), _layer_key(k), errors)
                 if mat is not None:
@@ -750,6 +869,27 @@ class Case(Section):
             return SideState.from_stress(mat, st.density, st.stress, **kw), mat
         return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
 
+    def region_state(self, k: int):
+        """``(SideState, Material)`` of region ``k`` of a grid2d problem (SI), or ``(None, None)`` for void."""
+        from ..riemann.solution import SideState
+
+        if not isinstance(self.problem, Grid2DProblem):
+            raise TypeError(f"problem type {self.problem.type!r} has no regions")
+        st = self.problem.regions[k]
+        if st.void:
+            return None, None
+        if isinstance(st.material, MaterialSpec):
+            key = _region_key(k)
+            if key not in self._built:
+                self._built[key] = build_material(st.material, f"problem.regions.{k}.material")
+            mat = self._built[key]
+        else:
+            mat = self.material(st.material)
+        kw = dict(u=st.velocity, v=st.tangential_velocity, tau=st.shear_stress, rho_star=st.max_density)
+        if st.stress is not None:
+            return SideState.from_stress(mat, st.density, st.stress, **kw), mat
+        return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
+
     def problem_material(self, role: Literal["rod", "soil"]) -> Material:
         """The built rod or soil material of a rod_impact problem."""
         if not isinstance(self.problem, RodImpactProblem):
@@ -768,6 +908,10 @@ class Case(Section):
         if side not in ("left", "right"):
             raise ValueError(f"side must be 'left' or 'right', got {side!r}")
         return getattr(self.problem, side)
+
+
+def _region_key(k: int) -> str:
+    return f"<inline problem.regions.{k}.material>"
 
 
 def _layer_key(k: int) -> str:

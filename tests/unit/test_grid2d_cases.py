@@ -1,0 +1,123 @@
+"""General 2D cases (problem type grid2d): validation, the mapping to Simulation2D, history.csv, restarts."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from soilshock.cli import main
+from soilshock.io.case import CaseError, load_case
+from soilshock.materials import preset
+from soilshock.riemann import SideState
+from soilshock.runner import run_case
+from soilshock.runner2d import GRID_COLUMNS, read_history
+from soilshock.solver.run1d import Boundary
+from soilshock.solver.run2d import Region2D, Simulation2D
+
+ROOT = Path(__file__).resolve().parents[2]
+PLATE = ROOT / "examples" / "plate" / "plate_on_sand.toml"
+TABLE1 = preset("table1")
+
+
+def _plane_case(**extra):
+    case = {
+        "title": "Table 1 along x in a band of two rows",
+        "problem": {"type": "grid2d", "geometry": "planar", "x": ["-1 m", "1 m"], "y": ["0 m", "0.02 m"],
+                    "cells": [100, 2], "time": "0.2 ms", "motion": "euler",
+                    "regions": [{"x": [-1, 0], "y": [-1, 1], "material": "table1", "density": 1360.0,
+                                 "stress": "-100 MPa"},
+                                {"x": [0, 1], "y": [-1, 1], "material": "table1", "density": 1000.0}]},
+        "boundaries": {"left": "wall", "right": "wall", "bottom": "wall", "top": "wall"},
+    }
+    case.update(extra)
+    return case
+
+
+def test_a_grid2d_case_is_its_simulation2d_to_the_last_bit(tmp_path):
+    """The case's regions, states (stress along x), sides and solver options reach Simulation2D as
+    written: the run from the case file and the one built by hand agree bit for bit."""
+    res = run_case(load_case(_plane_case()), tmp_path, progress=False, figure=False)
+    assert res.completed
+    hand = Simulation2D("planar", TABLE1, (-1.0, 1.0, 100), (0.0, 0.02, 2),
+                        [Region2D(-1, 0, -1, 1, SideState.from_stress(TABLE1, 1360.0, -100e6), "x"),
+                         Region2D(0, 1, -1, 1, SideState(1000.0), "x")],
+                        boundaries={s: Boundary("wall") for s in ("left", "right", "bottom", "top")},
+                        predictor="nonlinear", motion="euler")
+    hand.run(0.2e-3)
+    assert np.array_equal(res.simulation.W, hand.W) and res.simulation.step == hand.step
+    assert hand.W[:, :, 1].max() > 50.0  # the waves ran
+    with h5py.File(sorted(tmp_path.glob("fields_*.h5"))[-1], "r") as h:
+        assert np.array_equal(h["cells/density"][...], hand.W[:, :, 0])
+        assert h.attrs["problem"] == "grid2d"
+
+
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+def test_the_side_forces_of_a_state_at_rest_are_its_pressure_times_the_areas(tmp_path, geometry):
+    """history.csv: a state at rest under p = 37.5 MPa in a box of walls pushes on each side with p
+    times its area (per unit depth in plane strain; over the whole circle axisymmetric: the end
+    discs pi R^2, the mantle 2 pi R L); mass and momentum stay."""
+    L, R = 1.0, 0.5
+    case = _plane_case(problem={"type": "grid2d", "geometry": geometry, "x": [0, L], "y": [0, R],
+                                "cells": [10, 5], "time": "1 ms", "motion": "euler",
+                                "regions": [{"x": [-9, 9], "y": [-9, 9], "material": "table1", "density": 1150.0}]})
+    if geometry == "axisymmetric":
+        case["boundaries"].pop("bottom")  # the axis
+    res = run_case(load_case(case), tmp_path, progress=False, figure=False)
+    h = read_history(tmp_path / "history.csv")
+    assert list(h) == list(GRID_COLUMNS)
+    p = TABLE1.pressure(1150.0)
+    if geometry == "planar":
+        areas = {"left": R, "right": R, "bottom": L, "top": L}
+    else:
+        areas = {"left": math.pi * R * R, "right": math.pi * R * R, "bottom": 0.0, "top": 2 * math.pi * R * L}
+    for side, area in areas.items():
+        assert h[f"force {side} [N]"][-1] == pytest.approx(p * area, rel=1e-12, abs=1e-6 * p), side
+    m = h["mass [kg]"]
+    assert m[-1] == pytest.approx(m[0], rel=1e-14) and res.step > 5
+    assert max(abs(v) for v in h["momentum x [kg m/s]"]) < 1e-9 * m[0]
+
+
+def test_the_plate_example_runs_and_restarts_bit_for_bit(tmp_path):
+    args = ["--quiet", "--set", "problem.cells=[31, 40]", "--set", "problem.time='8 us'",
+            "--set", "output.times=['4 us']"]
+    whole, parts = tmp_path / "whole", tmp_path / "parts"
+    assert main(["run", str(PLATE), "--out", str(whole)] + args) == 0
+    assert main(["run", str(PLATE), "--out", str(parts), "--stop-after", "40"] + args) == 0
+    assert main(["restart", str(parts), "--quiet"]) == 0
+    a, b = read_history(whole / "history.csv"), read_history(parts / "history.csv")
+    assert a == b and len(a["t [s]"]) > 60
+    for name in sorted(p.name for p in whole.glob("fields_*.h5")):
+        with h5py.File(whole / name, "r") as fa, h5py.File(parts / name, "r") as fb:
+            assert np.array_equal(fa["cells/density"][...], fb["cells/density"][...], equal_nan=True)
+
+
+@pytest.mark.parametrize("override,path,words", [
+    ("problem.regions=[{x = [0, 1], y = [0, 1], void = true}]", "problem.regions", "at least one region"),
+    ("problem.regions=[{x = [0, 1], y = [0, 1], void = true, material = 'sand'}]", "problem.regions[0].material",
+     "not with void"),
+    ("problem.regions=[{x = [0, 1], y = [0, 1], material = 'sand'}]", "problem.regions[0].density",
+     "required unless void"),
+    ("problem.regions=[{x = [1, 0], y = [0, 1], material = 'sand', density = 1760.0}]", "problem.regions[0].x",
+     "must exceed the start"),
+    ("problem.slide_y='33.5 mm'", "problem.slide_y", "inner grid row"),
+    ("problem.cells=[0, 5]", "problem.cells[0]", "whole number"),
+    ("solver.cells=50", "solver.cells", "not used by a grid2d"),
+    ("problem.regions=[{x = [-1, 1], y = [-1, 1], material = 'sand', density = '1760 m/s'}]",
+     "problem.regions[0].density", "density"),
+])
+def test_bad_grid2d_input_is_named(override, path, words):
+    with pytest.raises(CaseError) as exc:
+        load_case(PLATE, [override])
+    msg = str(exc.value)
+    assert path in msg and words in msg, msg
+
+
+def test_sides_beyond_the_ends_are_refused_for_1d_problems():
+    from soilshock.problems.table1 import default_case
+
+    with pytest.raises(CaseError, match=r"boundaries\.top.*only for 2D"):
+        default_case(["boundaries.top='wall'"])
