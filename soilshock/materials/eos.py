@@ -64,8 +64,8 @@ def _power_eps(M, n, rho0, rho):
     eps = 1.0 - rho0 / rho
     if eps <= 0.0:
         return 0.0, 0.0
-    p = M * eps**n
-    return p, M * n * eps ** (n - 1.0) * rho0 / (rho * rho)
+    en1 = eps ** (n - 1.0)  # one power: eps^n = eps * eps^(n-1)
+    return M * eps * en1, M * n * en1 * rho0 / (rho * rho)
 
 
 @unmanaged
@@ -175,6 +175,12 @@ def _loading_curve(mat, rho):
 @unmanaged
 def unloading_speed2(mat, rho_star):
     """C_u(rho*)^2, the sound speed squared at the top of an unloading branch."""
+    return _unloading_speed2(mat, rho_star, loading(mat, rho_star)[1])
+
+
+@unmanaged
+def _unloading_speed2(mat, rho_star, cl2):
+    """C_u(rho*)^2 given c_L(rho*)^2 = cl2 (the loading curve's, evaluated once by the caller)."""
     n = int(mat[L.TAB_UNLOAD_N])
     if n > 0:
         off = int(mat[L.TAB_UNLOAD_OFF])
@@ -190,10 +196,8 @@ def unloading_speed2(mat, rho_star):
             c = (1.0 - w) * mat[off + n + i] + w * mat[off + n + i + 1]
         # beyond the table the loading curve may stiffen past it: unloading is
         # never softer than loading (inside the table this is checked at build)
-        cl2 = loading(mat, rho_star)[1]
         return max(c * c, cl2)
     C0 = mat[L.UNLOAD_C0]
-    cl2 = loading(mat, rho_star)[1]
     return C0 * C0 + cl2
 
 
@@ -218,16 +222,17 @@ def pressure_c2(mat, rho, rho_star):
 @unmanaged
 def _unloading(mat, rho, rho_star, ukind):
     """The unloading branch below rho* (with the cut-off)."""
-    ps = loading(mat, rho_star)[0]
-    cu2 = unloading_speed2(mat, rho_star)
+    ps, cl2 = loading(mat, rho_star)  # once: p_L(rho*) and, for C_u, c_L(rho*)^2
+    cu2 = _unloading_speed2(mat, rho_star, cl2)
     if ukind == L.UNLOAD_LINEAR:
         p = ps + cu2 * (rho - rho_star)
         c2 = cu2
     else:
         g = mat[L.UNLOAD_GAMMA]
         x = rho / rho_star
-        p = ps + rho_star * cu2 / g * (x**g - 1.0)
-        c2 = cu2 * x ** (g - 1.0)
+        xg1 = x ** (g - 1.0)  # one power: x^g = x * x^(g-1)
+        p = ps + rho_star * cu2 / g * (x * xg1 - 1.0)
+        c2 = cu2 * xg1
     pc = mat[L.P_CUT]
     if p < pc:
         return pc, 0.0
