@@ -358,3 +358,36 @@ def test_a_fixed_grid_with_a_free_surface_is_refused():
     with pytest.raises(ValueError, match=r"j-face \(0, 4\) is a material surface.*motion = 'surfaces'"):
         Simulation2D("axisymmetric", steel, (-0.2, 0.0, 20), (0.0, 0.01, 4), region, motion="euler", **kw)
     Simulation2D("axisymmetric", steel, (-0.2, 0.0, 20), (0.0, 0.01, 4), region, motion="surfaces", **kw)
+
+
+def test_a_spherical_wave_on_the_axisymmetric_grid_converges_to_the_1d_spherical_one():
+    """A ball of the Table 1 medium at 1200 kg/m^3 (50 MPa) in the medium at rest, on an (x, r) grid
+    that knows nothing of spheres: its pressure field converges to the 1D spherical scheme's (2800
+    cells), and the error along the axis and across it is alike (the scheme is isotropic to the
+    error itself). The ball's staircase and the fronts make this first-order-slow: measured
+    1.06, 0.76, 0.52 MPa at 40, 80, 160 cells per 0.5 m."""
+    hi, lo, t = SideState(1200.0), SideState(1000.0), 0.25e-3
+    ref = Simulation1D("spherical", [Block(TABLE1, 0.0, 0.7, 2800, [Region(0, 0.2, hi), Region(0.2, 0.7, lo)])],
+                       Boundary("symmetry"), Boundary("wall"), predictor="nonlinear")
+    ref.run(t)
+    r_ref = 0.5 * (ref.rf[:-1] + ref.rf[1:])
+    errors = []
+    for n in (40, 80):
+        sim = Simulation2D("axisymmetric", TABLE1, (-0.5, 0.5, 2 * n), (0.0, 0.5, n), [Region2D(-9, 9, -9, 9, lo)],
+                           boundaries={"left": Boundary("wall"), "right": Boundary("wall"), "top": Boundary("wall")},
+                           predictor="nonlinear")
+        xc, yc = sim.centres()
+        rc = np.hypot(xc, yc)
+        sim.W[rc < 0.2] = Region2D(0, 0, 0, 0, hi).cell_state(TABLE1)
+        G2.conservative_from_primitive(sim.nu, sim.X, sim.Y, sim.W, sim.cons)
+        sim.refresh()
+        sim.run(t)
+        err = np.abs(sim.pressures() - np.interp(rc, r_ref, ref.pressures()))
+        inside = rc < 0.45
+        vol = sim.volumes()
+        errors.append(np.sum(err[inside] * vol[inside]) / np.sum(vol[inside]))
+        angle = np.degrees(np.arctan2(yc, np.abs(xc)))
+        along, across = np.mean(err[inside & (angle < 20)]), np.mean(err[inside & (angle > 70)])
+        assert abs(along / across - 1.0) < 0.3, (n, along, across)
+    assert errors[1] < 0.8 * errors[0], errors
+    assert errors[1] < 0.02 * TABLE1.pressure(1200.0), errors
