@@ -188,6 +188,92 @@ def plot_forces(path: Path, hist: ForceHistory, title: str, section_mm: float) -
     return path
 
 
+GAUGE2D_QUANTITIES = {"rho": "kg/m^3", "u_x": "m/s", "u_y": "m/s", "p": "Pa", "sigma_xx": "Pa",
+                      "sigma_yy": "Pa", "sigma_xy": "Pa"}
+
+
+def _inside_quad(xs, ys, x, y) -> bool:
+    """Point (x, y) in the convex quadrilateral of nodes (xs, ys) taken counter-clockwise (edges included)."""
+    for k in range(4):
+        k1 = (k + 1) % 4
+        if (xs[k1] - xs[k]) * (y - ys[k]) - (ys[k1] - ys[k]) * (x - xs[k]) < -1e-14 * (abs(x) + abs(y) + 1.0):
+            return False
+    return True
+
+
+def locate_cell_2d(sim, x: float, y: float) -> tuple[int, int] | None:
+    """The cell of the grid that holds (x, y): nearest centre, then the containing one among it and its
+    neighbours; None outside the grid."""
+    xc, yc = sim.centres()
+    k = int(np.argmin((xc - x) ** 2 + (yc - y) ** 2))
+    i0, j0 = np.unravel_index(k, xc.shape)
+    nx, ny = xc.shape
+    X, Y = sim.X, sim.Y
+    for i in range(max(0, i0 - 1), min(nx, i0 + 2)):
+        for j in range(max(0, j0 - 1), min(ny, j0 + 2)):
+            xs = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
+            ys = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
+            if _inside_quad(xs, ys, x, y):
+                return int(i), int(j)
+    return None
+
+
+class _Gauges2D:
+    """gauges.csv of a 2D run: the state of the cell holding each gauge (fixed, or a tracer that moves
+    with its cell's velocity), every output.gauge_every steps and at step 0; NaN in void or outside."""
+
+    name = "gauges.csv"
+
+    def __init__(self, specs, every: int):
+        self.specs = [(g.name, float(g.position), float(g.y), bool(g.lagrangian)) for g in specs]
+        self.every = every
+        self.points = [(x, y) for _, x, y, _ in self.specs]
+        self.columns = ["t", "step"]
+        for name, _, _, lag in self.specs:
+            self.columns += ([f"{name}.x", f"{name}.y"] if lag else []) + [f"{name}.{q}" for q in GAUGE2D_QUANTITIES]
+        self.rows: list[list[float]] = []
+
+    def _values(self, sim, x, y) -> list[float]:
+        cell = locate_cell_2d(sim, x, y)
+        if cell is None or sim.mid[cell] < 0:
+            return [float("nan")] * len(GAUGE2D_QUANTITIES)
+        w = sim.W[cell]
+        p = sim.aux[cell][G2.AUX_P]
+        return [w[G2.RHO], w[G2.UX], w[G2.UY], p, w[G2.SXX] - p, w[G2.SYY] - p, w[G2.SXY]]
+
+    def record(self, sim, dt: float) -> None:
+        for k, (name, _, _, lag) in enumerate(self.specs):  # tracers move with their cell
+            if lag and dt > 0.0:
+                x, y = self.points[k]
+                cell = locate_cell_2d(sim, x, y)
+                if cell is not None and sim.mid[cell] >= 0:
+                    self.points[k] = (x + dt * sim.W[cell][G2.UX], y + dt * sim.W[cell][G2.UY])
+        if sim.step % self.every != 0:
+            return
+        row = [float(sim.t), float(sim.step)]
+        for k, (_, _, _, lag) in enumerate(self.specs):
+            x, y = self.points[k]
+            row += ([x, y] if lag else []) + [float(v) for v in self._values(sim, x, y)]
+        self.rows.append(row)
+
+    def write(self, path: Path) -> Path:
+        tmp = path.with_suffix(".csv.tmp")
+        with open(tmp, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(self.columns)
+            for row in self.rows:
+                w.writerow([int(v) if c == "step" else repr(float(v)) for c, v in zip(self.columns, row)])
+        tmp.replace(path)
+        return path
+
+    def state(self) -> dict:
+        return {"rows": self.rows, "points": self.points}
+
+    def resume(self, book: dict) -> None:
+        self.rows = [[float(v) for v in r] for r in book["rows"]]
+        self.points = [(float(a), float(b)) for a, b in book["points"]]
+
+
 class _Run2D:
     """One 2D run (fresh or restarted): its simulation, history and output plugins."""
 
@@ -202,6 +288,7 @@ class _Run2D:
         else:
             self.sim = grid2d_simulation(case)
             self.history = _GridHistory(self.sim)
+        self.gauges = _Gauges2D(case.output.gauges, case.output.gauge_every) if case.output.gauges else None
         self.t_end = end_time(case)
         self.times = snapshot_plan(case, self.t_end)
         self.resolved = case_json(case)
@@ -222,6 +309,8 @@ class _Run2D:
         h = self.history
         path = write_history(self.out / h.name, h.columns, h.rows, self.header(status))
         self.paths["history"] = path
+        if self.gauges is not None:
+            self.paths["gauges"] = self.gauges.write(self.out / self.gauges.name)
         return path
 
     def snapshot(self, s) -> None:
@@ -236,6 +325,7 @@ class _Run2D:
     def bookkeeping(self, wall_now: float) -> dict:
         return {"kind": self.kind, "planned_times": self.times, "snapshots": self.written, "t_end": self.t_end,
                 "history": {k: list(v) for k, v in self.history.rows.items()},
+                "gauges": self.gauges.state() if self.gauges is not None else None,
                 "wall_time": self.wall_before + wall_now, "restarts": self.restarts, "created": self.created}
 
     def checkpoint(self, wall_now: float, complete: bool = False) -> Path:
@@ -253,6 +343,8 @@ class _Run2D:
         restore_simulation(self.sim, ckpt)
         for key, column in self.history.rows.items():
             column[:] = [float(v) for v in book["history"][key]]
+        if self.gauges is not None:
+            self.gauges.resume(book["gauges"])
         self.written = [float(t) for t in book["snapshots"]]
         self.wall_before = float(book.get("wall_time", 0.0))
         self.restarts = int(book.get("restarts", 0)) + 1
@@ -285,6 +377,8 @@ class _Run2D:
             self.history.record(s)
             dt = s.t - clock["t"]
             clock["t"] = s.t
+            if self.gauges is not None:
+                self.gauges.record(s, dt)
             now = time.monotonic()
             bar.update(s, dt, now)
             if (every_steps and s.step % every_steps == 0) or (every_seconds and now - clock["ckpt"] >= every_seconds):
@@ -344,11 +438,13 @@ def run_case_2d(case: Case, out_dir: str | Path, *, progress: bool = True, figur
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for old in (list(out.glob("fields_*.h5")) + list(out.glob("fields_*.xmf"))
-                + [out / CHECKPOINT_NAME, out / FORCES_NAME, out / _GridHistory.name]):
+                + [out / CHECKPOINT_NAME, out / FORCES_NAME, out / _GridHistory.name, out / _Gauges2D.name]):
         old.unlink(missing_ok=True)
     t0 = time.perf_counter()
     run = _Run2D(case, out, progress)
     run.snapshot(run.sim)  # t = 0
+    if run.gauges is not None:
+        run.gauges.record(run.sim, 0.0)
     setup = time.perf_counter() - t0
     status, wall, steps, notes = run.execute(stop_after_steps, figure)
     return run.result(status, wall, steps, setup, notes)
@@ -384,5 +480,6 @@ run_rod_impact_case = run_case_2d
 restart_rod_impact = restart_2d
 
 
-__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "GRID_COLUMNS", "KINDS_2D", "fields_name", "is_2d", "read_forces",
+__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "GAUGE2D_QUANTITIES", "GRID_COLUMNS", "KINDS_2D", "fields_name", "is_2d",
+           "locate_cell_2d", "read_forces",
            "read_history", "restart_2d", "run_case_2d", "write_history"]

@@ -673,7 +673,8 @@ class GaugeSpec(Section):
     """A point where histories are recorded."""
 
     name: str = Field(..., min_length=1, description="name of the gauge (a CSV column prefix)")
-    position: Length = Field(..., description="initial position r")
+    position: Length = Field(..., description="initial position r (2D: its x)")
+    y: Length | None = Field(None, description="2D problems only, and there required: the point's y")
     lagrangian: bool = Field(False, strict=True, description="follow the material (a tracer) instead of "
                              "staying at a fixed point")
 
@@ -759,9 +760,6 @@ class Case(Section):
                                        "are free, the soil's far sides transmitting)", NO_VALUE))
             if self.solver.order != 1:
                 errors.append(_err(("solver", "order"), "the 2D scheme is first order (order = 1)", self.solver.order))
-            if self.output.gauges:
-                errors.append(_err(("output", "gauges"), "gauges are 1D; a rod_impact run records its forces "
-                                   "every step instead", NO_VALUE))
         elif isinstance(self.problem, Grid2DProblem):
             for k, reg in enumerate(self.problem.regions):
                 if reg.void:
@@ -774,10 +772,14 @@ class Case(Section):
                     errors.append(_err(("solver", key), "not used by a grid2d problem (the scheme is Godunov's, "
                                        "first order; the grid and its motion are problem.cells and "
                                        "problem.motion)", getattr(self.solver, key)))
-            if self.output.gauges:
-                errors.append(_err(("output", "gauges"), "gauges are 1D; a grid2d run writes history.csv and "
-                                   "fields", NO_VALUE))
-        if not isinstance(self.problem, (Grid2DProblem, RodImpactProblem)):
+        two_d = isinstance(self.problem, (Grid2DProblem, RodImpactProblem))
+        for k, g in enumerate(self.output.gauges):
+            if two_d and g.y is None:
+                errors.append(_err(("output", "gauges", k, "y"), "a 2D gauge needs its y (position is its x)",
+                                   NO_VALUE))
+            elif not two_d and g.y is not None:
+                errors.append(_err(("output", "gauges", k, "y"), "only for 2D problems", g.y))
+        if not two_d:
             default_ends = BoundaryOptions()
             for key in ("bottom", "top"):
                 if getattr(self.boundaries, key) != getattr(default_ends, key):

@@ -83,13 +83,16 @@ def test_the_side_forces_of_a_state_at_rest_are_its_pressure_times_the_areas(tmp
 
 def test_the_plate_example_runs_and_restarts_bit_for_bit(tmp_path):
     args = ["--quiet", "--set", "problem.cells=[31, 40]", "--set", "problem.time='8 us'",
-            "--set", "output.times=['4 us']"]
+            "--set", "output.times=['4 us']",
+            "--set", "output.gauges=[{name = 'g', position = '5 mm', y = '10 mm', lagrangian = true}]"]
     whole, parts = tmp_path / "whole", tmp_path / "parts"
     assert main(["run", str(PLATE), "--out", str(whole)] + args) == 0
     assert main(["run", str(PLATE), "--out", str(parts), "--stop-after", "40"] + args) == 0
     assert main(["restart", str(parts), "--quiet"]) == 0
     a, b = read_history(whole / "history.csv"), read_history(parts / "history.csv")
     assert a == b and len(a["t [s]"]) > 60
+    ga, gb = read_history(whole / "gauges.csv"), read_history(parts / "gauges.csv")
+    assert ga == gb and ga["g.p"][-1] > 0.0
     for name in sorted(p.name for p in whole.glob("fields_*.h5")):
         with h5py.File(whole / name, "r") as fa, h5py.File(parts / name, "r") as fb:
             assert np.array_equal(fa["cells/density"][...], fb["cells/density"][...], equal_nan=True)
@@ -121,3 +124,41 @@ def test_sides_beyond_the_ends_are_refused_for_1d_problems():
 
     with pytest.raises(CaseError, match=r"boundaries\.top.*only for 2D"):
         default_case(["boundaries.top='wall'"])
+
+
+def test_gauges_read_their_cell_and_tracers_move_with_the_material(tmp_path):
+    """A fixed gauge reads the state of the cell holding it; a tracer in a uniform stream at
+    (30, -20) m/s moves by that velocity times t; gauges.csv holds both from step 0."""
+    case = _plane_case(problem={
+        "type": "grid2d", "geometry": "planar", "x": [0, 1], "y": [0, 1], "cells": [10, 10], "time": "2 ms",
+        "motion": "euler",
+        "regions": [{"x": [-9, 9], "y": [-9, 9], "material": "table1", "density": 1100.0, "velocity": 30.0,
+                     "tangential_velocity": -20.0}]},
+        boundaries={s: "transmitting" for s in ("left", "right", "bottom", "top")},
+        output={"gauges": [{"name": "fixed", "position": 0.55, "y": 0.35},
+                           {"name": "tracer", "position": 0.25, "y": 0.75, "lagrangian": True}]})
+    res = run_case(load_case(case), tmp_path, progress=False, figure=False)
+    g = read_history(tmp_path / "gauges.csv")
+    assert g["step"][0] == 0 and g["step"][-1] == res.step and len(g["t"]) == res.step + 1
+    sim = res.simulation
+    assert g["fixed.rho"][-1] == sim.W[5, 3, 0] and g["fixed.u_x"][-1] == sim.W[5, 3, 1]
+    assert g["fixed.p"][-1] == pytest.approx(TABLE1.pressure(1100.0), rel=1e-12)
+    t = g["t"][-1]
+    assert g["tracer.x"][-1] == pytest.approx(0.25 + 30.0 * t, rel=1e-12)
+    assert g["tracer.y"][-1] == pytest.approx(0.75 - 20.0 * t, rel=1e-12)
+
+
+@pytest.mark.parametrize("gauge,path,words", [
+    ("{name = 'a', position = 0.1}", "output.gauges[0].y", "needs its y"),
+])
+def test_a_2d_gauge_needs_its_y(gauge, path, words):
+    with pytest.raises(CaseError) as exc:
+        load_case(PLATE, [f"output.gauges=[{gauge}]"])
+    assert path in str(exc.value) and words in str(exc.value)
+
+
+def test_a_1d_gauge_takes_no_y():
+    from soilshock.problems.table1 import default_case
+
+    with pytest.raises(CaseError, match=r"output\.gauges\[0\]\.y.*only for 2D"):
+        default_case(["output.gauges=[{name = 'a', position = '0.1 m', y = '0.2 m'}]"])
