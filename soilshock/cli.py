@@ -174,10 +174,10 @@ def _results(path: str) -> Path:
         return results_path(path)
     except FileNotFoundError as exc:
         folder = Path(path).parent if Path(path).suffix else Path(path)
-        if (folder / "forces.csv").is_file():
-            raise InputError(f"{folder} holds a 2D run (forces.csv, fields_*.h5/.xmf): plot and export read the "
-                             f"results.h5 of a 1D run; open the .xmf files in ParaView and read forces.csv with "
-                             f"soilshock.runner2d.read_forces, or see its forces.png") from None
+        if (folder / "forces.csv").is_file() or (folder / "history.csv").is_file():
+            raise InputError(f"{folder} holds a 2D run (a history CSV, fields_*.h5/.xmf): export reads the "
+                             f"results.h5 of a 1D run; open the .xmf files in ParaView, read the CSV with "
+                             f"soilshock.runner2d.read_history, or draw it with soilshock plot") from None
         raise InputError(str(exc)) from None
 
 
@@ -195,11 +195,61 @@ def cmd_export(args) -> int:
     return 0
 
 
+def _plot_2d(args, folder: Path) -> int:
+    """`soilshock plot` of a 2D run's folder: its history and a pressure map of a fields snapshot."""
+    import h5py
+
+    from .plot import plot_fields2d
+    from .runner2d import read_history
+
+    snaps = sorted(folder.glob("fields_*.h5"))
+    if not snaps:
+        raise InputError(f"{folder} holds no fields_*.h5 snapshots")
+    times = []
+    for p in snaps:
+        with h5py.File(p, "r") as h:
+            times.append(float(h.attrs["time"]))
+    k = len(snaps) - 1
+    if args.time:
+        t = parse_time(args.time, allow_zero=True)
+        k = min(range(len(times)), key=lambda i: abs(times[i] - t))
+    with h5py.File(snaps[k], "r") as h:
+        title = str(h.attrs.get("title", ""))
+    out = Path(args.out) if args.out else folder / f"{snaps[k].stem}_pressure.png"
+    path = plot_fields2d(snaps[k], out, "pressure", title)
+    written = [str(path)]
+    for name in ("forces.csv", "history.csv"):
+        if (folder / name).is_file():
+            cols = read_history(folder / name)
+            import matplotlib.pyplot as plt
+
+            from .plot import save_figure
+
+            fig, ax = plt.subplots(figsize=(7, 4))
+            t_us = [v * 1e6 for v in cols["t [s]"]]
+            for key, values in cols.items():
+                if "force" in key and any(v != 0.0 for v in values):
+                    ax.plot(t_us, [v / 1e3 for v in values], label=key.replace(" [N]", ""))
+            ax.set_xlabel("t [us]")
+            ax.set_ylabel("force [kN]")
+            ax.set_title(title)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+            written.append(str(save_figure(fig, folder / name.replace(".csv", "_plot.png"))))
+    if not args.quiet:
+        print(f"wrote {', '.join(written)} (snapshot {snaps[k].name} at t = {times[k]:.6g} s)")
+    return 0
+
+
 def cmd_plot(args) -> int:
     from .io.gauges import gauge_histories
     from .io.hdf5 import nearest_snapshot, read_meta, read_snapshot, snapshot_index
     from .plot import plot_run
 
+    folder = Path(args.output).parent if Path(args.output).suffix else Path(args.output)
+    if not (folder / "results.h5").is_file() and ((folder / "forces.csv").is_file()
+                                                  or (folder / "history.csv").is_file()):
+        return _plot_2d(args, folder)
     results = _results(args.output)
     meta = read_meta(results)
     if args.time:

@@ -110,3 +110,29 @@ def plot_run(snapshots, path: str | Path, *, histories=None, quantities=("p", "s
     if title:
         fig.suptitle(title, fontsize=10)
     return save_figure(fig, path)
+
+
+def plot_fields2d(h5_path, out_path, quantity: str = "pressure", title: str = ""):
+    """A map of one cell field of a 2D snapshot (fields_NNNN.h5) on its grid; void left blank."""
+    import h5py
+    import matplotlib.pyplot as plt
+
+    with h5py.File(h5_path, "r") as h:
+        X, Y = h["nodes/x"][...], h["nodes/y"][...]
+        if f"cells/{quantity}" not in h:
+            raise KeyError(f"{h5_path} has no cell field {quantity!r}; it has {', '.join(sorted(h['cells']))}")
+        field = h[f"cells/{quantity}"][...]
+        unit = h[f"cells/{quantity}"].attrs.get("unit", "")
+        t = float(h.attrs["time"])
+    scale, unit = (1e-6, "MPa") if unit == "Pa" else (1.0, unit)
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    mesh = ax.pcolormesh(X * 1e3, Y * 1e3, np.ma.masked_invalid(field) * scale, shading="flat", cmap="viridis")
+    fig.colorbar(mesh, ax=ax, label=f"{quantity} [{unit}]")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    import textwrap
+
+    ax.set_title("\n".join(textwrap.wrap(f"{title} -- t = {t * 1e6:.4g} us" if title else f"t = {t * 1e6:.4g} us",
+                                          70)), fontsize=9)
+    return save_figure(fig, out_path)

@@ -116,8 +116,13 @@ def test_a_run_stopped_and_restarted_is_the_uninterrupted_run_bit_for_bit(tmp_pa
     assert main(["restart", str(parts), "--quiet"]) == 0  # complete already: nothing to do
 
 
-def test_plot_and_export_of_a_2d_run_say_what_it_holds(quick_run, capsys):
+def test_plot_draws_a_2d_run_and_export_says_what_it_holds(quick_run, capsys):
+    """`soilshock plot DIR` of a 2D run: a pressure map of the snapshot nearest --time and the forces;
+    `soilshock export` (1D profiles) refuses with a message naming what the folder holds."""
     _, out = quick_run
-    assert main(["plot", str(out)]) != 0
+    assert main(["plot", str(out), "--time", "1us"]) == 0
+    assert (out / "fields_0001_pressure.png").stat().st_size > 10_000
+    assert (out / "forces_plot.png").stat().st_size > 10_000
+    assert main(["export", str(out), "--time", "1us", "--csv", str(out / "x.csv")]) != 0
     err = capsys.readouterr().err
-    assert "2D run" in err and "forces.csv" in err and "Traceback" not in err
+    assert "2D run" in err and "Traceback" not in err
