@@ -199,7 +199,7 @@ def _plot_2d(args, folder: Path) -> int:
     """`soilshock plot` of a 2D run's folder: its history and a pressure map of a fields snapshot."""
     import h5py
 
-    from .plot import plot_fields2d
+    from .plot import plot_fields2d, plot_force_histories
     from .runner2d import read_history
 
     snaps = sorted(folder.glob("fields_*.h5"))
@@ -221,21 +221,10 @@ def _plot_2d(args, folder: Path) -> int:
     for name in ("forces.csv", "history.csv"):
         if (folder / name).is_file():
             cols = read_history(folder / name)
-            import matplotlib.pyplot as plt
-
-            from .plot import save_figure
-
-            fig, ax = plt.subplots(figsize=(7, 4))
-            t_us = [v * 1e6 for v in cols["t [s]"]]
-            for key, values in cols.items():
-                if "force" in key and any(v != 0.0 for v in values):
-                    ax.plot(t_us, [v / 1e3 for v in values], label=key.replace(" [N]", ""))
-            ax.set_xlabel("t [us]")
-            ax.set_ylabel("force [kN]")
-            ax.set_title(title)
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
-            written.append(str(save_figure(fig, folder / name.replace(".csv", "_plot.png"))))
+            curves = [(key.replace(" [N]", ""), values, {}) for key, values in cols.items()
+                      if "force" in key and any(v != 0.0 for v in values)]
+            written.append(str(plot_force_histories(folder / name.replace(".csv", "_plot.png"), cols["t [s]"],
+                                                    curves, title)))
     if not args.quiet:
         print(f"wrote {', '.join(written)} (snapshot {snaps[k].name} at t = {times[k]:.6g} s)")
     return 0

@@ -136,3 +136,19 @@ def plot_fields2d(h5_path, out_path, quantity: str = "pressure", title: str = ""
     ax.set_title("\n".join(textwrap.wrap(f"{title} -- t = {t * 1e6:.4g} us" if title else f"t = {t * 1e6:.4g} us",
                                           70)), fontsize=9)
     return save_figure(fig, out_path)
+
+
+def plot_force_histories(path, t, curves, title: str = "", ylabel: str = "force [kN]"):
+    """Force histories against time in microseconds: ``curves`` of (label, values [N], matplotlib style)."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    t_us = [v * 1e6 for v in t]
+    for label, values, style in curves:
+        ax.plot(t_us, [v / 1e3 for v in values], label=label, **style)
+    ax.set_xlabel("t [us]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return save_figure(fig, path)

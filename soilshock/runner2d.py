@@ -146,23 +146,12 @@ class _GridHistory:
         return [f"mass {r['mass'][0]:.6g} kg at the start, {r['mass'][-1]:.6g} kg at the end"]
 
     def plot(self, path: Path, title: str) -> Path | None:
-        from .plot import save_figure
-        import matplotlib.pyplot as plt
+        from .plot import plot_force_histories
 
         r = self.rows
-        t_us = [t * 1e6 for t in r["t"]]
-        fig, ax = plt.subplots(figsize=(7, 4))
-        for side in ("left", "right", "bottom", "top"):
-            f = r[f"force_{side}"]
-            if any(v != 0.0 for v in f):
-                ax.plot(t_us, [v / 1e3 for v in f], label=f"force on the {side} side")
-        ax.set_xlabel("t [us]")
-        ax.set_ylabel("force [kN]")
-        ax.set_title(title)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        save_figure(fig, path)
-        return path
+        curves = [(f"force on the {side} side", r[f"force_{side}"], {}) for side in ("left", "right", "bottom", "top")
+                  if any(v != 0.0 for v in r[f"force_{side}"])]
+        return plot_force_histories(path, r["t"], curves, title)
 
 
 def read_forces(path: str | Path) -> dict[str, list[float]]:
@@ -172,20 +161,11 @@ def read_forces(path: str | Path) -> dict[str, list[float]]:
 
 
 def plot_forces(path: Path, hist: ForceHistory, title: str, section_mm: float) -> Path:
-    from .plot import save_figure
-    import matplotlib.pyplot as plt
+    from .plot import plot_force_histories
 
-    fig, ax = plt.subplots(figsize=(7, 4))
-    t_us = [t * 1e6 for t in hist.t]
-    ax.plot(t_us, [f / 1e3 for f in hist.contact], "k-", label="contact, rod's end")
-    ax.plot(t_us, [f / 1e3 for f in hist.section], "k-.", label=f"section {section_mm:g} mm up the rod")
-    ax.set_xlabel("t [us]")
-    ax.set_ylabel("force [kN]")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    save_figure(fig, path)
-    return path
+    return plot_force_histories(path, hist.t, [("contact, rod's end", hist.contact, {"color": "k", "ls": "-"}),
+                                               (f"section {section_mm:g} mm up the rod", hist.section,
+                                                {"color": "k", "ls": "-."})], title)
 
 
 GAUGE2D_QUANTITIES = {"rho": "kg/m^3", "u_x": "m/s", "u_y": "m/s", "p": "Pa", "sigma_xx": "Pa",

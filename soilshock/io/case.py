@@ -833,76 +833,43 @@ class Case(Section):
 
     def state_material(self, side: Literal["left", "right"]) -> Material:
         """The built material of ``problem.left`` or ``problem.right``."""
-        st = self._state(side)
-        if isinstance(st.material, MaterialSpec):
-            key = _inline_key(side)
-            if key not in self._built:
-                self._built[key] = build_material(st.material, f"problem.{side}.material")
-            return self._built[key]
-        return self.material(st.material)
+        return self._built_material(self._state(side).material, _inline_key(side), f"problem.{side}.material")
 
     def side_state(self, side: Literal["left", "right"]):
         """``(SideState, Material)`` of one side of a Riemann problem (SI)."""
-        from ..riemann.solution import SideState
-
-        st = self._state(side)
-        mat = self.state_material(side)
-        kw = dict(u=st.velocity, v=st.tangential_velocity, tau=st.shear_stress, rho_star=st.max_density)
-        if st.stress is not None:
-            return SideState.from_stress(mat, st.density, st.stress, **kw), mat
-        return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
+        return _side_state_of(self._state(side), self.state_material(side))
 
     def layer_state(self, k: int):
         """``(SideState, Material)`` of layer ``k`` of a layered problem (SI)."""
-        from ..riemann.solution import SideState
-
         if not isinstance(self.problem, LayersProblem):
             raise TypeError(f"problem type {self.problem.type!r} has no layers")
         st = self.problem.layers[k]
-        if isinstance(st.material, MaterialSpec):
-            key = _layer_key(k)
-            if key not in self._built:
-                self._built[key] = build_material(st.material, f"problem.layers.{k}.material")
-            mat = self._built[key]
-        else:
-            mat = self.material(st.material)
-        kw = dict(u=st.velocity, v=st.tangential_velocity, tau=st.shear_stress, rho_star=st.max_density)
-        if st.stress is not None:
-            return SideState.from_stress(mat, st.density, st.stress, **kw), mat
-        return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
+        return _side_state_of(st, self._built_material(st.material, _layer_key(k), f"problem.layers.{k}.material"))
 
     def region_state(self, k: int):
         """``(SideState, Material)`` of region ``k`` of a grid2d problem (SI), or ``(None, None)`` for void."""
-        from ..riemann.solution import SideState
-
         if not isinstance(self.problem, Grid2DProblem):
             raise TypeError(f"problem type {self.problem.type!r} has no regions")
         st = self.problem.regions[k]
         if st.void:
             return None, None
-        if isinstance(st.material, MaterialSpec):
-            key = _region_key(k)
+        return _side_state_of(st, self._built_material(st.material, _region_key(k),
+                                                       f"problem.regions.{k}.material"))
+
+    def _built_material(self, ref, key: str, where: str) -> Material:
+        """The built material of a reference: an inline table (cached under ``key``) or a name."""
+        if isinstance(ref, MaterialSpec):
             if key not in self._built:
-                self._built[key] = build_material(st.material, f"problem.regions.{k}.material")
-            mat = self._built[key]
-        else:
-            mat = self.material(st.material)
-        kw = dict(u=st.velocity, v=st.tangential_velocity, tau=st.shear_stress, rho_star=st.max_density)
-        if st.stress is not None:
-            return SideState.from_stress(mat, st.density, st.stress, **kw), mat
-        return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
+                self._built[key] = build_material(ref, where)
+            return self._built[key]
+        return self.material(ref)
 
     def problem_material(self, role: Literal["rod", "soil"]) -> Material:
         """The built rod or soil material of a rod_impact problem."""
         if not isinstance(self.problem, RodImpactProblem):
             raise TypeError(f"problem type {self.problem.type!r} has no {role} material")
-        ref = getattr(self.problem, f"{role}_material")
-        if isinstance(ref, MaterialSpec):
-            key = _inline_key(role)
-            if key not in self._built:
-                self._built[key] = build_material(ref, f"problem.{role}_material")
-            return self._built[key]
-        return self.material(ref)
+        return self._built_material(getattr(self.problem, f"{role}_material"), _inline_key(role),
+                                    f"problem.{role}_material")
 
     def _state(self, side: str) -> StateSpec:
         if not isinstance(self.problem, RiemannProblem):
@@ -910,6 +877,16 @@ class Case(Section):
         if side not in ("left", "right"):
             raise ValueError(f"side must be 'left' or 'right', got {side!r}")
         return getattr(self.problem, side)
+
+
+def _side_state_of(st, mat: Material):
+    """``(SideState, Material)`` of a state spec (a side, a layer, a region) in material ``mat`` (SI)."""
+    from ..riemann.solution import SideState
+
+    kw = dict(u=st.velocity, v=st.tangential_velocity, tau=st.shear_stress, rho_star=st.max_density)
+    if st.stress is not None:
+        return SideState.from_stress(mat, st.density, st.stress, **kw), mat
+    return SideState(rho=st.density, s=st.deviator or 0.0, **kw), mat
 
 
 def _region_key(k: int) -> str:
