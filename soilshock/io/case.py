@@ -472,6 +472,16 @@ class RodImpactProblem(Section):
         return 10.0 * self.rod_radius if self.section is None else self.section
 
 
+def _range_errors(model, names) -> list[InitErrorDetails]:
+    """An error for each (start, end) field of ``model`` whose end does not exceed its start."""
+    errors = []
+    for name in names:
+        a, b = getattr(model, name)
+        if not b > a:
+            errors.append(_err((name,), "the end must exceed the start", [a, b]))
+    return errors
+
+
 class RegionSpec(Section):
     """A rectangle of the initial state of a 2D grid (a cell belongs to the first region holding its centre).
 
@@ -501,11 +511,7 @@ class RegionSpec(Section):
 
     @model_validator(mode="after")
     def _check(self):
-        errors = []
-        for name in ("x", "y"):
-            a, b = getattr(self, name)
-            if not b > a:
-                errors.append(_err((name,), "the end must exceed the start", [a, b]))
+        errors = _range_errors(self, ("x", "y"))
         if self.void:
             for name in ("material", "density", "stress", "deviator", "max_density"):
                 if getattr(self, name) is not None:
@@ -545,11 +551,7 @@ class Grid2DProblem(Section):
 
     @model_validator(mode="after")
     def _check(self):
-        errors = []
-        for name in ("x", "y"):
-            a, b = getattr(self, name)
-            if not b > a:
-                errors.append(_err((name,), "the end must exceed the start", [a, b]))
+        errors = _range_errors(self, ("x", "y"))
         for k, n in enumerate(self.cells):
             if not (isinstance(n, int) and 1 <= n <= 100_000_000):
                 errors.append(_err(("cells", k), "must be a whole number of cells, 1 .. 1e8", n))
