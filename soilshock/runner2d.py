@@ -375,6 +375,10 @@ class _Run2D:
             self.snapshot(sim)
             self.write_history("failed")
             raise
+        except BaseException:  # interrupted (Ctrl-C): what was recorded stays readable
+            bar.close()
+            self.write_history("interrupted")
+            raise
         finally:
             bar.close()
         wall = time.perf_counter() - w0
