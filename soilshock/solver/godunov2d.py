@@ -142,7 +142,7 @@ def cell_volumes(nu, X, Y, V):
                                      Y[i + 1, j + 1], X[i, j + 1], Y[i, j + 1])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _face_frame(W, aux, i, j, nx_, ny_, tx, ty):
     """State of cell (i, j) in a face's frame: (rho, u_n, u_t, s_nn, s_nt, rho*, p, a)."""
     ux = W[i, j, UX]
@@ -156,7 +156,7 @@ def _face_frame(W, aux, i, j, nx_, ny_, tx, ty):
             tn_x * tx + tn_y * ty, W[i, j, RHO_STAR], aux[i, j, AUX_P], aux[i, j, AUX_A])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _load(q, rho, un, ut, snn, snt, rs):
     q[Q.RHO] = rho
     q[Q.U] = un
@@ -449,7 +449,7 @@ def slide_line(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, j
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
     """Change of the normal stress from the centre of cell (i, j) to a face at radius y_face.
 
@@ -464,7 +464,7 @@ def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
     return ny_ * ny_ * (W[i, j, STT] - W[i, j, SYY]) / yc * (y_face - yc)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _face(kind, tol, nu, X, Y, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, ln, area, w,
           y_face, F, fi, fj, ql, qr, out, res):
     """One face by its code: geometry into F[fi, fj], then the decay and fluxes (none between voids)."""
@@ -485,7 +485,7 @@ def _face(kind, tol, nu, X, Y, C, S, Vi, bc_value, mats, mid, W, aux, il, jl, ir
                      w, dsl, dsr, F, fi, fj, ql, qr, out, res)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _i_face(kind, tol, nu, dt, moving, X, Y, VX, VY, C, S, Vi, bc_value, mats, mid, W, aux, F, i, j,
             ql, qr, out, res):
     """The i-face (i, j), from node (i, j) to (i, j+1), n towards +i: its half-step geometry, then _face.
@@ -501,7 +501,7 @@ def _i_face(kind, tol, nu, dt, moving, X, Y, VX, VY, C, S, Vi, bc_value, mats, m
                  ql, qr, out, res)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _j_face(kind, tol, nu, dt, moving, X, Y, VX, VY, C, S, Vi, bc_value, mats, mid, W, aux, F, i, j,
             ql, qr, out, res):
     """The j-face (i, j), from node (i, j) to (i+1, j), n towards +j (see _i_face)."""
@@ -514,7 +514,7 @@ def _j_face(kind, tol, nu, dt, moving, X, Y, VX, VY, C, S, Vi, bc_value, mats, m
                  ql, qr, out, res)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
     """Half-step normal (left of a -> b turned clockwise), length, mean area, swept volume, normal speed.
 
