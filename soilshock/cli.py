@@ -132,7 +132,13 @@ def _simulate(args, fn, **kw) -> int:
         res = fn(**kw)
     except SimulationError as exc:
         print(f"soilshock {args.command}: simulation failed: {exc}", file=sys.stderr)
-        results = (out.parent if out.suffix == ".h5" else out) / RESULTS_NAME
+        folder = out.parent if out.suffix == ".h5" else out
+        results = folder / RESULTS_NAME
+        written_2d = [p for p in (folder / "forces.csv", folder / "history.csv", folder / "gauges.csv") if p.is_file()]
+        if written_2d and not results.is_file():
+            snaps = len(list(folder.glob("fields_*.h5")))
+            print(f"  output written so far stays readable: {', '.join(str(p) for p in written_2d)} and {snaps} "
+                  f"fields snapshot{'s' if snaps != 1 else ''} (the last one at the stop)", file=sys.stderr)
         if results.is_file():
             try:
                 k = len(snapshot_index(results))

@@ -126,3 +126,11 @@ def test_plot_draws_a_2d_run_and_export_says_what_it_holds(quick_run, capsys):
     assert main(["export", str(out), "--time", "1us", "--csv", str(out / "x.csv")]) != 0
     err = capsys.readouterr().err
     assert "2D run" in err and "Traceback" not in err
+
+
+def test_the_cli_says_what_a_failed_2d_run_left(tmp_path, capsys):
+    code = main(["run", str(FIG4), "--out", str(tmp_path), "--quiet", "--set", "problem.cell='2 mm'",
+                 "--set", "problem.time='80 us'", "--set", "solver.predictor='linearized'",
+                 "--set", "problem.slide_line=false"])
+    err = capsys.readouterr().err
+    assert code == 1 and "simulation failed" in err and "forces.csv" in err and "stays readable" in err
