@@ -25,7 +25,13 @@ uniform or nearly so; the kernel is built for that:
 
 * the same longitudinal state on both sides (and the same material) is its
   own decay, returned at once -- unless it is in tension beyond the cut-off;
-* otherwise Newton's method starts from the acoustic solution, which is
+* then the fast path (_contact_newton): Newton's method on the two contact
+  densities at once, from the acoustic ones, with no inversion of a wave
+  path, its steps accepted unevaluated where the paths' quadratic models
+  put the residual well inside the tolerances; states that differ by
+  round-off take linear waves.  It settles most faces of a flow in one
+  evaluation, and declines (near separation, out of range, slow) to
+* Newton's method in Sigma from the acoustic solution, which is
   second-order close: for round-off jumps its first evaluation meets the
   tolerance, for a smooth flow one step does.  Its iterates are put where the
   left wave path reaches (Sigma = Sigma_1(R1) after a step in R1), so only
