@@ -13,6 +13,13 @@ buffer of a kernel that writes a lot: in the 1D step these calls were most
 of the time of a cell update (measured: benchmarks/bench_godunov1d.py,
 docs/verification.md).  Such a function cannot create arrays; numba refuses
 to compile one that tries.
+
+Every kernel a step calls (the decays, their boundary forms and sampling,
+the face and cell helpers) is unmanaged itself, not only the step.  A
+callee compiled first from elsewhere -- the nonlinear decay from a test or
+from ``soilshock riemann`` -- is cached and reused by the step as it was
+compiled: when that was with reference counting, the 1D nonlinear step ran
+13 % slower, depending on what had been compiled first.
 """
 
 from __future__ import annotations

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+
+from ..kernel import unmanaged
 
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
@@ -37,7 +38,7 @@ from .nonlinear import _max_density, _wave_speeds, density_at_stress, wave_funct
 from .shear import shear_impedance
 
 
-@njit(cache=True)
+@unmanaged
 def stress_boundary(kind, q, mat, side, sigma_b, out):
     """Decay at a face where the normal stress is prescribed (Sigma = sigma_b)."""
     rho = q[Q.RHO]
@@ -66,7 +67,7 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
     Q.store_result(out, U, sigma_b, V, 0.0, R, R, U, head, tail, head, tail, flag, 0)
 
 
-@njit(cache=True)
+@unmanaged
 def wall_boundary(kind, q, m, mat, side, out):
     """Decay at a rigid free-slip wall, by the mirror state (built in the work vector m)."""
     for k in range(Q.NQ):
@@ -82,7 +83,7 @@ def wall_boundary(kind, q, m, mat, side, out):
     out[Q.OUT_T] = 0.0
 
 
-@njit(cache=True)
+@unmanaged
 def boundary_decay(kind, bkind, q, work, mat, side, sigma_b, out):
     """Decay at a boundary face of kind ``bkind`` (WALL ... SYMMETRY) for the medium's state q.
 

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from numba import njit
+
+from ..kernel import unmanaged
 
 from .linearized import linearized
 from .nonlinear import nonlinear
@@ -14,7 +15,7 @@ NONLINEAR = 1
 KERNEL_SOLVERS = {"linearized": LINEARIZED, "nonlinear": NONLINEAR}
 
 
-@njit(cache=True)
+@unmanaged
 def decay(kind, ql, qr, matl, matr, out):
     """Run the decay kernel ``kind`` (LINEARIZED or NONLINEAR)."""
     if kind == NONLINEAR:

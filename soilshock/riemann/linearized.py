@@ -20,6 +20,8 @@ import math
 
 from numba import njit
 
+from ..kernel import unmanaged
+
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
 from ..materials.strength import longitudinal_speed2
@@ -27,7 +29,7 @@ from . import state as Q
 from .shear import shear_decay, shear_impedance
 
 
-@njit(cache=True)
+@unmanaged
 def tension_limit(pcut_l, pcut_r):
     """Largest normal stress a contact carries: -p_cut of the weaker side (no cut-off: +inf)."""
     lim = L.NO_BOUND
@@ -38,7 +40,7 @@ def tension_limit(pcut_l, pcut_r):
     return lim
 
 
-@njit(cache=True)
+@unmanaged
 def contact_tension_limit(matl, matr):
     """Largest normal stress the contact of two materials carries (the tension cut-off), Pa."""
     return tension_limit(matl[L.P_CUT], matr[L.P_CUT])
@@ -121,7 +123,7 @@ def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur,
     return U, sig, V, T, RL, RR, UR, flag
 
 
-@njit(cache=True)
+@unmanaged
 def linearized(ql, qr, matl, matr, out):
     """Acoustic decay of the discontinuity between states ``ql`` and ``qr``.
 

@@ -67,6 +67,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ..kernel import unmanaged
+
 from ..materials import layout as L
 from ..materials.eos import pressure_c2, separation_density, unloading_speed2
 from . import state as Q
@@ -96,7 +98,7 @@ def path_stress(mat, rho_k, s_k, rs_k, R):
     return sig, c2 + 4.0 * mu / (3.0 * R)
 
 
-@njit(cache=True)
+@unmanaged
 def fan_integral(mat, rho_k, rs_k, R):
     """int_R^rho_k a(z)/z dz for R < rho_k.
 
@@ -118,7 +120,7 @@ def fan_integral(mat, rho_k, rs_k, R):
     return total + _smooth_fan_integral(mat, rho_k, rs_k, R)
 
 
-@njit(cache=True)
+@unmanaged
 def _smooth_fan_integral(mat, rho_k, rs_k, R):
     x0 = math.log(R)
     x1 = math.log(rho_k)
@@ -138,7 +140,7 @@ def _smooth_fan_integral(mat, rho_k, rs_k, R):
     return 0.5 * h * total
 
 
-@njit(cache=True)
+@unmanaged
 def wave_function(mat, rho_k, s_k, rs_k, R):
     """f_k(R) and df/dR: the velocity drop across the wave of side k, (2.10).
 
@@ -163,7 +165,7 @@ def _shock_function(rho_k, sig_k, R, sig, a2):
     return f, (a2 * dv + dsig / (R * R)) / (2.0 * f)
 
 
-@njit(cache=True)
+@unmanaged
 def density_at_stress(mat, rho_k, s_k, rs_k, target, rmax):
     """Invert Sigma_k(R) = target on the wave path of side k (safeguarded Newton).
 
@@ -409,7 +411,7 @@ def _lobatto(mat, rs_k, mu43, za, aa, ab, h, H):
     return -1.0
 
 
-@njit(cache=True)
+@unmanaged
 def _fan_value(mat, side, R, a2, last):
     """f_k(R) = -fan_integral(R) for R < rho_k, given a^2(R) and the previous point ``last``."""
     rho_k, s_k, rs_k, sig0, a20, rmax, a2x = side
@@ -539,7 +541,7 @@ def _mismatch_of(ul, ur, pl, dfl, pr, dfr):
     return F, dF
 
 
-@njit(cache=True)
+@unmanaged
 def _mismatch(ul, ur, matl, matr, left, right, twin, sig, last_l, last_r):
     """F(Sigma) = u2 - u1 + f1(R1(Sigma)) + f2(R2(Sigma)) (2.13), dF/dSigma, and the two wave points.
 
@@ -555,7 +557,7 @@ def _mismatch(ul, ur, matl, matr, left, right, twin, sig, last_l, last_r):
     return F, dF, pl, pr, okl and okr
 
 
-@njit(cache=True)
+@unmanaged
 def _mismatch_left(ul, ur, matl, matr, left, right, twin, RL, sL, a2L, last_l, last_r):
     """F and dF at Sigma = Sigma_1(RL), the left path at RL given: no inversion on the left.
 
@@ -609,7 +611,7 @@ def _speeds(u, rho, sig0, a20, R, sig, a2, U, side):
     return u + side * a0, U + side * math.sqrt(a2)
 
 
-@njit(cache=True)
+@unmanaged
 def _wave_speeds(mat, q, R, U, side):
     """Front and back speeds of the wave of one side (side -1 left, +1 right)."""
     rho = q[Q.RHO]
@@ -813,7 +815,7 @@ def linear_waves_suffice(sigl, rl, al, sigr, rr, ar, sig):
             and abs(sig - sigr) <= REL_TOL * (abs(sigr) + rr * ar * ar))
 
 
-@njit(cache=True)
+@unmanaged
 def nonlinear(ql, qr, matl, matr, out):
     """Nonlinear decay (2.10)-(2.14) of the discontinuity between ``ql`` and ``qr``.
 
@@ -945,7 +947,7 @@ def nonlinear(ql, qr, matl, matr, out):
     Q.store_result(out, U, sig, V, T, pl[0], pr[0], UR, lh, lt, rh, rt, flag, it)
 
 
-@njit(cache=True)
+@unmanaged
 def _bracketed(ul, ur, matl, matr, left, right, twin, lim, sig, F, zsum, pscale, uscale):
     """The robust solver: bracket the root of F from the first iterate, then safeguarded Newton.
 

@@ -14,6 +14,8 @@ import math
 
 from numba import njit
 
+from ..kernel import unmanaged
+
 from ..materials.eos import pressure_c2
 from . import state as Q
 from .linearized import acoustic_density
@@ -25,7 +27,7 @@ FACE_SIGMA = 2
 NFACE = 3
 
 
-@njit(cache=True)
+@unmanaged
 def _fan(mat, q, R_end, side, xi, res):
     """Point of the fan of side (-1 left, +1 right) whose characteristic is xi."""
     rho = q[Q.RHO]
@@ -59,7 +61,7 @@ def _fan(mat, q, R_end, side, xi, res):
     res[FACE_SIGMA] = path_stress(mat, rho, sk, rs, R)[0]
 
 
-@njit(cache=True)
+@unmanaged
 def sample_decay(ql, qr, matl, matr, out, xi, res):
     """Write (rho, u, sigma) of the decay ``out`` at xi into ``res``.
 
@@ -96,7 +98,7 @@ def sample_decay(ql, qr, matl, matr, out, xi, res):
         res[FACE_SIGMA] = out[Q.OUT_SIGMA]
 
 
-@njit(cache=True)
+@unmanaged
 def _pressure(mat, q):
     return pressure_c2(mat, q[Q.RHO], q[Q.RHO_STAR])[0]
 

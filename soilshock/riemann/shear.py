@@ -12,16 +12,17 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+
+from ..kernel import unmanaged
 
 
-@njit(cache=True)
+@unmanaged
 def shear_impedance(mu, rho):
     """Z = rho b = sqrt(mu rho)."""
     return math.sqrt(mu * rho) if mu > 0.0 and rho > 0.0 else 0.0
 
 
-@njit(cache=True)
+@unmanaged
 def shear_decay(zl, zr, vl, vr, taul, taur):
     """Contact tangential velocity V and shear stress T, eq. (2.14).
 

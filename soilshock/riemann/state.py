@@ -32,7 +32,8 @@ ITER       iterations used
 =========  ==============================================================
 """
 
-from numba import njit
+
+from ..kernel import unmanaged
 
 RHO = 0
 U = 1
@@ -62,7 +63,7 @@ FLAG_SEPARATED = 1
 FLAG_FAILED = -1
 
 
-@njit(cache=True)
+@unmanaged
 def store_result(out, U, sigma, V, T, RL, RR, UR, wl_head, wl_tail, wr_head, wr_tail, flag, iterations):
     """Write a decay's result into ``out`` (the one place its layout is filled)."""
     out[OUT_U] = U

@@ -10,7 +10,7 @@ state at rest to round-off.
 
 from __future__ import annotations
 
-from numba import njit
+from ..kernel import unmanaged
 
 PLANAR = 0
 CYLINDRICAL = 1
@@ -18,7 +18,7 @@ SPHERICAL = 2
 GEOMETRIES = {"planar": PLANAR, "cylindrical": CYLINDRICAL, "spherical": SPHERICAL}
 
 
-@njit(cache=True)
+@unmanaged
 def cell_volume(nu, r0, r1):
     if nu == 0:
         return r1 - r0
@@ -27,7 +27,7 @@ def cell_volume(nu, r0, r1):
     return (r1 * r1 * r1 - r0 * r0 * r0) / 3.0
 
 
-@njit(cache=True)
+@unmanaged
 def swept_area(nu, ra, rb):
     """Mean area of a face moving from ra to rb (its area if ra == rb)."""
     if nu == 0:

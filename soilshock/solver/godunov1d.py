@@ -141,7 +141,7 @@ def compacted_state(mat, M, volume, MR):
     return OK, inv_M, rho, rs, p, a2, sep
 
 
-@njit(cache=True)
+@unmanaged
 def refresh_aux(mid, mats, W, aux):
     """p and a of every cell from its state (after set-up or a restart)."""
     n = W.shape[0]
@@ -156,7 +156,7 @@ def refresh_aux(mid, mats, W, aux):
         aux[i, AUX_A] = math.sqrt(a2)
 
 
-@njit(cache=True)
+@unmanaged
 def stable_dt(cfl, rf, wf, W, aux):
     """CFL time step: cfl * min dr / (|u - w| + a), a^2 = c^2 + 4 mu/(3 rho)."""
     n = W.shape[0]
@@ -171,7 +171,7 @@ def stable_dt(cfl, rf, wf, W, aux):
     return dt
 
 
-@njit(cache=True)
+@unmanaged
 def jump_is_small(rl, ul, sl, rsl, al, rr, ur, sr, rsr, ar, tol):
     """Adaptive predictor: is the acoustic decay good enough between these two states?
 
@@ -203,7 +203,7 @@ def acoustic_is_taken(kind, tol, rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr,
     return flag == Q.FLAG_OK and linear_waves_suffice(sl, rl, al, sr, rr, ar, sig)
 
 
-@njit(cache=True)
+@unmanaged
 def equilibrium_shift(nu, r0, r1, s_rr, s_tt, r_face):
     """Change of sigma_rr from the centre of cell i to the face at r_face in static equilibrium.
 
@@ -229,7 +229,7 @@ def _minmod(a, b):
     return a if abs(a) < abs(b) else b
 
 
-@njit(cache=True)
+@unmanaged
 def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
     """Second-order face states: limited linear reconstruction and a half-step (Hancock).
 
@@ -309,7 +309,7 @@ FR_MOMENTUM = 4   # momentum flux through the face (the stress included), per un
 NFR = 5
 
 
-@njit(cache=True)
+@unmanaged
 def _load_side(Wc, i, ds, q):
     """Copy the state Wc[i] into q, its normal deviator shifted by ds."""
     for k in range(Q.NQ):
@@ -317,7 +317,7 @@ def _load_side(Wc, i, ds, q):
     q[Q.S] = Wc[i, Q.S] + ds
 
 
-@njit(cache=True)
+@unmanaged
 def _general_decay(f, nk, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind, bc_value, ql, qr, out):
     """Decay at face f by the solver nk into out (boundary forms at the end faces).
 
@@ -576,7 +576,7 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
     return OK
 
 
-@njit(cache=True)
+@unmanaged
 def conservative_from_primitive(nu, rf, W, stt, cons):
     n = W.shape[0]
     for i in range(n):

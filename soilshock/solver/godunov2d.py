@@ -110,7 +110,7 @@ BOTTOM = 2   # j = 0 (the axis in the axisymmetric problem)
 TOP = 3      # j = ny
 
 
-@njit(cache=True)
+@unmanaged
 def polygon_volume(nu, x0, y0, x1, y1, x2, y2, x3, y3):
     """Area (nu = 0) or volume per radian int y dA (nu = 1) of a quadrilateral.
 
@@ -132,7 +132,7 @@ def polygon_volume(nu, x0, y0, x1, y1, x2, y2, x3, y3):
     return area * y0 + (c12 * (dy1 + dy2) + c23 * (dy2 + dy3)) / 6.0
 
 
-@njit(cache=True)
+@unmanaged
 def cell_volumes(nu, X, Y, V):
     nx = X.shape[0] - 1
     ny = X.shape[1] - 1
@@ -166,7 +166,7 @@ def _load(q, rho, un, ut, snn, snt, rs):
     q[Q.RHO_STAR] = rs
 
 
-@njit(cache=True)
+@unmanaged
 def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr, nx_, ny_, length, area, w,
               dsl, dsr, F, fi, fj, ql, qr, out, res):
     """Decay, fluxes and contact at one face into F[fi, fj].
@@ -288,7 +288,7 @@ def face_flux(kind, tol, bkind, side, bvalue, mats, mid, W, aux, il, jl, ir, jr,
 # side keeps its tangential velocity: a rod sliding in soil without
 # friction).  Against void, or where a face has no partner, a free surface.
 # --------------------------------------------------------------------------
-@njit(cache=True)
+@unmanaged
 def _slide_pair(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, js, a, b, fa, fb, nx_, ny_,
                 frec, ql, qr, out, res):
     """One overlapping pair: lower face a (fraction fa of it), upper face b (fraction fb). False: failed.
@@ -379,7 +379,7 @@ def _slide_pair(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, 
     return True
 
 
-@njit(cache=True)
+@unmanaged
 def slide_line(kind, tol, nu, dt, moving, X, Y, VX, VY, mid, mats, W, aux, FJ, js, cover, frec, ql, qr, out, res):
     """The decays and fluxes of the slide line between node rows js and js + 1 (see above) into FJ.
 
@@ -541,7 +541,7 @@ def _geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
     return nx_, ny_, length, area, w
 
 
-@njit(cache=True)
+@unmanaged
 def stable_dt(cfl, nu, X, Y, VX, VY, mid, W, aux):
     """CFL step: cfl * 2 A / sum over the faces of L (|u.n - w| + a), per cell (planar cell area A).
 
@@ -778,7 +778,7 @@ def godunov2d_step(dt, nu, kind, tol, X, Y, VX, VY, mid, mats, W, cons, aux, CI,
     return OK
 
 
-@njit(cache=True)
+@unmanaged
 def _lagrangian(code):
     return code == FACE_INTERFACE or code == BC_FREE or code == BC_STRESS
 
@@ -907,7 +907,7 @@ def surface_node_velocities(kind, tol, nu, X, Y, mid, mats, W, aux, CI, SI, VI, 
     return True
 
 
-@njit(cache=True)
+@unmanaged
 def _redistribute(pos, vel, anchored):
     """Along one grid line: velocities between anchors (anchored > 0, and both ends) in proportion to position."""
     n = pos.shape[0] - 1
@@ -921,7 +921,7 @@ def _redistribute(pos, vel, anchored):
             a = b
 
 
-@njit(cache=True)
+@unmanaged
 def refresh_aux(mid, mats, W, aux):
     """p and a of every cell from its state (after set-up or a restart)."""
     nx = W.shape[0]
@@ -935,7 +935,7 @@ def refresh_aux(mid, mats, W, aux):
             aux[i, j, AUX_A] = math.sqrt(a2)
 
 
-@njit(cache=True)
+@unmanaged
 def conservative_from_primitive(nu, X, Y, W, cons):
     nx = W.shape[0]
     ny = W.shape[1]
