@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .io.history import history_files
+
 EXIT_FAILED = 1       # the simulation went bad (SimulationError)
 EXIT_INPUT = 2        # bad input
 EXIT_INTERRUPTED = 130
@@ -134,7 +136,7 @@ def _simulate(args, fn, **kw) -> int:
         print(f"soilshock {args.command}: simulation failed: {exc}", file=sys.stderr)
         folder = out.parent if out.suffix == ".h5" else out
         results = folder / RESULTS_NAME
-        written_2d = [p for p in (folder / "forces.csv", folder / "history.csv", folder / "gauges.csv") if p.is_file()]
+        written_2d = history_files(folder) + [p for p in (folder / "gauges.csv",) if p.is_file()]
         if written_2d and not results.is_file():
             snaps = len(list(folder.glob("fields_*.h5")))
             print(f"  output written so far stays readable: {', '.join(str(p) for p in written_2d)} and {snaps} "
@@ -180,10 +182,10 @@ def _results(path: str) -> Path:
         return results_path(path)
     except FileNotFoundError as exc:
         folder = Path(path).parent if Path(path).suffix else Path(path)
-        if (folder / "forces.csv").is_file() or (folder / "history.csv").is_file():
+        if history_files(folder):
             raise InputError(f"{folder} holds a 2D run (a history CSV, fields_*.h5/.xmf): export reads the "
                              f"results.h5 of a 1D run; open the .xmf files in ParaView, read the CSV with "
-                             f"soilshock.runner2d.read_history, or draw it with soilshock plot") from None
+                             f"soilshock.io.history.read_history, or draw it with soilshock plot") from None
         raise InputError(str(exc)) from None
 
 
@@ -206,7 +208,7 @@ def _plot_2d(args, folder: Path) -> int:
     import h5py
 
     from .plot import plot_fields2d, plot_force_histories
-    from .runner2d import read_history
+    from .io.history import read_history
 
     snaps = sorted(folder.glob("fields_*.h5"))
     if not snaps:
@@ -224,13 +226,12 @@ def _plot_2d(args, folder: Path) -> int:
     out = Path(args.out) if args.out else folder / f"{snaps[k].stem}_pressure.png"
     path = plot_fields2d(snaps[k], out, "pressure", title)
     written = [str(path)]
-    for name in ("forces.csv", "history.csv"):
-        if (folder / name).is_file():
-            cols = read_history(folder / name)
-            curves = [(key.replace(" [N]", ""), values, {}) for key, values in cols.items()
-                      if "force" in key and any(v != 0.0 for v in values)]
-            written.append(str(plot_force_histories(folder / name.replace(".csv", "_plot.png"), cols["t [s]"],
-                                                    curves, title)))
+    for path in history_files(folder):
+        cols = read_history(path)
+        curves = [(key.replace(" [N]", ""), values, {}) for key, values in cols.items()
+                  if "force" in key and any(v != 0.0 for v in values)]
+        written.append(str(plot_force_histories(path.with_name(f"{path.stem}_plot.png"), cols["t [s]"], curves,
+                                                title)))
     if not args.quiet:
         print(f"wrote {', '.join(written)} (snapshot {snaps[k].name} at t = {times[k]:.6g} s)")
     return 0
@@ -242,8 +243,7 @@ def cmd_plot(args) -> int:
     from .plot import plot_run
 
     folder = Path(args.output).parent if Path(args.output).suffix else Path(args.output)
-    if not (folder / "results.h5").is_file() and ((folder / "forces.csv").is_file()
-                                                  or (folder / "history.csv").is_file()):
+    if not (folder / "results.h5").is_file() and history_files(folder):
         return _plot_2d(args, folder)
     results = _results(args.output)
     meta = read_meta(results)

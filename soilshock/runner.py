@@ -33,7 +33,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from . import __version__
-from .io.case import Case, RiemannProblem, load_case
+from .io.case import PROBLEM_TYPES_2D, Case, RiemannProblem, load_case
 from .io.checkpoint import CHECKPOINT_NAME, CheckpointError, read_checkpoint, restore_simulation, write_checkpoint
 from .io.gauges import GAUGES_NAME, Gauge, GaugeRecorder
 from .io.hdf5 import RESULTS_NAME, ResultsWriter, case_json, now_iso, results_path
@@ -470,7 +470,7 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
         Input that passed validation but cannot be run (e.g. a snapshot time
         after the end).
     """
-    if getattr(case.problem, "type", None) in ("rod_impact", "grid2d"):
+    if case.problem.type in PROBLEM_TYPES_2D:
         from .runner2d import run_case_2d
 
         if simulation is not None or callbacks:
@@ -501,7 +501,7 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
         out = out.parent
     t0 = time.perf_counter()
     ckpt = read_checkpoint(out)
-    if ckpt.bookkeeping.get("kind") in ("rod_impact", "grid2d"):
+    if ckpt.bookkeeping.get("kind") in PROBLEM_TYPES_2D:
         from .runner2d import restart_2d
 
         if callbacks:

@@ -29,7 +29,6 @@ import json
 import math
 import time
 from pathlib import Path
-from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -37,6 +36,7 @@ from . import __version__
 from .io.case import Case
 from .io.checkpoint import CHECKPOINT_NAME, CheckpointError, restore_simulation, write_checkpoint
 from .io.fields2d import write_fields2d
+from .io.history import FORCES_NAME, HISTORY_NAME, HISTORY_NAMES, read_history, write_history
 from .io.hdf5 import case_json, now_iso
 from .problems.rod_impact import (ForceHistory, RodImpact, force_recorder, rod_impact_from_case,
                                   rod_impact_simulation)
@@ -46,33 +46,11 @@ from .problems.setup1d import end_time
 from .runner import RunResult, _Progress, format_time, snapshot_plan
 from .solver.run1d import SimulationError
 
-FORCES_NAME = "forces.csv"
 FORCE_COLUMNS = ("t [s]", "contact force [N]", "section force [N]", "penetration [m]")
 
 
 def fields_name(k: int) -> str:
     return f"fields_{k:04d}.h5"
-
-
-def write_history(path: Path, columns: Sequence[str], rows: Mapping[str, list], header: dict) -> Path:
-    """A history CSV: '#' lines with what the run was, then ``columns`` (SI), one row per step."""
-    tmp = path.with_suffix(".csv.tmp")
-    with open(tmp, "w", newline="") as fh:
-        for key, value in header.items():
-            fh.write(f"# {key}: {value}\n")
-        w = csv.writer(fh)
-        w.writerow(columns)
-        for row in zip(*rows.values()):
-            w.writerow([repr(float(v)) for v in row])
-    tmp.replace(path)  # a killed run never leaves a half-written file
-    return path
-
-
-def read_history(path: str | Path) -> dict[str, list[float]]:
-    """The columns of a history CSV (forces.csv, history.csv) by their headers."""
-    with open(path) as fh:
-        rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
-    return {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}
 
 
 class _RodHistory:
@@ -120,7 +98,7 @@ class _GridHistory:
     in the axisymmetric geometry the totals and forces are over the whole circle (2 pi per radian).
     """
 
-    name = "history.csv"
+    name = HISTORY_NAME
     columns = GRID_COLUMNS
     keys = ("t", "mass", "momentum_x", "momentum_y", "force_left", "force_right", "force_bottom", "force_top")
 
@@ -422,7 +400,7 @@ def run_case_2d(case: Case, out_dir: str | Path, *, progress: bool = True, figur
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for old in (list(out.glob("fields_*.h5")) + list(out.glob("fields_*.xmf"))
-                + [out / CHECKPOINT_NAME, out / FORCES_NAME, out / _GridHistory.name, out / _Gauges2D.name]):
+                + [out / CHECKPOINT_NAME, out / _Gauges2D.name] + [out / n for n in HISTORY_NAMES]):
         old.unlink(missing_ok=True)
     t0 = time.perf_counter()
     run = _Run2D(case, out, progress)
@@ -452,18 +430,7 @@ def restart_2d(ckpt, out_dir: str | Path, *, progress: bool = True, figure: bool
     return run.result(status, wall, steps, setup, notes, restarted_from=step0)
 
 
-KINDS_2D = ("rod_impact", "grid2d")
 
-
-def is_2d(case: Case) -> bool:
-    return getattr(case.problem, "type", None) in KINDS_2D
-
-
-# the names of the first version (rod impact only)
-run_rod_impact_case = run_case_2d
-restart_rod_impact = restart_2d
-
-
-__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "GAUGE2D_QUANTITIES", "GRID_COLUMNS", "KINDS_2D", "fields_name", "is_2d",
-           "locate_cell_2d", "read_forces",
-           "read_history", "restart_2d", "run_case_2d", "write_history"]
+__all__ = ["FORCES_NAME", "FORCE_COLUMNS", "GAUGE2D_QUANTITIES", "GRID_COLUMNS", "HISTORY_NAME", "HISTORY_NAMES",
+           "fields_name", "locate_cell_2d", "read_forces", "read_history", "restart_2d", "run_case_2d",
+           "write_history"]

@@ -573,6 +573,9 @@ class Grid2DProblem(Section):
 PROBLEM_TYPES: dict[str, type[Section]] = {"riemann": RiemannProblem, "layers": LayersProblem,
                                            "rod_impact": RodImpactProblem, "grid2d": Grid2DProblem}
 
+#: The problem types that run on the 2D grid (soilshock.runner2d).
+PROBLEM_TYPES_2D = ("rod_impact", "grid2d")
+
 
 def _validate_problem(value: Any):
     if isinstance(value, tuple(PROBLEM_TYPES.values())):
@@ -774,7 +777,7 @@ class Case(Section):
                     errors.append(_err(("solver", key), "not used by a grid2d problem (the scheme is Godunov's, "
                                        "first order; the grid and its motion are problem.cells and "
                                        "problem.motion)", getattr(self.solver, key)))
-        two_d = isinstance(self.problem, (Grid2DProblem, RodImpactProblem))
+        two_d = self.problem.type in PROBLEM_TYPES_2D
         for k, g in enumerate(self.output.gauges):
             if two_d and g.y is None:
                 errors.append(_err(("output", "gauges", k, "y"), "a 2D gauge needs its y (position is its x)",

@@ -14,7 +14,8 @@ from soilshock.io.case import CaseError, load_case
 from soilshock.materials import preset
 from soilshock.riemann import SideState
 from soilshock.runner import run_case
-from soilshock.runner2d import GRID_COLUMNS, read_history
+from soilshock.io.history import read_history
+from soilshock.runner2d import GRID_COLUMNS
 from soilshock.solver.run1d import Boundary
 from soilshock.solver.run2d import Region2D, Simulation2D
 

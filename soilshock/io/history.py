@@ -1,0 +1,46 @@
+"""The history CSVs of 2D runs: '#' lines saying what the run was, then one row per step (SI).
+
+``forces.csv`` of a rod impact, ``history.csv`` of a grid (soilshock.runner2d
+writes them; docs/outputs.md lists their columns).  Numbers are written with
+``repr``, so a value read back is the float that was computed.  No numerical
+modules are imported here: the command line reads these files to tell a 2D
+run's folder.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Mapping, Sequence
+
+__all__ = ["FORCES_NAME", "HISTORY_NAME", "HISTORY_NAMES", "history_files", "read_history", "write_history"]
+
+FORCES_NAME = "forces.csv"
+HISTORY_NAME = "history.csv"
+HISTORY_NAMES = (FORCES_NAME, HISTORY_NAME)   # a 2D run's history CSV: a rod impact's, a grid's
+
+
+def write_history(path: Path, columns: Sequence[str], rows: Mapping[str, list], header: dict) -> Path:
+    """A history CSV: '#' lines with what the run was, then ``columns`` (SI), one row per step."""
+    tmp = path.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as fh:
+        for key, value in header.items():
+            fh.write(f"# {key}: {value}\n")
+        w = csv.writer(fh)
+        w.writerow(columns)
+        for row in zip(*rows.values()):
+            w.writerow([repr(float(v)) for v in row])
+    tmp.replace(path)  # a killed run never leaves a half-written file
+    return path
+
+
+def history_files(folder: Path) -> list[Path]:
+    """The history CSVs of a 2D run's output folder (none: not a 2D run's)."""
+    return [folder / n for n in HISTORY_NAMES if (folder / n).is_file()]
+
+
+def read_history(path: str | Path) -> dict[str, list[float]]:
+    """The columns of a history CSV (forces.csv, history.csv) by their headers."""
+    with open(path) as fh:
+        rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
+    return {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}
