@@ -46,6 +46,7 @@ class RodImpact:
     cell: float = 0.5e-3           # cell size [m]
     predictor: str = "nonlinear"
     cfl: float = 0.5
+    adaptive_tolerance: float = 0.01   # the adaptive predictor's jump threshold
     section: float | None = None   # distance of the recorded section from the rod's end [m] (None: 5 diameters)
     slide: bool = True   # a slide line along r = R (free slip rod/soil), so the rod can penetrate
     rear: str = "free"   # the modelled rod's rear: "free" (its end) or "transmitting" (the rod goes on; in 2D
@@ -95,7 +96,8 @@ def rod_impact_simulation(case: RodImpact) -> Simulation2D:
     return Simulation2D("axisymmetric", sand, (x0, nx_sand * h, nx_rod + nx_sand), (0.0, ny * h, ny), regions,
                         boundaries={"left": Boundary(case.rear), "right": Boundary("transmitting"),
                                     "top": Boundary("transmitting")},
-                        predictor=case.predictor, cfl=case.cfl, motion="surfaces",
+                        predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
+                        motion="surfaces",
                         slide_y=ny_rod * h if case.slide else None)
 
 
@@ -158,6 +160,7 @@ def rod_impact_from_case(case) -> RodImpact:
     return RodImpact(velocity=prob.velocity, rod_radius=prob.rod_radius, rod_length=prob.rod_length,
                      sand_depth=prob.soil_depth, sand_radius=prob.soil_radius, cell=prob.cell,
                      predictor=case.solver.predictor, cfl=0.5 if case.solver.cfl is None else case.solver.cfl,
+                     adaptive_tolerance=case.solver.adaptive_tolerance,
                      section=prob.section, slide=prob.slide_line, rear=prob.rear,
                      rod_material=case.problem_material("rod"),
                      sand_material=case.problem_material("soil"))
