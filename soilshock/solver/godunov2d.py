@@ -36,8 +36,9 @@ One step from t^n to t^n + dt (the 1D scheme of godunov1d.py face by face):
 
 Node velocities are given to the step: zero (a fixed grid), a prescribed
 field, or from surface_node_velocities (the nodes of contacts and free
-surfaces follow the material, the others are redistributed).  Compiled
-without reference counting (kernel.py), like the 1D step.
+surfaces follow the material, the others are redistributed).  A slide line
+(slide_line) joins two blocks whose nodes along one grid row need not match.
+Compiled without reference counting (kernel.py), like the 1D step.
 """
 
 from __future__ import annotations

@@ -6,8 +6,9 @@ regions, the five boundary kinds on the four sides, free surfaces where a
 material meets void, Lagrangian contacts between materials, the three
 predictors; the nodes fixed (``motion = "euler"``), moving with the material
 surfaces and redistributed between them (``"surfaces"``), or prescribed as a
-velocity field.  Not yet: output files and case files, second order, the
-rod-impact problem of Fig. 4 (docs/models.md, section 15).
+velocity field; a slide line along one grid row (``slide_y``).  Case files,
+outputs and checkpoints are soilshock.runner2d's; not yet: second order
+(docs/models.md, section 15).
 """
 
 from __future__ import annotations
