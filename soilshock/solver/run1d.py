@@ -14,6 +14,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..errors import SimulationError
 from ..materials import Material, material_table
 from ..riemann import SideState
 from ..riemann import state as Q
@@ -25,14 +26,6 @@ from .geometry import GEOMETRIES, cell_volume
 PREDICTORS = {**KERNEL_SOLVERS, "adaptive": G.ADAPTIVE}
 MOTIONS = {"euler": G.FIXED, "lagrange": G.LAGRANGE, "redistribute": G.REDISTRIBUTE}
 
-
-
-class SimulationError(RuntimeError):
-    """A run that went bad: names the cell, the step and the time."""
-
-    def __init__(self, message: str, *, step: int, time: float, index: int):
-        super().__init__(message)
-        self.step, self.time, self.index = step, time, index
 
 
 @dataclass

@@ -1,0 +1,17 @@
+"""The errors of soilshock, in one place (every layer may raise them; none imports upward).
+
+* :class:`SimulationError` -- a run that went bad (names the cell or face, the step, the time).
+
+Input errors of case files are :class:`soilshock.io.case.CaseError`; unreadable or unfit
+checkpoints :class:`soilshock.io.checkpoint.CheckpointError`.
+"""
+
+from __future__ import annotations
+
+
+class SimulationError(RuntimeError):
+    """A run that went bad: names the cell, the step and the time."""
+
+    def __init__(self, message: str, *, step: int, time: float, index: int):
+        super().__init__(message)
+        self.step, self.time, self.index = step, time, index
