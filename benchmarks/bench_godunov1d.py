@@ -18,15 +18,14 @@ import argparse
 import time
 
 
-from soilshock.io.checkpoint import simulation_arrays
 from soilshock.materials import preset
 from soilshock.riemann import SideState
-from soilshock.solver.run1d import Block, Region, Simulation1D
+from soilshock.solver import Block, Region, Simulation1D
 
 
 def state_bytes(sim) -> int:
     """Bytes of every array of the simulation (its whole numerical state and work arrays)."""
-    return sum(a.nbytes for a in simulation_arrays(sim).values())
+    return sim.memory_bytes()
 
 
 def run(n: int, predictor: str, updates: float = 4e6, whole: bool = False) -> tuple[float, float]:

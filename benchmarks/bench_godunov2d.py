@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import time
 
-from soilshock.io.checkpoint import simulation_arrays
 from soilshock.materials import preset
 from soilshock.riemann import SideState
 from soilshock.solver.run2d import Region2D, Simulation2D
@@ -30,7 +29,7 @@ def run(nx: int, ny: int, geometry: str, predictor: str, updates: float) -> tupl
     t0 = time.perf_counter()
     sim.run(1.0, max_steps=s0 + steps)
     el = time.perf_counter() - t0
-    mem = sum(a.nbytes for a in simulation_arrays(sim).values())
+    mem = sim.memory_bytes()
     return nx * ny * (sim.step - s0) / el, mem / (nx * ny)
 
 

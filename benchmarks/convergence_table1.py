@@ -17,7 +17,7 @@ import numpy as np
 from soilshock.materials import preset
 from soilshock.riemann import SideState, solve
 from soilshock.solver.cross1d import CrossSimulation1D
-from soilshock.solver.run1d import Block, Region, Simulation1D
+from soilshock.solver import Block, Region, Simulation1D
 
 
 def l1(sim, exact, t):

@@ -127,7 +127,7 @@ def _simulate(args, fn, **kw) -> int:
     from .io.case import CaseError
     from .io.checkpoint import CheckpointError
     from .io.hdf5 import RESULTS_NAME, snapshot_index
-    from .solver.run1d import SimulationError
+    from .solver import SimulationError
 
     out = Path(kw["out_dir"])
     try:

@@ -17,7 +17,7 @@ resolved case, metadata), ``gauges.csv``, ``checkpoint.h5``, ``profiles.png``.
 >>> res.status, res.step, res.paths["results"]  # doctest: +SKIP
 ('completed', 146, PosixPath('out/results.h5'))
 
-A run that goes bad raises :class:`~soilshock.solver.run1d.SimulationError`
+A run that goes bad raises :class:`~soilshock.errors.SimulationError`
 (naming the cell, the step and the time) after marking ``results.h5`` as
 failed; every snapshot written before stays readable.
 """
@@ -38,7 +38,7 @@ from .io.checkpoint import CHECKPOINT_NAME, CheckpointError, read_checkpoint, re
 from .io.gauges import GAUGES_NAME, Gauge, GaugeRecorder
 from .io.hdf5 import RESULTS_NAME, ResultsWriter, case_json, now_iso, results_path
 from .problems.setup1d import end_time, simulation_from_case
-from .solver.run1d import SimulationError
+from .solver import SimulationError
 
 __all__ = ["RunResult", "run_case", "restart", "snapshot_plan", "format_time", "FIGURE_NAME",
            "PROGRESS_INTERVAL"]

@@ -14,7 +14,7 @@ time (the resolved case embedded as JSON), and a figure of the history.
 
 A run that goes bad (for a rod impact without the slide line, the grid folds
 at the rod's edge after about four cells of penetration: docs/models.md,
-section 15) ends with a :class:`~soilshock.solver.run1d.SimulationError`
+section 15) ends with a :class:`~soilshock.errors.SimulationError`
 naming the cell, the step and the time, after writing the history recorded
 so far and the fields of the last state.  Checkpoints (``checkpoint.h5``,
 every ``output.checkpoint_every_steps`` or ``_seconds``, and at
@@ -44,7 +44,7 @@ from .problems.setup2d import grid2d_simulation
 from .solver import godunov2d as G2
 from .problems.setup1d import end_time
 from .runner import RunResult, _Progress, format_time, snapshot_plan
-from .solver.run1d import SimulationError
+from .solver import SimulationError
 
 FORCE_COLUMNS = ("t [s]", "contact force [N]", "section force [N]", "penetration [m]")
 

@@ -6,9 +6,13 @@ A checkpoint is one HDF5 file, ``checkpoint.h5`` in the output folder::
                     written (date), simulation (class name), t [s], step, dt_first [s] (NaN: none
                     yet), complete (the run reached its end)
     /case           the resolved case (JSON), as in results.h5
-    /state/NAME     every array of the simulation object (rf, wf, W, stt, cons, and the
-                    constant and scratch arrays: restoring all of them makes the next step
-                    the same computation as in the uninterrupted run)
+    /state/NAME     the declared fields of the simulation (its class's ``FIELDS``,
+                    solver/core/fields.py), each with attributes role (state, constant,
+                    derived), units and description; root attribute fields_version.  State
+                    fields are restored, constants compared (a checkpoint of another grid,
+                    other materials or boundaries is refused), derived ones recomputed.
+                    Format version 1 (every array attribute of the simulation object) loads
+                    when its arrays carry the declared names and shapes.
     /bookkeeping    JSON: the outputs' state (snapshots done, tracer positions, bytes of
                     the gauges CSV at this point, wall time used, ...)
 
@@ -36,7 +40,9 @@ __all__ = ["CHECKPOINT_NAME", "FORMAT", "Checkpoint", "CheckpointError", "simula
 
 CHECKPOINT_NAME = "checkpoint.h5"
 FORMAT = "soilshock-checkpoint"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+#: the format versions this code reads
+READABLE_VERSIONS = (1, 2)
 
 
 class CheckpointError(ValueError):
@@ -64,7 +70,10 @@ class Checkpoint:
 
 
 def simulation_arrays(sim) -> dict[str, np.ndarray]:
-    """Every numpy array attribute of a simulation object (its whole numerical state)."""
+    """The arrays a checkpoint stores: the declared fields (or, for a simulation that declares none,
+    every numpy array attribute of the object)."""
+    if getattr(sim, "FIELDS", ()):
+        return sim.declared_fields()
     return {k: v for k, v in vars(sim).items() if isinstance(v, np.ndarray)}
 
 
@@ -106,10 +115,16 @@ def write_checkpoint(path: str | Path, sim, *, case_text: str, bookkeeping: Mapp
             f.attrs["step"] = int(sim.step)
             f.attrs["dt_first"] = math.nan if sim.dt_first is None else float(sim.dt_first)
             f.attrs["complete"] = bool(complete)
+            f.attrs["fields_version"] = int(getattr(sim, "FIELDS_VERSION", 0)) if getattr(sim, "FIELDS", ()) else 0
             f.create_dataset("case", data=case_text, dtype=h5py.string_dtype())
             g = f.create_group("state")
+            specs = {fs.name: fs for fs in getattr(sim, "FIELDS", ())}
             for name, arr in simulation_arrays(sim).items():
-                g.create_dataset(name, data=arr)
+                d = g.create_dataset(name, data=arr)
+                if name in specs:
+                    d.attrs["role"] = specs[name].role
+                    d.attrs["units"] = specs[name].units
+                    d.attrs["description"] = specs[name].description
             f.create_dataset("bookkeeping", data=json.dumps(dict(bookkeeping)), dtype=h5py.string_dtype())
         atomic_replace(tmp, path)
     finally:
@@ -134,6 +149,10 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
         with h5py.File(path, "r") as f:
             if _text(f.attrs.get("format", "")) != FORMAT:
                 raise CheckpointError(f"{path} is not a soilshock checkpoint")
+            version = int(f.attrs.get("format_version", 0))
+            if version not in READABLE_VERSIONS:
+                raise CheckpointError(f"{path} is a checkpoint of format version {version}; this soilshock "
+                                      f"reads versions {', '.join(map(str, READABLE_VERSIONS))}")
             attrs = {k: (_text(v) if isinstance(v, (bytes, str)) else v) for k, v in f.attrs.items()}
             arrays = {k: np.array(v) for k, v in f["state"].items()}
             case_text = _text(f["case"][()])
@@ -148,9 +167,18 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
 
 
 def restore_simulation(sim, ckpt: Checkpoint) -> None:
-    """Put the state of ``ckpt`` into ``sim`` (built from the same case)."""
+    """Put the state of ``ckpt`` into ``sim`` (built from the same case).
+
+    For a simulation with declared fields: state fields are copied in place,
+    constants compared (CheckpointError naming the field if they differ: the
+    checkpoint is of another grid, other materials or other boundaries),
+    derived fields recomputed by ``sim.refresh()``.
+    """
     if ckpt.attrs.get("simulation") not in (None, type(sim).__name__):
         raise CheckpointError(f"checkpoint of a {ckpt.attrs['simulation']}, not a {type(sim).__name__}")
+    if getattr(sim, "FIELDS", ()):
+        _restore_declared(sim, ckpt)
+        return
     current = simulation_arrays(sim)
     missing = sorted(set(current) - set(ckpt.arrays))
     if missing:
@@ -166,3 +194,30 @@ def restore_simulation(sim, ckpt: Checkpoint) -> None:
     sim.dt_first = ckpt.dt_first
     if hasattr(sim, "refresh"):  # derived quantities and cached steps follow the restored state
         sim.refresh()
+
+
+def _restore_declared(sim, ckpt: Checkpoint) -> None:
+    version = int(ckpt.attrs.get("format_version", 1))
+    fields = sim.FIELDS
+    missing = [f.name for f in fields if f.name not in ckpt.arrays]
+    if missing:
+        raise CheckpointError(f"checkpoint {ckpt.path} (format version {version}) lacks the fields "
+                              f"{', '.join(missing)} of a {type(sim).__name__} (fields version "
+                              f"{sim.FIELDS_VERSION}): it was written by another version of soilshock")
+    for f in fields:
+        arr = sim.field_array(f.name)
+        saved = ckpt.arrays[f.name]
+        if saved.shape != arr.shape or saved.dtype != arr.dtype:
+            raise CheckpointError(f"checkpoint {ckpt.path}: field {f.name} is {saved.dtype}{list(saved.shape)}, "
+                                  f"the simulation has {arr.dtype}{list(arr.shape)} (another grid or case)")
+        if f.role == "constant":
+            if not np.array_equal(saved, arr):
+                raise CheckpointError(f"checkpoint {ckpt.path}: field {f.name} ({f.description}) differs from "
+                                      f"the one this case builds: the checkpoint is of another case")
+    for f in fields:
+        if f.role != "constant":
+            sim.field_array(f.name)[...] = ckpt.arrays[f.name]  # in place: the containers share the memory
+    sim.t = ckpt.t
+    sim.step = ckpt.step
+    sim.dt_first = ckpt.dt_first
+    sim.refresh()  # derived quantities, ghosts and cached steps follow the restored state

@@ -29,7 +29,7 @@ from ..materials import preset
 from ..materials.model import Material
 from ..riemann import SideState
 from ..solver import godunov2d as G2
-from ..solver.run1d import Boundary, SimulationError
+from ..solver import Boundary, SimulationError
 from ..solver.run2d import Region2D, Simulation2D
 
 

@@ -9,7 +9,7 @@ length.
 from __future__ import annotations
 
 from ..io.case import BoundarySpec, Case, LayersProblem, RiemannProblem
-from ..solver.run1d import Block, Boundary, Region, Simulation1D
+from ..solver import Block, Boundary, Region, Simulation1D
 
 DEFAULT_CFL = {"godunov": 0.5, "cross": 1.0}
 

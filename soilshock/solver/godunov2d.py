@@ -54,9 +54,11 @@ from ..riemann.boundary import boundary_decay
 from ..riemann.dispatch import NONLINEAR, decay
 from ..riemann.linearized import acoustic, tension_limit
 from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
-from .godunov1d import (ADAPTIVE, BC_FREE, BC_STRESS, BC_TRANSMIT, ERR_DECAY, ERR_NAN,
-                        ERR_TANGLED, OK, VOID_FRACTION, acoustic_is_taken, compacted_state, eos_state)
-from .plasticity import radial_return
+from .core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
+from .core.cellstate import VOID_FRACTION, compacted_state, eos_state
+from .core.plasticity import radial_return
+from .core.predictor import ADAPTIVE, acoustic_is_taken
+from .core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
 
 # cell state W[i, j, k]
 RHO = 0

@@ -22,8 +22,12 @@ from ..materials import Material, material_table
 from ..riemann import SideState
 from ..riemann import state as Q
 from . import godunov2d as G2
-from .godunov1d import ERR_DECAY, STATUS_TEXT
-from .run1d import BOUNDARIES, PREDICTORS, Boundary, SimulationError, StepLoop
+from ..errors import SimulationError
+from .core.boundaries import BOUNDARIES, Boundary
+from .core.predictor import PREDICTORS
+from .core.status import ERR_DECAY, STATUS_TEXT
+from .core.fields import DeclaredFields
+from .core.steploop import StepLoop
 
 GEOMETRIES_2D = {"planar": 0, "axisymmetric": 1}
 SIDES = ("left", "right", "bottom", "top")
@@ -65,7 +69,7 @@ class Region2D:
 
 
 @dataclass
-class Simulation2D(StepLoop):
+class Simulation2D(DeclaredFields, StepLoop):
     """State and driver of a 2D Godunov run on one structured block of one material."""
 
     geometry: str
@@ -245,7 +249,7 @@ class Simulation2D(StepLoop):
             raise SimulationError(f"{STATUS_TEXT[status]} at {what} ({i}, {j}), step {self.step}, "
                                   f"t = {self.t:.6g} s", step=self.step, time=self.t, index=i)
 
-    def _collapse(self, dt: float) -> SimulationError:
+    def collapse_error(self, dt: float) -> SimulationError:
         """The error for a collapsing step: names the smallest material cell (a folding grid shows there)."""
         area = np.zeros(self.shape)
         G2.cell_volumes(0, self.X, self.Y, area)

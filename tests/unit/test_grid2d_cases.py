@@ -16,7 +16,7 @@ from soilshock.riemann import SideState
 from soilshock.runner import run_case
 from soilshock.io.history import read_history
 from soilshock.runner2d import GRID_COLUMNS
-from soilshock.solver.run1d import Boundary
+from soilshock.solver import Boundary
 from soilshock.solver.run2d import Region2D, Simulation2D
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -357,7 +357,7 @@ def test_a_bad_run_exits_1_naming_cell_step_and_time(tmp_path, capsys):
 
 
 def test_a_simulation_error_from_the_api_keeps_the_output(tmp_path):
-    from soilshock.solver.run1d import SimulationError
+    from soilshock.solver import SimulationError
 
     case = _load_run_case(None, BLOW_UP)
     sim = simulation_from_case(case)

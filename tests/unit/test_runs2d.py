@@ -13,7 +13,7 @@ from soilshock.io.case import CaseError, load_case
 from soilshock.problems.rod_impact import RodImpact, run_rod_impact
 from soilshock.runner import run_case
 from soilshock.runner2d import FORCE_COLUMNS, read_forces
-from soilshock.solver.run1d import SimulationError
+from soilshock.solver import SimulationError
 
 ROOT = Path(__file__).resolve().parents[2]
 FIG4 = ROOT / "examples" / "rod_impact" / "fig4.toml"

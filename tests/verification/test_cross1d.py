@@ -19,7 +19,7 @@ import pytest
 
 from soilshock.riemann import SideState, solve
 from soilshock.solver.cross1d import CrossSimulation1D
-from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D, SimulationError
+from soilshock.solver import Block, Boundary, Region, Simulation1D, SimulationError
 
 MPA = 1e6
 T1 = 1e-3                       # Table 1 is at t = 1 ms, x in metres

@@ -15,7 +15,7 @@ import pytest
 from soilshock.materials import MaterialSpec, build_material, preset
 from soilshock.riemann import SideState, solve
 from soilshock.solver import godunov1d as G
-from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D, SimulationError
+from soilshock.solver import Block, Boundary, Region, Simulation1D, SimulationError
 
 TABLE1 = preset("table1")
 LEFT = SideState.from_stress(TABLE1, 1360.0, -100e6)
@@ -253,8 +253,7 @@ def _acoustic_pulse_error(n, order, predictor="linearized"):
     sim.W[:, 5] = sim.W[:, 0]
     sim.W[:, 3] = -(4 * 150e6 / 3) * np.log(sim.W[:, 0] / rho0)  # elastic uniaxial path from rest
     sim.stt[:] = -0.5 * sim.W[:, 3]
-    G.conservative_from_primitive(sim.nu, sim.rf, sim.W, sim.stt, sim.cons)
-    sim.refresh()
+    sim.from_primitive()
     t = 0.25 / a
     sim.run(t)
     exact = lambda x: 0.5 * (np.exp(-((x - 0.5 - a * t) / width) ** 2) + np.exp(-((x - 0.5 + a * t) / width) ** 2))

@@ -16,7 +16,7 @@ import pytest
 from soilshock.materials import preset
 from soilshock.riemann import SideState
 from soilshock.solver import godunov2d as G2
-from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D
+from soilshock.solver import Block, Boundary, Region, Simulation1D
 from soilshock.solver.run2d import Region2D, Simulation2D
 
 TABLE1 = preset("table1")
@@ -215,7 +215,7 @@ def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor,
 
 def test_a_2d_run_that_goes_bad_names_the_cell_the_step_and_the_time():
     """Nodes driven to cross each other (a prescribed motion that folds the grid): the run stops, named."""
-    from soilshock.solver.run1d import SimulationError
+    from soilshock.solver import SimulationError
 
     def folding(X, Y):
         return 3000.0 * np.sin(10 * np.pi * X) * np.sin(np.pi * Y / 0.1), 0.0 * X

@@ -12,7 +12,7 @@ from soilshock.io.case import load_case
 from soilshock.materials import MaterialSpec, build_material
 from soilshock.problems.explosion import run_explosion
 from soilshock.riemann import SideState
-from soilshock.solver.run1d import Block, Boundary, Region, Simulation1D
+from soilshock.solver import Block, Boundary, Region, Simulation1D
 
 SAND_SPHERE = Path(__file__).resolve().parents[2] / "examples" / "explosion" / "sand_sphere.toml"
 

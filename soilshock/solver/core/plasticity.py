@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import math
 
-from ..kernel import unmanaged
+from ...kernel import unmanaged
 
-from ..materials.strength import yield_stress
+from ...materials.strength import yield_stress
 
 
 @unmanaged

@@ -134,54 +134,18 @@ separation or sliding).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
-import numpy as np
 from numba import njit
 
-from ..materials import material_table
-from ..materials import layout as L
-from ..materials.eos import pressure_c2
-from ..materials.strength import longitudinal_speed2
-from ..riemann import boundary as B
-from ..riemann import state as Q
-from .geometry import cell_volume
-from .plasticity import radial_return_1d
-from .run1d import (Block, Boundary, SimulationError, StepLoop, check_run_options, initial_cell_states,
-                    lay_out_blocks)
-
-# boundary kinds (riemann/boundary.py)
-BC_WALL = B.WALL
-BC_FREE = B.FREE
-BC_PRESSURE = B.STRESS
-BC_TRANSMIT = B.TRANSMIT
-BC_SYMMETRY = B.SYMMETRY
-BOUNDARIES = B.BOUNDARY_KINDS
-
-# status codes (diag[0]); diag[1] is the cell (or node) index
-OK = 0
-ERR_NAN = 1
-ERR_DENSITY = 2
-ERR_TANGLED = 3
-ERR_MAX_DENSITY = 5
-ERR_AXIS = 6
-
-STATUS_TEXT = {
-    OK: "ok",
-    ERR_NAN: "a value became NaN or infinite",
-    ERR_DENSITY: "the density became zero or negative",
-    ERR_TANGLED: "two nodes crossed (the cell turned inside out: its volume and density became negative)",
-    ERR_MAX_DENSITY: "the density reached the limit of the material's shock adiabat",
-    ERR_AXIS: "a node crossed the axis r = 0",
-}
-
-# columns of the boundary data bc[b, :] (b = 0 left, 1 right)
-BCV_SIGMA_N = 0    # sigma_out at t^n (pressure / free boundaries)
-BCV_SIGMA_N1 = 1   # sigma_out at t^{n+1}
-BCV_SIGMA0 = 2     # transmitting: far-field stress sigma_0
-BCV_U0 = 3         # transmitting: far-field velocity u_0
-NBCV = 4
-
+from ...materials import layout as L
+from ...materials.eos import pressure_c2
+from ...materials.strength import longitudinal_speed2
+from ...mesh.geometry1d import cell_volume
+from ...riemann import state as Q
+from ..core.boundaries import BC_SYMMETRY, BC_TRANSMIT, BC_WALL
+from ..core.plasticity import radial_return_1d
+from ..core.status import ERR_AXIS, ERR_DENSITY, ERR_MAX_DENSITY, ERR_NAN, ERR_TANGLED, OK
+from .data import BCV_SIGMA0, BCV_SIGMA_N, BCV_SIGMA_N1, BCV_U0
 
 # --------------------------------------------------------------------------
 # kernels
@@ -230,7 +194,7 @@ def internal_forces(nu, r, srr, stt, p, q, F):
 
 
 @njit(cache=True)
-def half_kick(h, nu, r, u, F, mnode, rho, acell, bc_kind, bc, col, impulse):
+def half_kick(h, nu, nodes, cells, ends, col):
     """u += h (F + F_boundary)/m on all nodes; the boundary impulses are summed.
 
     ``col`` selects the boundary stress of this half kick (BCV_SIGMA_N or
@@ -238,6 +202,15 @@ def half_kick(h, nu, r, u, F, mnode, rho, acell, bc_kind, bc, col, impulse):
     holds it is recorded; at a transmitting end the dashpot is implicit in
     the node velocity, with the impedance Z = rho a of the end cell.
     """
+    r = nodes.r
+    u = nodes.u
+    F = nodes.F
+    mnode = nodes.mnode
+    rho = cells.W[:, Q.RHO]
+    acell = cells.acell
+    bc_kind = ends.bc_kind
+    bc = ends.bc
+    impulse = ends.impulse
     n = r.shape[0] - 1
     for j in range(1, n):
         u[j] += h * F[j] / mnode[j]
@@ -268,7 +241,7 @@ def half_kick(h, nu, r, u, F, mnode, rho, acell, bc_kind, bc, col, impulse):
 
 
 @njit(cache=True)
-def cell_update(dt, nu, cq, cl, r_old, r, u, mid, mats, mass, W, stt, p, q, acell, diag):
+def cell_update(prm, mats, nodes, cells, diag):
     """Continuity, deviator (1.2), return to Y(p), memory, pressure, viscosity.
 
     ``r_old``/``r``: node positions at t^n and t^{n+1}; ``u``: node
@@ -277,6 +250,19 @@ def cell_update(dt, nu, cq, cl, r_old, r, u, mid, mats, mass, W, stt, p, q, acel
     equation of state).  Returns the status (also in diag[0]); diag[1] is the
     offending cell.
     """
+    nu = prm.nu
+    cq = prm.cq
+    cl = prm.cl
+    r_old = nodes.r_old
+    r = nodes.r
+    u = nodes.u
+    mid = cells.mid
+    mass = cells.mass
+    W = cells.W
+    stt = cells.stt
+    p = cells.p
+    q = cells.q
+    acell = cells.acell
     n = mass.shape[0]
     for i in range(n):
         mat = mats[mid[i]]
@@ -343,17 +329,21 @@ def cell_update(dt, nu, cq, cl, r_old, r, u, mid, mats, mass, W, stt, p, q, acel
 
 
 @njit(cache=True)
-def cross_step(dt, nu, cq, cl, r, r_old, u, F, mnode, mid, mats, mass, W, stt, p, q, acell,
-               bc_kind, bc, impulse, diag):
+def cross_step(prm, mats, nodes, cells, ends, diag):
     """Advance nodes and cells by one leapfrog step of length dt (in place).
 
     Expects ``F`` to hold the internal node forces of the state at t^n and
     leaves those of t^{n+1} in it.  Returns the status code (diag[0]) with
     the offending cell in diag[1]; on failure the arrays hold a partial step.
     """
-    n = mass.shape[0]
+    dt = prm.dt
+    r = nodes.r
+    r_old = nodes.r_old
+    u = nodes.u
+    W = cells.W
+    n = cells.mass.shape[0]
     h = 0.5 * dt
-    half_kick(h, nu, r, u, F, mnode, W[:, Q.RHO], acell, bc_kind, bc, BCV_SIGMA_N, impulse)
+    half_kick(h, prm.nu, nodes, cells, ends, BCV_SIGMA_N)
     for j in range(n + 1):
         if not math.isfinite(u[j]):
             diag[0] = ERR_NAN
@@ -361,11 +351,11 @@ def cross_step(dt, nu, cq, cl, r, r_old, u, F, mnode, mid, mats, mass, W, stt, p
             return ERR_NAN
         r_old[j] = r[j]
         r[j] = r[j] + dt * u[j]
-    status = cell_update(dt, nu, cq, cl, r_old, r, u, mid, mats, mass, W, stt, p, q, acell, diag)
+    status = cell_update(prm, mats, nodes, cells, diag)
     if status != OK:
         return status
-    internal_forces(nu, r, W[:, Q.S], stt, p, q, F)
-    half_kick(h, nu, r, u, F, mnode, W[:, Q.RHO], acell, bc_kind, bc, BCV_SIGMA_N1, impulse)
+    internal_forces(prm.nu, r, W[:, Q.S], cells.stt, cells.p, cells.q, nodes.F)
+    half_kick(h, prm.nu, nodes, cells, ends, BCV_SIGMA_N1)
     for j in range(n + 1):
         if not math.isfinite(u[j]):
             diag[0] = ERR_NAN
@@ -398,172 +388,4 @@ def stable_dt_kernel(cfl, cq, cl, r, u, acell):
             dt = d
     return dt
 
-
-# --------------------------------------------------------------------------
-# driver
-# --------------------------------------------------------------------------
-@dataclass
-class CrossSimulation1D(StepLoop):
-    """State and driver of a 1D run by the Lagrangian "cross" scheme.
-
-    The same public interface as :class:`~soilshock.solver.run1d.Simulation1D`
-    (``t``, ``step``, ``cells``, ``rf``, ``W``, ``stt``, ``materials``,
-    ``mid``, ``stable_dt``, ``advance``, ``run``, ``profile``, ``totals``),
-    with ``rf`` the node positions and ``W[:, U]`` the mean of a cell's two
-    node velocities.  The scheme is described in the module docstring.
-
-    Parameters
-    ----------
-    geometry : {"planar", "cylindrical", "spherical"}
-    blocks : list of Block
-        Materials in contact, left to right; every block is Lagrangian here
-        (``Block.motion`` is ignored) and the nodes between blocks are shared.
-    left, right : Boundary
-        Domain ends: wall, symmetry, free, pressure or transmitting.
-    cfl : float
-        Courant number relative to the elastic longitudinal speed, in (0, 1]
-        (1 as in the paper).
-    viscosity : float
-        Quadratic (von Neumann-Richtmyer) artificial viscosity coefficient
-        c_q; 0 (default, as in the paper) switches it off.
-    linear_viscosity : float
-        Linear (Landshoff) coefficient c_l of q = c_l rho a |du|; default 0.
-
-    Attributes
-    ----------
-    u : ndarray
-        Node velocities at time ``t``.
-    mass, mnode : ndarray
-        Cell and node masses (per unit area / radian / steradian).
-    p, q : ndarray
-        Cell pressure and artificial viscosity.
-    boundary_impulse : ndarray, shape (2,)
-        Time integral of the force the left and right boundaries exerted on
-        the medium.
-    """
-
-    geometry: str
-    blocks: list[Block]
-    left: Boundary = field(default_factory=Boundary)
-    right: Boundary = field(default_factory=Boundary)
-    cfl: float = 1.0
-    viscosity: float = 0.0
-    linear_viscosity: float = 0.0
-
-    def __post_init__(self):
-        for name in ("viscosity", "linear_viscosity"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-        self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
-        self._build()
-
-    # ------------------------------------------------------------------ set-up
-    def _build(self):
-        blocks = self.blocks
-        self.materials, self.rf, self.mid = lay_out_blocks(blocks, self.geometry)
-        if self.nu > 0 and self.rf[0] == 0.0 and self.left.kind not in ("wall", "symmetry"):
-            raise ValueError(f"a {self.geometry} domain starting at r = 0 needs a 'symmetry' (or 'wall') "
-                             f"left boundary, got {self.left.kind!r}")
-        n = len(self.mid)
-        self.mats = np.ascontiguousarray(material_table(self.materials), dtype=np.float64)
-        self.W, self.stt = initial_cell_states(blocks, self.rf)
-        # the cross scheme carries no tangential motion in 1D
-        self.W[:, Q.V] = 0.0
-        self.W[:, Q.TAU] = 0.0
-        vol = np.array([cell_volume(self.nu, a, b) for a, b in zip(self.rf[:-1], self.rf[1:])])
-        self.mass = self.W[:, Q.RHO] * vol
-        self.mnode = np.zeros(n + 1)
-        self.mnode[:-1] += 0.5 * self.mass
-        self.mnode[1:] += 0.5 * self.mass
-        # node velocities: mass-weighted mean of the neighbouring cells
-        mom = np.zeros(n + 1)
-        mom[:-1] += 0.5 * self.mass * self.W[:, Q.U]
-        mom[1:] += 0.5 * self.mass * self.W[:, Q.U]
-        self.u = mom / self.mnode
-        self.bc_kind = np.array([BOUNDARIES[self.left.kind], BOUNDARIES[self.right.kind]], dtype=np.int64)
-        for b, j in ((0, 0), (1, n)):
-            if self.bc_kind[b] in (BC_WALL, BC_SYMMETRY):
-                self.u[j] = 0.0
-        self.W[:, Q.U] = 0.5 * (self.u[:-1] + self.u[1:])
-        # pressure and elastic longitudinal speed of the initial state
-        self.p = np.zeros(n)
-        self.acell = np.zeros(n)
-        for i in range(n):
-            row = self.mats[self.mid[i]]
-            rho = self.W[i, Q.RHO]
-            pi, c2 = pressure_c2(row, rho, self.W[i, Q.RHO_STAR])
-            self.p[i] = pi
-            self.acell[i] = math.sqrt(longitudinal_speed2(row, rho, c2))
-        self.q = np.zeros(n)
-        self.bc = np.zeros((2, NBCV))
-        for b, c in ((0, 0), (1, n - 1)):
-            self.bc[b, BCV_SIGMA0] = self.W[c, Q.S] - self.p[c]
-            self.bc[b, BCV_U0] = self.u[0 if b == 0 else n]
-        self.F = np.zeros(n + 1)
-        internal_forces(self.nu, self.rf, self.W[:, Q.S], self.stt, self.p, self.q, self.F)
-        self.r_old = self.rf.copy()
-        self.boundary_impulse = np.zeros(2)
-        self.diag = np.zeros(2, dtype=np.int64)
-        self.t = 0.0
-        self.step = 0
-        self.dt_first: float | None = None
-
-    # ----------------------------------------------------------------- running
-    @property
-    def cells(self) -> int:
-        """Number of cells."""
-        return self.W.shape[0]
-
-    def stable_dt(self) -> float:
-        """Wilkins' time step for the current state (see the module docstring)."""
-        return stable_dt_kernel(self.cfl, self.viscosity, self.linear_viscosity, self.rf, self.u, self.acell)
-
-    def advance(self, dt: float) -> None:
-        """One leapfrog step of length dt.
-
-        Raises
-        ------
-        SimulationError
-            If a value becomes NaN, a density non-positive or beyond the
-            material's limit, or two nodes cross; the message names the cell,
-            the step and the time.
-        """
-        self.bc[0, BCV_SIGMA_N] = -self.left.pressure(self.t)
-        self.bc[1, BCV_SIGMA_N] = -self.right.pressure(self.t)
-        self.bc[0, BCV_SIGMA_N1] = -self.left.pressure(self.t + dt)
-        self.bc[1, BCV_SIGMA_N1] = -self.right.pressure(self.t + dt)
-        status = cross_step(dt, self.nu, self.viscosity, self.linear_viscosity, self.rf, self.r_old,
-                            self.u, self.F, self.mnode, self.mid, self.mats, self.mass, self.W, self.stt,
-                            self.p, self.q, self.acell, self.bc_kind, self.bc, self.boundary_impulse,
-                            self.diag)
-        self.t += dt
-        self.step += 1
-        if status != OK:
-            idx = int(self.diag[1])
-            where = 0.5 * (self.r_old[idx] + self.r_old[idx + 1])
-            raise SimulationError(f"{STATUS_TEXT[status]} at cell {idx} (r = {where:.6g} m), step "
-                                  f"{self.step}, t = {self.t:.6g} s", step=self.step, time=self.t, index=idx)
-
-    def _landing_dt(self, dt: float, target: float) -> tuple[float, bool]:
-        """Equal steps up to the target: dt changes gradually, never abruptly.
-
-        An abrupt change pumps the undamped grid modes of the leapfrog near
-        Courant 1 (see the module docstring); the steps are
-        ``remaining / ceil(remaining / stable_dt())``, re-evaluated every step,
-        so never above the stable step and with no short last step.
-        """
-        remaining = target - self.t
-        nsteps = max(1, math.ceil(remaining / dt * (1.0 - 1e-12)))
-        return remaining / nsteps, nsteps == 1
-
-    # ------------------------------------------------------------------ output
-    def pressures(self) -> np.ndarray:
-        """Cell pressures p(rho, rho*) (without the artificial viscosity)."""
-        return self.p.copy()
-
-
-    def totals(self) -> tuple[float, float]:
-        """Total mass (cells) and momentum (nodes), per unit area / radian / steradian."""
-        return float(self.mass.sum()), float(np.dot(self.mnode, self.u))
 

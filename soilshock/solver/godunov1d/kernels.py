@@ -10,7 +10,7 @@ One step from t^n to t^n + dt (the paper's "predictor" and "corrector"):
    proportion between the non-redistributed faces of their block (the
    combined Lagrange-Euler grid of the paper).
 3. **Fluxes.**  The decay is sampled on the face's ray x/t = w; through a
-   face swept from r^n to r^(n+1) with mean area A (geometry.py)
+   face swept from r^n to r^(n+1) with mean area A (mesh/geometry1d.py)
 
        mass      F_m = A rho_f (u_f - w)
        momentum  F_p = A (rho_f u_f (u_f - w) - sigma_f)
@@ -23,8 +23,13 @@ One step from t^n to t^n + dt (the paper's "predictor" and "corrector"):
    Jaumann rate is the material rate), return to Y(p), compaction memory
    rho* = max(rho*, rho).
 
-Data are contiguous float64 arrays; the cell state ``W[i]`` has the layout of
-a decay side state (riemann/state.py), so faces read it without copying.
+The kernels take their data as the named containers of :mod:`.data`
+(``StepParams``, the material table, ``Faces``, ``Cells``, ``FaceStates``,
+``Work``); arrays are ghosted (mesh/ghosts.py): the sweep runs over the
+interior faces and cells and reads the neighbours of the end cells from the
+ghost layer, which the step fills first from the boundaries.  The cell state
+``W[i]`` has the layout of a decay side state (riemann/state.py), so faces
+read it without copying.
 """
 
 from __future__ import annotations
@@ -33,135 +38,53 @@ import math
 
 from numba import njit
 
-from ..kernel import unmanaged
-
-from ..materials import layout as L
-from ..materials.eos import pressure_c2, unloading_speed2
-from ..materials.strength import longitudinal_speed2
-from ..riemann import state as Q
-from ..riemann import boundary as B
-from ..riemann.boundary import boundary_decay
-from ..riemann.dispatch import LINEARIZED, NONLINEAR, decay
-from ..riemann.linearized import acoustic_contact, tension_limit
-from ..riemann.nonlinear import linear_waves_suffice
-from ..riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
-from .geometry import cell_volume, swept_area
-from .plasticity import radial_return_1d
-
-ADAPTIVE = 2  # predictor: nonlinear decay only where the jump is large
-
-# face motion
-FIXED = 0
-LAGRANGE = 1
-REDISTRIBUTE = 2
-
-# boundary kinds (riemann/boundary.py)
-BC_WALL = B.WALL
-BC_FREE = B.FREE
-BC_STRESS = B.STRESS
-BC_TRANSMIT = B.TRANSMIT
-BC_SYMMETRY = B.SYMMETRY
-
-# status codes (diag[0]); diag[1] cell or face index
-OK = 0
-ERR_NAN = 1
-ERR_DENSITY = 2
-ERR_TANGLED = 3
-ERR_DECAY = 4
-ERR_MAX_DENSITY = 5
-
-STATUS_TEXT = {
-    OK: "ok",
-    ERR_NAN: "a value became NaN or infinite",
-    ERR_DENSITY: "the density became zero or negative",
-    ERR_TANGLED: "two faces crossed (the grid tangled)",
-    ERR_DECAY: "the decay problem at a face could not be solved",
-    ERR_MAX_DENSITY: "the density reached the limit of the material's shock adiabat",
-}
-
-
-#: below this fraction of its reference density a cell counts as void (see the corrector)
-VOID_FRACTION = 1e-3
-
-#: the slot of godunov_step's scratch array that receives the next stable time step
-DT_NEXT = (3, Q.NOUT - 1)
-
-# per-cell derived quantities kept between steps (aux[i, k])
-AUX_P = 0    # pressure
-AUX_A = 1    # longitudinal speed a, a^2 = c^2 + 4 mu/(3 rho) (kept, not a^2: faces and the
-             # time step need a, and a square root per cell is cheaper than one per face)
-NAUX = 2
+from ...kernel import unmanaged
+from ...materials import layout as L
+from ...mesh.geometry1d import cell_volume, swept_area
+from ...mesh.ghosts import NG
+from ...mesh.grid1d import FIXED, INTERIOR, LAGRANGE, REDISTRIBUTE, fill_ghosts
+from ...riemann import state as Q
+from ...riemann.boundary import boundary_decay
+from ...riemann.dispatch import decay
+from ...riemann.linearized import acoustic_contact, tension_limit
+from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
+from ..core.boundaries import BC_TRANSMIT
+from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state
+from ..core.plasticity import radial_return_1d
+from ..core.predictor import acoustic_is_taken, decay_solver
+from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
+from .data import (DT_NEXT, FR_MASS, FR_MOMENTUM, FR_SIGMA, FR_U, FR_UR)
 
 
 @unmanaged
-def separated(mat, p, rho, rho_star):
-    """Has the material come apart (tension cut-off reached below its largest density)?
-
-    Soil unloaded below the density at which its branch reaches the cut-off
-    is a loose aggregate: no pressure beyond p_cut and no shear strength.  Its
-    wave speed (time step, impedance) is the speed it regains when it is
-    pushed together again, C_u(rho*) at the top of its unloading branch, not
-    sqrt(4 mu/(3 rho)), which would grow without bound as a void opens.
-    Soil at rest on its loading curve (rho = rho*) is not separated.
-    """
-    return p <= mat[L.P_CUT] and rho < rho_star
-
-
-@unmanaged
-def eos_state(mat, rho, rho_star):
-    """(p, a^2, separated) of a material point: the one place the scheme asks its EOS.
-
-    a^2 is the longitudinal speed squared, or for separated soil the
-    reloading speed C_u(rho*)^2 (see :func:`separated`).
-    """
-    p, c2 = pressure_c2(mat, rho, rho_star)
-    if separated(mat, p, rho, rho_star):
-        return p, unloading_speed2(mat, rho_star), True
-    return p, longitudinal_speed2(mat, rho, c2), False
-
-
-@unmanaged
-def compacted_state(mat, M, volume, MR):
-    """A cell's (status, 1/M, rho, rho*, p, a^2, separated) from its mass, volume and M rho*.
-
-    The compaction memory rho* (transported as M rho*) never falls below the
-    density; the density must be positive and below the material's limit.
-    The 1D and 2D correctors both end here.
-    """
-    if not (M > 0.0):
-        return (ERR_DENSITY if math.isfinite(M) else ERR_NAN), 0.0, 0.0, 0.0, 0.0, 0.0, False
-    inv_M = 1.0 / M
-    rho = M / volume
-    if rho >= mat[L.RHO_MAX]:
-        return ERR_MAX_DENSITY, inv_M, rho, rho, 0.0, 0.0, False
-    rs = MR * inv_M
-    if rs < rho:
-        rs = rho
-    p, a2, sep = eos_state(mat, rho, rs)
-    return OK, inv_M, rho, rs, p, a2, sep
-
-
-@unmanaged
-def refresh_aux(mid, mats, W, aux):
-    """p and a of every cell from its state (after set-up or a restart)."""
-    n = W.shape[0]
+def refresh_aux(bc_kind, faces, cells, mats):
+    """p and a of every interior cell from its state, then the ghosts (after set-up or a restart)."""
+    mid = cells.mid
+    W = cells.W
+    aux = cells.aux
+    n = W.shape[0] - 2 * NG
     cur = -1
     mat = mats[0]
-    for i in range(n):
+    for i in range(NG, NG + n):
         if mid[i] != cur:
             cur = mid[i]
             mat = mats[cur]
         p, a2, _ = eos_state(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])
         aux[i, AUX_P] = p
         aux[i, AUX_A] = math.sqrt(a2)
+    fill_ghosts(bc_kind, faces.r, mid, W, cells.stt, aux)
 
 
 @unmanaged
-def stable_dt(cfl, rf, wf, W, aux):
+def stable_dt(cfl, faces, cells):
     """CFL time step: cfl * min dr / (|u - w| + a), a^2 = c^2 + 4 mu/(3 rho)."""
-    n = W.shape[0]
+    rf = faces.r
+    wf = faces.w
+    W = cells.W
+    aux = cells.aux
+    n = W.shape[0] - 2 * NG
     dt = 1e300
-    for i in range(n):
+    for i in range(NG, NG + n):
         a = aux[i, AUX_A]
         u = W[i, Q.U]
         v = max(abs(u - wf[i]), abs(u - wf[i + 1]))
@@ -169,38 +92,6 @@ def stable_dt(cfl, rf, wf, W, aux):
         if d < dt:
             dt = d
     return dt
-
-
-@unmanaged
-def jump_is_small(rl, ul, sl, rsl, al, rr, ur, sr, rsr, ar, tol):
-    """Adaptive predictor: is the acoustic decay good enough between these two states?
-
-    The jumps of normal stress, velocity and compaction memory, each
-    relative to the acoustic scale of the softer side, all below ``tol``.
-    """
-    a = min(al, ar)
-    rho = min(rl, rr)
-    if a <= 0.0:
-        return False
-    return abs(sr - sl) / (rho * a * a) < tol and abs(ur - ul) / a < tol and abs(rsr - rsl) / rho < tol
-
-
-@njit(cache=True, inline="always")
-def acoustic_is_taken(kind, tol, rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, sl, sr, sig, flag):
-    """Does predictor ``kind`` take the acoustic decay (contact stress sig, flag) at an interior face?
-
-    The side scalars are those of :func:`jump_is_small` (sigma at the cells)
-    and sl, sr the stresses the decay saw.  Linearized: always; adaptive:
-    where the jump is small; nonlinear (and adaptive): where the acoustic
-    decay is the nonlinear one to that solver's tolerance, both waves being
-    linear to it -- the faces of uniform and nearly uniform flow, which then
-    cost what the linearized predictor costs.
-    """
-    if kind == LINEARIZED:
-        return True
-    if kind == ADAPTIVE and jump_is_small(rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, tol):
-        return True
-    return flag == Q.FLAG_OK and linear_waves_suffice(sl, rl, al, sr, rr, ar, sig)
 
 
 @unmanaged
@@ -230,22 +121,36 @@ def _minmod(a, b):
 
 
 @unmanaged
-def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
+def muscl_hancock(prm, mats, faces, cells, states):
     """Second-order face states: limited linear reconstruction and a half-step (Hancock).
 
     Density, velocity and the normal deviator are reconstructed with minmod
-    slopes (zero at domain ends and next to another material); each cell's
-    two face values are advanced by dt/2 with the primitive form of (1.1),
-    (1.2) in 1D, evaluated with the slopes, and moved with their face
-    (w dt/2).  SL[i + 1] is the right-face state of cell i, SR[i] its left.
-    A cell whose face states would leave the admissible densities falls back
-    to first order.  The compaction memory, shear components and hoop
-    deviator stay piecewise constant.
+    slopes from the two neighbours (at the ends, the ghost cells: zero slope
+    at a free, loaded or transmitting end, the mirror image at a wall or the
+    centre; zero next to another material); each cell's two face values are
+    advanced by dt/2 with the primitive form of (1.1), (1.2) in 1D, evaluated
+    with the slopes, and moved with their face (w dt/2).  SL[f] is the
+    right-face state of the cell left of face f, SR[f] the left-face state of
+    the cell right of it.  A cell whose face states would leave the
+    admissible densities falls back to first order.  The compaction memory,
+    shear components and hoop deviator stay piecewise constant.
     """
-    n = W.shape[0]
+    dt = prm.dt
+    nu = prm.nu
+    rf = faces.r
+    wf = faces.w
+    mid = cells.mid
+    W = cells.W
+    stt = cells.stt
+    aux = cells.aux
+    SL = states.SL
+    AL = states.AL
+    SR = states.SR
+    AR = states.AR
+    n = W.shape[0] - 2 * NG
     cur = -1
     mat = mats[0]
-    for i in range(n):
+    for i in range(NG, NG + n):
         if mid[i] != cur:
             cur = mid[i]
             mat = mats[cur]
@@ -257,7 +162,7 @@ def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
         g_rho = 0.0
         g_u = 0.0
         g_s = 0.0
-        if 0 < i < n - 1 and mid[i - 1] == cur and mid[i + 1] == cur:
+        if mid[i - 1] == cur and mid[i + 1] == cur:
             rl = 0.5 * (rf[i - 1] + rf[i])
             rr = 0.5 * (rf[i + 1] + rf[i + 2])
             g_rho = _minmod((rho - W[i - 1, Q.RHO]) / (rc - rl), (W[i + 1, Q.RHO] - rho) / (rr - rc))
@@ -300,15 +205,6 @@ def muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR):
             atg[f, AUX_P] = p
 
 
-# compact per-face record kept after a step (FR[f, k]): what outputs and tests read
-FR_U = 0          # contact velocity (the left medium's, if the media separate)
-FR_UR = 1         # contact velocity of the right medium
-FR_SIGMA = 2      # normal stress on the contact [Pa]
-FR_MASS = 3       # mass flux through the face, per unit time [kg/s per m^2, rad or sr]
-FR_MOMENTUM = 4   # momentum flux through the face (the stress included), per unit time
-NFR = 5
-
-
 @unmanaged
 def _load_side(Wc, i, ds, q):
     """Copy the state Wc[i] into q, its normal deviator shifted by ds."""
@@ -318,32 +214,37 @@ def _load_side(Wc, i, ds, q):
 
 
 @unmanaged
-def _general_decay(f, nk, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind, bc_value, ql, qr, out):
+def _general_decay(f, nk, prm, mats, faces, cells, states, ql, qr, out):
     """Decay at face f by the solver nk into out (boundary forms at the end faces).
 
     ql, qr receive the side states the decay saw (at an end face ql is the
     medium's state and qr the boundary form's work vector: at a transmitting
     end, a copy of ql).
     """
-    n = W.shape[0]
-    if 0 < f < n:
+    order = prm.order
+    nu = prm.nu
+    rf = faces.r
+    mid = cells.mid
+    W = cells.W
+    stt = cells.stt
+    b = faces.bc[f]
+    if b == INTERIOR:
         if order == 2:
-            _load_side(SL, f, 0.0, ql)
-            _load_side(SR, f, 0.0, qr)
+            _load_side(states.SL, f, 0.0, ql)
+            _load_side(states.SR, f, 0.0, qr)
         else:
             _load_side(W, f - 1, equilibrium_shift(nu, rf[f - 1], rf[f], W[f - 1, Q.S], stt[f - 1], rf[f]), ql)
             _load_side(W, f, equilibrium_shift(nu, rf[f], rf[f + 1], W[f, Q.S], stt[f], rf[f]), qr)
         decay(nk, ql, qr, mats[mid[f - 1]], mats[mid[f]], out)
         return
-    c = 0 if f == 0 else n - 1
-    b = 0 if f == 0 else 1
-    side = -1 if f == 0 else 1
+    c = f if b == 0 else f - 1
+    side = -1 if b == 0 else 1
     mat = mats[mid[c]]
     if order == 2:
-        _load_side(SR if f == 0 else SL, f, 0.0, ql)
+        _load_side(states.SR if b == 0 else states.SL, f, 0.0, ql)
     else:
         _load_side(W, c, equilibrium_shift(nu, rf[c], rf[c + 1], W[c, Q.S], stt[c], rf[f]), ql)
-    boundary_decay(nk, bc_kind[b], ql, qr, mat, side, bc_value[b], out)
+    boundary_decay(nk, prm.bc_kind[b], ql, qr, mat, side, prm.bc_value[b], out)
 
 
 @njit(cache=True, inline="always")
@@ -353,24 +254,29 @@ def _side(Wc, auxc, i):
 
 
 @njit(cache=True, inline="always")
-def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind, bc_value, ql, qr, out):
+def _face_decay(f, prm, mats, faces, cells, states, ql, qr, out):
     """Decay at face f: (acoustic, U, U_R, Sigma, flag) and the acoustic side scalars.
 
     Interior faces where the predictor takes the acoustic decay
-    (:func:`acoustic_is_taken`) get it from the cells' cached p and a
+    (core.predictor.acoustic_is_taken) get it from the cells' cached p and a
     (``acoustic`` True; the side scalars rho, u, sigma at the cell, sigma at
     the face, a follow, for sampling).  Every other face (the nonlinear
     decay, boundary forms) fills out, ql and qr.  Order 1 reads the cells
     (sigma shifted to the face in equilibrium), order 2 the face states SL, SR.
     """
-    n = W.shape[0]
+    nu = prm.nu
+    rf = faces.r
+    mid = cells.mid
+    W = cells.W
+    stt = cells.stt
+    aux = cells.aux
     rl = ul = sl_face = sl = al = rr = ur = sr_face = sr = ar = 0.0
-    if 0 < f < n:
+    if faces.bc[f] == INTERIOR:
         cl = f - 1
         cr = f
-        if order == 2:
-            rl, ul, sl_face, rsl, al = _side(SL, AL, f)
-            rr, ur, sr_face, rsr, ar = _side(SR, AR, f)
+        if prm.order == 2:
+            rl, ul, sl_face, rsl, al = _side(states.SL, states.AL, f)
+            rr, ur, sr_face, rsr, ar = _side(states.SR, states.AR, f)
             sl = sl_face
             sr = sr_face
         else:
@@ -380,39 +286,61 @@ def _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR,
             sr = sr_face + equilibrium_shift(nu, rf[f], rf[f + 1], W[cr, Q.S], stt[cr], rf[f])
         U, sig, UR, flag = acoustic_contact(ul, sl, rl * al, ur, sr, rr * ar,
                                             tension_limit(mats[mid[cl], L.P_CUT], mats[mid[cr], L.P_CUT]))
-        if acoustic_is_taken(kind, tol, rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, sl, sr, sig, flag):
+        if acoustic_is_taken(prm.kind, prm.tol, rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, sl, sr, sig,
+                             flag):
             return True, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar
-    _general_decay(f, kind if kind != ADAPTIVE else NONLINEAR, order, nu, rf, mid, mats, W, stt, SL, SR, bc_kind,
-                   bc_value, ql, qr, out)
+    _general_decay(f, decay_solver(prm.kind), prm, mats, faces, cells, states, ql, qr, out)
     return (False, out[Q.OUT_U], out[Q.OUT_UR], out[Q.OUT_SIGMA], int(out[Q.OUT_FLAG]),
             rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar)
 
 
 @unmanaged
-def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor, mid, mats, W, stt, cons, aux,
-                 SL, AL, SR, AR, bc_kind, bc_value, FR, scratch, diag):
-    """Advance the state by one step of length dt (arrays updated in place).
+def godunov_step(prm, mats, faces, cells, states, work):
+    """Advance the state by one step of length prm.dt (arrays updated in place).
 
-    cons[i] = (M, P, M s_rr, M s_tt, M rho*) per cell; aux[i] = (p, a) is
-    kept current; FR[f] receives the contact and the fluxes of every face;
-    anchor[f] = 1 marks the faces redistributed ones move between; scratch
-    is a work array of shape (4, NOUT) whose slot scratch[DT_NEXT] receives
-    the stable step of the new state (:func:`stable_dt` with ``cfl``, fused
-    into the sweep).  Returns the status code (also in diag[0]) and the
-    offending index in diag[1].
+    ``cells.cons[i]`` = (M, P, M s_rr, M s_tt, M rho*) per cell; ``cells.aux[i]``
+    = (p, a) is kept current; ``faces.record[f]`` receives the contact and the
+    fluxes of every face; ``work.scratch`` is a work array of shape (4, NOUT)
+    whose slot DT_NEXT receives the stable step of the new state
+    (:func:`stable_dt` with ``prm.cfl``, fused into the sweep).  Returns the
+    status code (also in diag[0]) and the offending ghosted index in diag[1].
 
-    One sweep over the faces: the decay at face f, its motion and fluxes,
-    then the corrector of cell f - 1, whose two faces are then known.  Cell
-    f - 1 is written only after face f has read it, and face positions one
-    face behind, so every decay sees the old state.
+    First the ghost cells are filled from the boundaries (and, at second
+    order, the face states reconstructed).  Then one sweep over the faces:
+    the decay at face f, its motion and fluxes, then the corrector of cell
+    f - 1, whose two faces are then known.  Cell f - 1 is written only after
+    face f has read it, and face positions one face behind, so every decay
+    sees the old state.
 
     Compiled without reference counting (kernel.py): array views made in the
     loop (a material's row) would otherwise cost atomic operations per cell,
     which were most of the time of a step.
     """
-    n = W.shape[0]
-    if order == 2:
-        muscl_hancock(dt, nu, rf, wf, mid, mats, W, stt, aux, SL, AL, SR, AR)
+    dt = prm.dt
+    cfl = prm.cfl
+    nu = prm.nu
+    bc_kind = prm.bc_kind
+    rf = faces.r
+    wf = faces.w
+    fmode = faces.motion
+    flo = faces.lo
+    fhi = faces.hi
+    anchor = faces.anchor
+    fbc = faces.bc
+    FR = faces.record
+    mid = cells.mid
+    W = cells.W
+    stt = cells.stt
+    cons = cells.cons
+    aux = cells.aux
+    scratch = work.scratch
+    diag = work.diag
+    n = W.shape[0] - 2 * NG
+    f0 = NG          # the left end face
+    f1 = NG + n      # the right end face
+    fill_ghosts(bc_kind, rf, mid, W, stt, aux)
+    if prm.order == 2:
+        muscl_hancock(prm, mats, faces, cells, states)
     ql = scratch[0, :Q.NQ]
     qr = scratch[1, :Q.NQ]
     out = scratch[2]
@@ -421,12 +349,11 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
     # ones, which move in proportion between their block's end faces (the
     # combined Lagrange-Euler grid); the ends' decays come first (the sweep
     # computes them again, by the same function, with the same result)
-    for f in range(n + 1):
+    for f in range(f0, f1 + 1):
         if anchor[f] == 1 and fmode[f] == LAGRANGE:
-            U, UR = _face_decay(f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind,
-                                bc_value, ql, qr, out)[1:3]
+            U, UR = _face_decay(f, prm, mats, faces, cells, states, ql, qr, out)[1:3]
             wf[f] = 0.5 * (U + UR)
-    for f in range(n + 1):
+    for f in range(f0, f1 + 1):
         if fmode[f] == FIXED:
             wf[f] = 0.0
         elif fmode[f] == REDISTRIBUTE:
@@ -434,8 +361,6 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
             b = fhi[f]
             x = (rf[f] - rf[a]) / (rf[b] - rf[a])
             wf[f] = wf[a] + x * (wf[b] - wf[a])
-    material_l = bc_kind[0] != BC_TRANSMIT
-    material_r = bc_kind[1] != BC_TRANSMIT
     # the left face of the cell being corrected, carried through the sweep
     fm_l = 0.0
     fp_l = 0.0
@@ -449,12 +374,12 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
     cur = -1
     mat = mats[0]
     dt_next = 1e300
-    for f in range(n + 1):
-        cl = f - 1 if f > 0 else 0
-        cr = f if f < n else n - 1
+    for f in range(f0, f1 + 1):
+        cl = f - 1
+        cr = f
         # ---- predictor: the decay at face f
         acoustic, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar = _face_decay(
-            f, kind, tol, order, nu, rf, mid, mats, W, stt, aux, SL, AL, SR, AR, bc_kind, bc_value, ql, qr, out)
+            f, prm, mats, faces, cells, states, ql, qr, out)
         if flag == Q.FLAG_FAILED or not math.isfinite(sig):
             diag[0] = ERR_DECAY
             diag[1] = f
@@ -465,7 +390,8 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
         r_old = rf[f]
         r_new = r_old + dt * w
         A = swept_area(nu, r_old, r_new)
-        if fmode[f] == LAGRANGE or (f == 0 and material_l) or (f == n and material_r):
+        b = fbc[f]
+        if fmode[f] == LAGRANGE or (b != INTERIOR and bc_kind[b] != BC_TRANSMIT):
             # a material surface: no mass crosses it, only the stress acts
             fm = 0.0
             fp = -A * sig
@@ -484,6 +410,7 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
                 sig_f = res[FACE_SIGMA]
             fm = A * rho_f * (u_f - w)
             fp = fm * u_f - A * sig_f
+            # the donor cell; beyond a transmitting end, its ghost (the edge cell repeated)
             d = cl if fm > 0.0 else cr
             s_d = W[d, Q.S]
             t_d = stt[d]
@@ -498,7 +425,7 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
         # donor-cell transport of M s_rr, M s_tt, M rho*; the deviator rate (1.2) from the
         # contact velocities the cell sees (U_R of its left face, U of its right one);
         # return to Y(p); compaction memory rho* >= rho
-        if f > 0:
+        if f > f0:
             i = f - 1
             if not r_new > r_new_l:
                 diag[0] = ERR_TANGLED
@@ -570,16 +497,21 @@ def godunov_step(dt, cfl, nu, kind, tol, order, rf, wf, fmode, flo, fhi, anchor,
         rs_l = rs_d
         r_old_l = r_old
         r_new_l = r_new
-    rf[n] = r_new_l
+    rf[f1] = r_new_l
     scratch[DT_NEXT] = dt_next
     diag[0] = OK
     return OK
 
 
 @unmanaged
-def conservative_from_primitive(nu, rf, W, stt, cons):
-    n = W.shape[0]
-    for i in range(n):
+def conservative_from_primitive(nu, faces, cells):
+    """cons = (M, M u, M s_rr, M s_tt, M rho*) of every interior cell from W, stt and the face positions."""
+    rf = faces.r
+    W = cells.W
+    stt = cells.stt
+    cons = cells.cons
+    n = W.shape[0] - 2 * NG
+    for i in range(NG, NG + n):
         V = cell_volume(nu, rf[i], rf[i + 1])
         M = W[i, Q.RHO] * V
         cons[i, 0] = M

@@ -1,0 +1,63 @@
+"""The predictors of Godunov's scheme: which decay solver a face uses.
+
+``linearized`` (the acoustic decay of refs [6, 7]), ``nonlinear`` (the
+paper's decay (2.10)-(2.14)) or ``adaptive`` (the nonlinear decay only where
+the jump between the two cells is large).  The nonlinear and adaptive
+predictors take the acoustic decay where it equals the nonlinear one to the
+solver's tolerance (both waves linear): the faces of uniform and nearly
+uniform flow then cost what the linearized predictor costs.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from ...kernel import unmanaged
+from ...riemann import state as Q
+from ...riemann.dispatch import KERNEL_SOLVERS, LINEARIZED, NONLINEAR
+from ...riemann.nonlinear import linear_waves_suffice
+
+ADAPTIVE = 2  # nonlinear decay only where the jump is large
+
+#: name in case files -> kernel code
+PREDICTORS = {**KERNEL_SOLVERS, "adaptive": ADAPTIVE}
+
+__all__ = ["ADAPTIVE", "LINEARIZED", "NONLINEAR", "PREDICTORS", "acoustic_is_taken", "decay_solver",
+           "jump_is_small"]
+
+
+@unmanaged
+def jump_is_small(rl, ul, sl, rsl, al, rr, ur, sr, rsr, ar, tol):
+    """Adaptive predictor: is the acoustic decay good enough between these two states?
+
+    The jumps of normal stress, velocity and compaction memory, each
+    relative to the acoustic scale of the softer side, all below ``tol``.
+    """
+    a = min(al, ar)
+    rho = min(rl, rr)
+    if a <= 0.0:
+        return False
+    return abs(sr - sl) / (rho * a * a) < tol and abs(ur - ul) / a < tol and abs(rsr - rsl) / rho < tol
+
+
+@njit(cache=True, inline="always")
+def acoustic_is_taken(kind, tol, rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, sl, sr, sig, flag):
+    """Does predictor ``kind`` take the acoustic decay (contact stress sig, flag) at an interior face?
+
+    The side scalars are those of :func:`jump_is_small` (sigma at the cells)
+    and sl, sr the stresses the decay saw.  Linearized: always; adaptive:
+    where the jump is small; nonlinear (and adaptive): where the acoustic
+    decay is the nonlinear one to that solver's tolerance, both waves being
+    linear to it.
+    """
+    if kind == LINEARIZED:
+        return True
+    if kind == ADAPTIVE and jump_is_small(rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, tol):
+        return True
+    return flag == Q.FLAG_OK and linear_waves_suffice(sl, rl, al, sr, rr, ar, sig)
+
+
+@njit(cache=True, inline="always")
+def decay_solver(kind):
+    """The decay kernel (riemann.dispatch code) of predictor ``kind`` where the acoustic one is not taken."""
+    return kind if kind != ADAPTIVE else NONLINEAR

@@ -1,0 +1,175 @@
+"""The 1D Godunov simulation: set-up from blocks of material, stepping, diagnostics.
+
+Problems describe a 1D run as data (:class:`~soilshock.mesh.grid1d.Block`,
+:class:`~soilshock.solver.core.boundaries.Boundary`); this module turns them
+into the named, ghosted containers the kernels advance (:mod:`.data`) and
+drives the steps.  No Python object enters a step: one call of
+``godunov_step`` advances all cells.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...errors import SimulationError
+from ...materials import material_table
+from ...mesh.geometry1d import GEOMETRIES, cell_volume
+from ...mesh.ghosts import NG
+from ...mesh.grid1d import INTERIOR, Block, face_motion, ghosted, initial_cell_states, lay_out_blocks
+from ...riemann import state as Q
+from ..core.boundaries import BOUNDARIES, LAGRANGIAN_KINDS, Boundary, check_boundary
+from ..core.cellstate import AUX_P, NAUX
+from ..core.fields import DeclaredFields
+from ..core.predictor import PREDICTORS
+from ..core.status import FACE_CODES, OK, status_message
+from ..core.steploop import StepLoop
+from . import data as D
+from .kernels import conservative_from_primitive, godunov_step, refresh_aux, stable_dt
+
+
+def check_run_options(geometry: str, cfl: float, left: Boundary, right: Boundary) -> int:
+    """Checks shared by the 1D schemes; returns the geometry index nu."""
+    if geometry not in GEOMETRIES:
+        raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES)}, got {geometry!r}")
+    if not (0 < cfl <= 1):
+        raise ValueError(f"cfl must be in (0, 1], got {cfl}")
+    for b in (left, right):
+        check_boundary(b, "boundary")
+    return GEOMETRIES[geometry]
+
+
+class Profile1D:
+    """Outputs shared by the 1D schemes (``rf`` are the faces or nodes, ``W`` the cell states)."""
+
+    def profile(self) -> dict[str, np.ndarray]:
+        """Cell-centre columns x, rho, u, p, s, sigma (SI), as ``soilshock riemann`` writes."""
+        p = self.pressures()
+        s = self.W[:, Q.S].copy()
+        return {"x": 0.5 * (self.rf[:-1] + self.rf[1:]), "rho": self.W[:, Q.RHO].copy(),
+                "u": self.W[:, Q.U].copy(), "p": p, "s": s, "sigma": s - p}
+
+    def volumes(self) -> np.ndarray:
+        """Cell volumes (per unit area / radian / steradian)."""
+        return np.array([cell_volume(self.nu, a, b) for a, b in zip(self.rf[:-1], self.rf[1:])])
+
+    @property
+    def cells(self) -> int:
+        return self.W.shape[0]
+
+    def collapse_error(self, dt: float) -> SimulationError:
+        widths = np.diff(self.rf)
+        i = int(np.argmin(widths))
+        return SimulationError(
+            f"the time step collapsed to {dt:.3g} s (first step {self.dt_first:.3g} s) at step {self.step}, "
+            f"t = {self.t:.6g} s; narrowest cell {i} (r = {0.5 * (self.rf[i] + self.rf[i + 1]):.6g} m, "
+            f"width {widths[i]:.3g} m). A cell between a moving face (interface, free or loaded "
+            f"surface) and fixed ones is squeezed with motion = 'euler'; 'redistribute' keeps the "
+            f"cells of a block in proportion", step=self.step, time=self.t, index=i)
+
+
+@dataclass
+class Simulation1D(Profile1D, DeclaredFields, StepLoop):
+    """State and driver of a 1D Godunov run."""
+
+    geometry: str
+    blocks: list[Block]
+    left: Boundary = field(default_factory=Boundary)
+    right: Boundary = field(default_factory=Boundary)
+    predictor: str = "nonlinear"
+    cfl: float = 0.5
+    adaptive_tolerance: float = 0.01
+    order: int = 1
+
+    FIELDS = D.FIELDS
+    FIELDS_VERSION = D.FIELDS_VERSION
+
+    def __post_init__(self):
+        if self.order not in (1, 2):
+            raise ValueError(f"order must be 1 or 2, got {self.order!r}")
+        if self.predictor not in PREDICTORS:
+            raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
+        self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
+        self._build()
+
+    # ------------------------------------------------------------------ set-up
+    def _build(self):
+        blocks = self.blocks
+        self.materials, rf, mid = lay_out_blocks(blocks, self.geometry)
+        n = len(mid)
+        lag_ends = (self.left.kind in LAGRANGIAN_KINDS, self.right.kind in LAGRANGIAN_KINDS)
+        fmode, flo, fhi, anchor = face_motion(blocks, lag_ends)
+        W, stt = initial_cell_states(blocks, rf)
+        fbc = np.full(n + 1, INTERIOR, dtype=np.int64)
+        fbc[0], fbc[n] = 0, 1
+        nf = n + 1 + 2 * NG
+        m = nf if self.order == 2 else 1  # face states of the second-order predictor
+        self.face_data = D.Faces(r=ghosted(rf), w=np.zeros(nf), motion=ghosted(fmode), lo=ghosted(flo + NG),
+                             hi=ghosted(fhi + NG), anchor=ghosted(anchor), bc=ghosted(fbc, INTERIOR),
+                             record=np.zeros((nf, D.NFR)))
+        self.cell_data = D.Cells(mid=ghosted(mid), W=ghosted(W), stt=ghosted(stt),
+                                  cons=np.zeros((n + 2 * NG, D.NCONS)), aux=np.zeros((n + 2 * NG, NAUX)))
+        self.states = D.FaceStates(SL=np.zeros((m, Q.NQ)), AL=np.zeros((m, NAUX)), SR=np.zeros((m, Q.NQ)),
+                                   AR=np.zeros((m, NAUX)))
+        self.work = D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(2, dtype=np.int64))
+        self.mats = material_table(self.materials)
+        self.bc_kind = np.array([BOUNDARIES[self.left.kind], BOUNDARIES[self.right.kind]], dtype=np.int64)
+        self.bc_value = np.zeros(2)
+        self.kind = PREDICTORS[self.predictor]
+        # the interior views: what outputs, tests and checkpoints read (the kernels see the ghosts too)
+        f, c = self.face_data, self.cell_data
+        self.rf, self.wf, self.fmode, self.FR = (a[NG:-NG] for a in (f.r, f.w, f.motion, f.record))
+        self.mid, self.W, self.stt, self.cons, self.aux = (a[NG:-NG] for a in c)
+        self.t = 0.0
+        self.step = 0
+        self.dt_first: float | None = None
+        refresh_aux(self.bc_kind, self.face_data, self.cell_data, self.mats)
+        conservative_from_primitive(self.nu, self.face_data, self.cell_data)
+        self._dt_next = None
+
+    def from_primitive(self) -> None:
+        """Recompute the conserved sums, the cached p and a and the ghosts from W and stt (set by hand)."""
+        conservative_from_primitive(self.nu, self.face_data, self.cell_data)
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Recompute the cached per-cell p and a (and the ghosts) from W (after changing W by hand)."""
+        refresh_aux(self.bc_kind, self.face_data, self.cell_data, self.mats)
+        self._dt_next = None
+
+    # ----------------------------------------------------------------- running
+    def stable_dt(self) -> float:
+        """The CFL step of the current state (the step kernel leaves it behind; else computed)."""
+        if self._dt_next is None:
+            self._dt_next = stable_dt(self.cfl, self.face_data, self.cell_data)
+        return self._dt_next
+
+    def advance(self, dt: float) -> None:
+        """One step of length dt; raises SimulationError if the state goes bad."""
+        self.bc_value[0] = -self.left.pressure(self.t + 0.5 * dt)
+        self.bc_value[1] = -self.right.pressure(self.t + 0.5 * dt)
+        self._dt_next = None
+        prm = D.StepParams(dt, self.cfl, self.nu, self.kind, self.adaptive_tolerance, self.order, self.bc_kind,
+                           self.bc_value)
+        status = godunov_step(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
+        self.t += dt
+        self.step += 1
+        if status == OK:
+            self._dt_next = float(self.work.scratch[D.DT_NEXT])
+            return
+        idx = int(self.work.diag[1]) - NG  # the kernels' indices are ghosted
+        if status in FACE_CODES:
+            where = f"face {idx} (r = {self.rf[idx]:.6g} m)"
+        else:
+            where = f"cell {idx} (r = {0.5 * (self.rf[idx] + self.rf[min(idx + 1, self.cells)]):.6g} m)"
+        raise SimulationError(status_message(status, where, self.step, self.t), step=self.step, time=self.t,
+                              index=idx)
+
+    # ------------------------------------------------------------------ output
+    def pressures(self) -> np.ndarray:
+        return self.aux[:, AUX_P].copy()
+
+    def totals(self) -> tuple[float, float]:
+        """Total mass and momentum (per unit area / radian / steradian)."""
+        return float(self.cons[:, 0].sum()), float(self.cons[:, 1].sum())
