@@ -15,7 +15,7 @@ import time
 
 from soilshock.materials import preset
 from soilshock.riemann import SideState
-from soilshock.solver.run2d import Region2D, Simulation2D
+from soilshock.solver import Region2D, Simulation2D
 
 
 def run(nx: int, ny: int, geometry: str, predictor: str, updates: float) -> tuple[float, float]:

@@ -1,7 +1,7 @@
 """2D fields to HDF5, with an XDMF file that opens them in ParaView.
 
 ``write_fields2d(sim, "out/fields.h5")`` writes the nodes and the cell
-fields of a :class:`~soilshock.solver.run2d.Simulation2D` (SI units, as
+fields of a :class:`~soilshock.solver.Simulation2D` (SI units, as
 attributes) and ``out/fields.xmf`` beside it: an XDMF 3 description of the
 structured grid (``2DSMesh``, the nodes as X_Y geometry) whose attributes
 point into the HDF5 file. Void cells hold NaN. The XDMF file is XML written

@@ -30,7 +30,7 @@ from ..materials.model import Material
 from ..riemann import SideState
 from ..solver import godunov2d as G2
 from ..solver import Boundary, SimulationError
-from ..solver.run2d import Region2D, Simulation2D
+from ..solver import Region2D, Simulation2D
 
 
 @dataclass

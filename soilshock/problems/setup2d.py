@@ -9,7 +9,7 @@ material.
 from __future__ import annotations
 
 from ..io.case import Case, Grid2DProblem
-from ..solver.run2d import Region2D, Simulation2D
+from ..solver import Region2D, Simulation2D
 from .setup1d import DEFAULT_CFL, boundary_from_spec
 
 SIDES_2D = ("left", "right", "bottom", "top")

@@ -17,7 +17,7 @@ from .core.boundaries import Boundary
 from .core.steploop import StepLoop
 from .cross1d import CrossSimulation1D
 from .godunov1d import Simulation1D
-from .run2d import Region2D, Simulation2D
+from .godunov2d import Region2D, Simulation2D
 
 __all__ = ["Block", "Boundary", "CrossSimulation1D", "Region", "Region2D", "Simulation1D", "Simulation2D",
            "SimulationError", "StepLoop"]

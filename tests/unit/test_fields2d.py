@@ -10,7 +10,7 @@ import numpy as np
 from soilshock.io.fields2d import FIELDS, write_fields2d
 from soilshock.materials import preset
 from soilshock.riemann import SideState
-from soilshock.solver.run2d import Region2D, Simulation2D
+from soilshock.solver import Region2D, Simulation2D
 
 
 def test_fields_and_their_xdmf_agree(tmp_path):

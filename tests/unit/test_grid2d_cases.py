@@ -17,7 +17,7 @@ from soilshock.runner import run_case
 from soilshock.io.history import read_history
 from soilshock.runner2d import GRID_COLUMNS
 from soilshock.solver import Boundary
-from soilshock.solver.run2d import Region2D, Simulation2D
+from soilshock.solver import Region2D, Simulation2D
 
 ROOT = Path(__file__).resolve().parents[2]
 PLATE = ROOT / "examples" / "plate" / "plate_on_sand.toml"

@@ -17,7 +17,7 @@ from soilshock.materials import preset
 from soilshock.riemann import SideState
 from soilshock.solver import godunov2d as G2
 from soilshock.solver import Block, Boundary, Region, Simulation1D
-from soilshock.solver.run2d import Region2D, Simulation2D
+from soilshock.solver import Region2D, Simulation2D
 
 TABLE1 = preset("table1")
 HIGH = SideState.from_stress(TABLE1, 1360.0, -100e6)
@@ -98,8 +98,7 @@ def test_the_2d_step_damps_the_shortest_grid_mode_at_its_stable_time_step():
         s2 = _table1_pair("nonlinear")[1]
         s2.W[:, 0, G2.UY] += 1e-12
         s2.W[:, 1, G2.UY] -= 1e-12
-        G2.conservative_from_primitive(s2.nu, s2.X, s2.Y, s2.W, s2.cons)
-        s2.refresh()
+        s2.from_primitive()
         for _ in range(120):
             s2.advance(courant / s2.cfl * s2.stable_dt())
         assert (np.max(np.abs(s2.W[:, :, G2.UY])) > 1e-9) == grows
@@ -379,8 +378,7 @@ def test_a_spherical_wave_on_the_axisymmetric_grid_converges_to_the_1d_spherical
         xc, yc = sim.centres()
         rc = np.hypot(xc, yc)
         sim.W[rc < 0.2] = Region2D(0, 0, 0, 0, hi).cell_state(TABLE1)
-        G2.conservative_from_primitive(sim.nu, sim.X, sim.Y, sim.W, sim.cons)
-        sim.refresh()
+        sim.from_primitive()
         sim.run(t)
         err = np.abs(sim.pressures() - np.interp(rc, r_ref, ref.pressures()))
         inside = rc < 0.45

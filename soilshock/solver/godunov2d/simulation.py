@@ -18,19 +18,24 @@ from typing import Callable
 
 import numpy as np
 
-from ..materials import Material, material_table
-from ..riemann import SideState
-from ..riemann import state as Q
-from . import godunov2d as G2
-from ..errors import SimulationError
-from .core.boundaries import BOUNDARIES, Boundary
-from .core.predictor import PREDICTORS
-from .core.status import ERR_DECAY, STATUS_TEXT
-from .core.fields import DeclaredFields
-from .core.steploop import StepLoop
+from ...errors import SimulationError
+from ...materials import Material, material_table
+from ...mesh.ghosts import NG
+from ...mesh.grid2d import (BOTTOM, FACE_INTERFACE, FACE_NONE, FACE_SLIDE, SIDES, cell_volumes, face_codes,
+                            ghosted, interior)
+from ...riemann import SideState
+from ...riemann import state as Q
+from ..core.boundaries import BOUNDARIES, Boundary, check_boundary
+from ..core.cellstate import AUX_P, NAUX
+from ..core.fields import DeclaredFields
+from ..core.predictor import PREDICTORS
+from ..core.status import FACE_CODES, status_message
+from ..core.steploop import StepLoop
+from . import data as D
+from .kernels import conservative_from_primitive, godunov2d_step, refresh_aux, stable_dt
+from .motion import surface_node_velocities
 
 GEOMETRIES_2D = {"planar": 0, "axisymmetric": 1}
-SIDES = ("left", "right", "bottom", "top")
 
 
 @dataclass
@@ -54,23 +59,29 @@ class Region2D:
 
     def cell_state(self, mat: Material) -> np.ndarray:
         st = self.state
-        w = np.zeros(G2.NW)
-        w[G2.RHO] = st.rho
-        w[G2.RHO_STAR] = st.memory(mat)
+        w = np.zeros(D.NW)
+        w[D.RHO] = st.rho
+        w[D.RHO_STAR] = st.memory(mat)
         if self.direction == "x":
-            w[G2.UX], w[G2.UY] = st.u, st.v
-            w[G2.SXX], w[G2.SYY] = st.s, -0.5 * st.s
+            w[D.UX], w[D.UY] = st.u, st.v
+            w[D.SXX], w[D.SYY] = st.s, -0.5 * st.s
         else:
-            w[G2.UY], w[G2.UX] = st.u, st.v
-            w[G2.SYY], w[G2.SXX] = st.s, -0.5 * st.s
-        w[G2.SXY] = st.tau
-        w[G2.STT] = -0.5 * st.s
+            w[D.UY], w[D.UX] = st.u, st.v
+            w[D.SYY], w[D.SXX] = st.s, -0.5 * st.s
+        w[D.SXY] = st.tau
+        w[D.STT] = -0.5 * st.s
         return w
 
 
 @dataclass
 class Simulation2D(DeclaredFields, StepLoop):
-    """State and driver of a 2D Godunov run on one structured block of one material."""
+    """State and driver of a 2D Godunov run on one structured block of one material.
+
+    The kernels advance named, ghosted containers (``nodes``, ``cell_data``,
+    ``faces``, ``work``: data.py); the attributes ``X, Y, VX, VY, mid, W, cons,
+    aux, CI, SI, VI, CJ, SJ, VJ, FI, FJ`` are their interior views, which
+    outputs, tests and checkpoints (``FIELDS``) read.
+    """
 
     geometry: str
     material: Material
@@ -84,8 +95,11 @@ class Simulation2D(DeclaredFields, StepLoop):
     node_velocity: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None
     nodes: tuple[np.ndarray, np.ndarray] | None = None   # given node positions instead of a rectangle
     motion: str = "euler"                                # "euler" | "surfaces" (ignored with node_velocity)
-    slide_y: float | None = None   # a slide line along the node row at this y (godunov2d.slide_line; with
+    slide_y: float | None = None   # a slide line along the node row at this y (slideline.py; with
                                    # motion "surfaces" or a node_velocity, whose two rows may then differ)
+
+    FIELDS = D.FIELDS
+    FIELDS_VERSION = D.FIELDS_VERSION
 
     def __post_init__(self):
         if self.geometry not in GEOMETRIES_2D:
@@ -97,8 +111,7 @@ class Simulation2D(DeclaredFields, StepLoop):
         for side, b in self.boundaries.items():
             if side not in SIDES:
                 raise ValueError(f"boundaries: side must be one of {', '.join(SIDES)}, got {side!r}")
-            if b.kind not in BOUNDARIES:
-                raise ValueError(f"boundaries.{side}: kind must be one of {', '.join(BOUNDARIES)}, got {b.kind!r}")
+            check_boundary(b, f"boundaries.{side}")
         if self.motion not in ("euler", "surfaces"):
             raise ValueError(f"motion must be 'euler' or 'surfaces', got {self.motion!r}")
         self.nu = GEOMETRIES_2D[self.geometry]
@@ -146,7 +159,7 @@ class Simulation2D(DeclaredFields, StepLoop):
         self.materials = [m for k, m in enumerate(self.materials) if m not in self.materials[:k]]
         self.mats = material_table(self.materials)
         self.mid = np.zeros((nx, ny), dtype=np.int64)
-        self.W = np.zeros((nx, ny, G2.NW))
+        self.W = np.zeros((nx, ny, D.NW))
         xc = 0.25 * (X[:-1, :-1] + X[1:, :-1] + X[1:, 1:] + X[:-1, 1:])
         yc = 0.25 * (Y[:-1, :-1] + Y[1:, :-1] + Y[1:, 1:] + Y[:-1, 1:])
         if not self.regions:
@@ -167,24 +180,17 @@ class Simulation2D(DeclaredFields, StepLoop):
                     raise ValueError(f"region {reg}: a state is needed unless void = True")
                 self.mid[i, j] = self.materials.index(mat)
                 self.W[i, j] = reg.cell_state(mat)
-        self.aux = np.zeros((nx, ny, G2.NAUX))
-        self.cons = np.zeros((nx, ny, G2.NCONS))
-        G2.conservative_from_primitive(self.nu, X, Y, self.W, self.cons)
-        self.FI = np.zeros((nx + 1, ny, G2.NF))
-        self.FJ = np.zeros((nx, ny + 1, G2.NF))
-        self.scratch = np.zeros((4, Q.NOUT))
-        self.diag = np.zeros(3, dtype=np.int64)
         default = Boundary("wall")
         sides = [self.boundaries.get(s, default) for s in SIDES]
         if self.nu == 1 and float(Y[:, 0].max()) <= 1e-14 * max(1.0, float(Y.max())):
-            sides[G2.BOTTOM] = Boundary("symmetry")  # the axis
+            sides[BOTTOM] = Boundary("symmetry")  # the axis
         self._sides = sides
         self.bc_kind = np.array([BOUNDARIES[b.kind] for b in sides], dtype=np.int64)
         self.bc_value = np.zeros(4)
-        self.CI, self.SI, self.VI, self.CJ, self.SJ, self.VJ = face_codes(self.mid, self.bc_kind)
+        CI, SI, VI, CJ, SJ, VJ = face_codes(self.mid, self.bc_kind)
         if self.motion == "euler" and self.node_velocity is None:
-            lagrangian = [G2.FACE_INTERFACE, BOUNDARIES["free"], BOUNDARIES["pressure"]]
-            for name, C in (("i", self.CI), ("j", self.CJ)):
+            lagrangian = [FACE_INTERFACE, BOUNDARIES["free"], BOUNDARIES["pressure"]]
+            for name, C in (("i", CI), ("j", CJ)):
                 hit = np.argwhere(np.isin(C, lagrangian))
                 if len(hit):
                     f = tuple(int(v) for v in hit[0])
@@ -194,22 +200,44 @@ class Simulation2D(DeclaredFields, StepLoop):
                         f"must move with the material: use motion = 'surfaces'")
         if self.slide_j >= 0:
             for jr in (self.slide_j, self.slide_j + 1):
-                self.CJ[:, jr] = G2.FACE_SLIDE
-                self.SJ[:, jr] = 0
-                self.VJ[:, jr] = -1
-        self.node_count = np.zeros_like(X)
-        self.node_count_y = np.zeros_like(X)
-        self.slide_cover = np.zeros((3, nx))
-        self.slide_record = np.zeros((1, 1, G2.NF))
+                CJ[:, jr] = FACE_SLIDE
+                SJ[:, jr] = 0
+                VJ[:, jr] = -1
+        # the named, ghosted containers the kernels take; the attributes are their interior views
+        self.nodes_data = D.Nodes(X=ghosted(X), Y=ghosted(Y), VX=ghosted(self.VX), VY=ghosted(self.VY))
+        self.cell_data = D.Cells(mid=ghosted(self.mid, -1), W=ghosted(self.W),
+                                 cons=np.zeros((nx + 2 * NG, ny + 2 * NG, D.NCONS)),
+                                 aux=np.zeros((nx + 2 * NG, ny + 2 * NG, NAUX)))
+        self.faces = D.Faces(CI=ghosted(CI, FACE_NONE), SI=ghosted(SI), VI=ghosted(VI, -1),
+                             FI=np.zeros((nx + 1 + 2 * NG, ny + 2 * NG, D.NF)),
+                             CJ=ghosted(CJ, FACE_NONE), SJ=ghosted(SJ), VJ=ghosted(VJ, -1),
+                             FJ=np.zeros((nx + 2 * NG, ny + 1 + 2 * NG, D.NF)))
+        self.work = D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(3, dtype=np.int64),
+                           cover=np.zeros((3, nx + 2 * NG)), frec=np.zeros((1, 1, D.NF)),
+                           cnt=np.zeros_like(self.nodes_data.X), cnty=np.zeros_like(self.nodes_data.X),
+                           flips=np.array(D.MIRROR_FLIPS, dtype=np.int64))
+        self.X, self.Y, self.VX, self.VY = (interior(a) for a in self.nodes_data)
+        self.mid, self.W, self.cons, self.aux = (interior(a) for a in self.cell_data)
+        self.CI, self.SI, self.VI, self.FI, self.CJ, self.SJ, self.VJ, self.FJ = (interior(a) for a in self.faces)
         self.kind = PREDICTORS[self.predictor]
         self.t = 0.0
         self.step = 0
         self.dt_first: float | None = None
+        conservative_from_primitive(self.nu, self.nodes_data, self.cell_data)
+        self.refresh()
+
+    def _params(self, dt: float) -> D.StepParams:
+        js = self.slide_j + NG if self.slide_j >= 0 else -1
+        return D.StepParams(dt, self.nu, self.kind, self.adaptive_tolerance, js, self.bc_kind, self.bc_value)
+
+    def from_primitive(self) -> None:
+        """Recompute the conserved sums, the cached p and a and the ghosts from W (set by hand)."""
+        conservative_from_primitive(self.nu, self.nodes_data, self.cell_data)
         self.refresh()
 
     def refresh(self) -> None:
-        """Recompute the cached per-cell p and a from W (after changing W by hand)."""
-        G2.refresh_aux(self.mid, self.mats, self.W, self.aux)
+        """Recompute the cached per-cell p and a (and the ghosts) from W (after changing W by hand)."""
+        refresh_aux(self._params(0.0), self.mats, self.nodes_data, self.cell_data, self.work)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -220,7 +248,7 @@ class Simulation2D(DeclaredFields, StepLoop):
         return self.shape[0] * self.shape[1]
 
     def stable_dt(self) -> float:
-        return G2.stable_dt(self.cfl, self.nu, self.X, self.Y, self.VX, self.VY, self.mid, self.W, self.aux)
+        return stable_dt(self.cfl, self.nu, self.nodes_data, self.cell_data)
 
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
@@ -230,29 +258,24 @@ class Simulation2D(DeclaredFields, StepLoop):
             js = self.slide_j
             self.Y[:, js + 1] = np.interp(self.X[:, js + 1], self.X[:, js], self.Y[:, js])
         if self.motion == "surfaces" and self.node_velocity is None:
-            if not G2.surface_node_velocities(self.kind, self.adaptive_tolerance, self.nu, self.X, self.Y, self.mid,
-                                              self.mats, self.W, self.aux, self.CI, self.SI, self.VI, self.CJ,
-                                              self.SJ, self.VJ, self.bc_kind, self.bc_value, self.FI, self.FJ,
-                                              self.slide_j, self.slide_cover, self.slide_record, self.VX,
-                                              self.VY, self.node_count, self.node_count_y, self.scratch):
+            # (the decays on the current grid: a step of length 1 at rest)
+            if not surface_node_velocities(self._params(1.0), self.mats, self.nodes_data, self.cell_data,
+                                           self.faces, self.work):
                 raise SimulationError(f"a surface decay failed at step {self.step + 1}, t = {self.t:.6g} s",
                                       step=self.step + 1, time=self.t, index=-1)
-        status = G2.godunov2d_step(dt, self.nu, self.kind, self.adaptive_tolerance, self.X, self.Y, self.VX,
-                                   self.VY, self.mid, self.mats, self.W, self.cons, self.aux, self.CI, self.SI,
-                                   self.VI, self.CJ, self.SJ, self.VJ, self.bc_value, self.FI, self.FJ,
-                                   self.slide_j, self.slide_cover, self.slide_record, self.scratch, self.diag)
+        status = godunov2d_step(self._params(dt), self.mats, self.nodes_data, self.cell_data, self.faces,
+                                self.work)
         self.t += dt
         self.step += 1
-        if status != G2.OK:
-            i, j = int(self.diag[1]), int(self.diag[2])
-            what = "face" if status == ERR_DECAY else "cell"
-            raise SimulationError(f"{STATUS_TEXT[status]} at {what} ({i}, {j}), step {self.step}, "
-                                  f"t = {self.t:.6g} s", step=self.step, time=self.t, index=i)
+        if status != 0:
+            i, j = int(self.work.diag[1]), int(self.work.diag[2])
+            what = "face" if status in FACE_CODES else "cell"
+            raise SimulationError(status_message(status, f"{what} ({i}, {j})", self.step, self.t), step=self.step,
+                                  time=self.t, index=i)
 
     def collapse_error(self, dt: float) -> SimulationError:
         """The error for a collapsing step: names the smallest material cell (a folding grid shows there)."""
-        area = np.zeros(self.shape)
-        G2.cell_volumes(0, self.X, self.Y, area)
+        area = self._volumes(0)
         area = np.where(self.mid >= 0, area, np.inf)
         i, j = np.unravel_index(int(np.argmin(area)), area.shape)
         xc, yc = self.centres()
@@ -264,7 +287,7 @@ class Simulation2D(DeclaredFields, StepLoop):
 
     # ------------------------------------------------------------------ output
     def pressures(self) -> np.ndarray:
-        return self.aux[:, :, G2.AUX_P].copy()
+        return self.aux[:, :, AUX_P].copy()
 
     def centres(self) -> tuple[np.ndarray, np.ndarray]:
         X, Y = self.X, self.Y
@@ -277,49 +300,10 @@ class Simulation2D(DeclaredFields, StepLoop):
         return float(c[:, :, 0].sum()), float(c[:, :, 1].sum()), float(c[:, :, 2].sum())
 
     def volumes(self) -> np.ndarray:
-        V = np.zeros(self.shape)
-        G2.cell_volumes(self.nu, self.X, self.Y, V)
-        return V
+        """Cell volumes (per radian, axisymmetric; areas per unit depth, planar)."""
+        return self._volumes(self.nu)
 
-
-def face_codes(mid: np.ndarray, bc_kind: np.ndarray):
-    """Face codes of godunov2d (FACE_FLOW ...) from the cells' materials (-1 void) and the sides' kinds.
-
-    Returns CI, SI, VI for the i-faces and CJ, SJ, VJ for the j-faces: the
-    code, the side of the medium at a boundary or free surface (+1 below/left
-    of the face) and the index of the face's value in bc_value (-1: none).
-    """
-    nx, ny = mid.shape
-    CI = np.full((nx + 1, ny), G2.FACE_NONE, dtype=np.int64)
-    SI = np.zeros((nx + 1, ny), dtype=np.int64)
-    VI = np.full((nx + 1, ny), -1, dtype=np.int64)
-    CJ = np.full((nx, ny + 1), G2.FACE_NONE, dtype=np.int64)
-    SJ = np.zeros((nx, ny + 1), dtype=np.int64)
-    VJ = np.full((nx, ny + 1), -1, dtype=np.int64)
-    free = BOUNDARIES["free"]
-
-    def code(C, S, V, f, a, b, side_lo, side_hi, k_lo, k_hi):
-        # a: the cell below/left of face f or None at the low side; b: above/right or None
-        if a is None or b is None:
-            cell, side, k = (b, -1, k_lo) if a is None else (a, 1, k_hi)
-            if mid[cell] >= 0:
-                C[f], S[f] = bc_kind[k], side
-                V[f] = k
-            return
-        ma, mb = mid[a], mid[b]
-        if ma < 0 and mb < 0:
-            return
-        if ma < 0 or mb < 0:
-            C[f], S[f] = free, (1 if mb < 0 else -1)
-            return
-        C[f] = G2.FACE_FLOW if ma == mb else G2.FACE_INTERFACE
-
-    for i in range(nx + 1):
-        for j in range(ny):
-            code(CI, SI, VI, (i, j), (i - 1, j) if i > 0 else None, (i, j) if i < nx else None,
-                 -1, 1, G2.LEFT, G2.RIGHT)
-    for i in range(nx):
-        for j in range(ny + 1):
-            code(CJ, SJ, VJ, (i, j), (i, j - 1) if j > 0 else None, (i, j) if j < ny else None,
-                 -1, 1, G2.BOTTOM, G2.TOP)
-    return CI, SI, VI, CJ, SJ, VJ
+    def _volumes(self, nu: int) -> np.ndarray:
+        V = np.zeros(self.cell_data.mid.shape)
+        cell_volumes(nu, self.nodes_data.X, self.nodes_data.Y, V)
+        return interior(V).copy()

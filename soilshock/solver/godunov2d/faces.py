@@ -1,0 +1,303 @@
+"""One face of the 2D grid: its half-step geometry, its decay in its own frame, its fluxes.
+
+At every face, in its frame (normal n from the lower/left cell to the
+upper/right one, tangent t), the states of its two cells are the decay
+problem's sides (rho, u_n, u_t, s_nn, s_nt, rho*): the same decay kernels as
+in 1D give the contact U, Sigma, the shear V, T of (2.14) and the waves; the
+face moving with normal speed w sees the decay sampled on the ray xi = w
+(riemann/sample.py), the tangential velocity and shear stress beyond or
+inside the shear waves u -/+ b.  In the axisymmetric problem the normal
+stresses are first carried to the face along the radial equilibrium
+gradient (:func:`radial_shift`).  Through a face of mean area A moving with w:
+mass F_m = A rho_f (u_nf - w), momentum F_m u_f - A (sigma_f n + tau_f t).
+
+A face is described to :func:`face_flux` by a :class:`Face` (its code, the
+medium's side at a boundary, its cells, its frame and motion); the record it
+fills is the face's row of FI or FJ (layout data.F_*).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+from numba import njit
+
+from ...kernel import unmanaged
+from ...materials import layout as L
+from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume
+from ...riemann import state as Q
+from ...riemann.boundary import boundary_decay
+from ...riemann.dispatch import decay
+from ...riemann.linearized import acoustic, tension_limit
+from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
+from ..core.boundaries import BC_TRANSMIT
+from ..core.cellstate import AUX_A, AUX_P
+from ..core.predictor import acoustic_is_taken, decay_solver
+from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
+                   F_URX, F_URY, RHO, RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
+
+
+class Face(NamedTuple):
+    """One face as face_flux sees it (built in the kernels; ghosted cell indices)."""
+
+    code: int        # FACE_FLOW, FACE_INTERFACE or a boundary kind (a free surface against void too)
+    side: int        # at a boundary: +1 the medium lies below/left of the face, -1 above/right
+    bvalue: float    # at a boundary: the prescribed normal stress [Pa]
+    il: int          # the cell below/left of the face
+    jl: int
+    ir: int          # the cell above/right
+    jr: int
+    nx: float        # half-step unit normal (from the lower/left cell to the upper/right one)
+    ny: float
+    length: float    # half-step length [m]
+    area: float      # mean area (length, times the mean radius axisymmetric) [m^2 per rad]
+    w: float         # normal speed of the face over the step [m/s]
+    dsl: float       # shift of the sides' normal stresses to the face (radial_shift) [Pa]
+    dsr: float
+
+
+@njit(cache=True, inline="always")
+def _face_frame(W, aux, i, j, nx_, ny_, tx, ty):
+    """State of cell (i, j) in a face's frame: (rho, u_n, u_t, s_nn, s_nt, rho*, p, a)."""
+    ux = W[i, j, UX]
+    uy = W[i, j, UY]
+    sxx = W[i, j, SXX]
+    syy = W[i, j, SYY]
+    sxy = W[i, j, SXY]
+    tn_x = sxx * nx_ + sxy * ny_   # deviator times n
+    tn_y = sxy * nx_ + syy * ny_
+    return (W[i, j, RHO], ux * nx_ + uy * ny_, ux * tx + uy * ty, tn_x * nx_ + tn_y * ny_,
+            tn_x * tx + tn_y * ty, W[i, j, RHO_STAR], aux[i, j, AUX_P], aux[i, j, AUX_A])
+
+
+@njit(cache=True, inline="always")
+def _load(q, rho, un, ut, snn, snt, rs):
+    q[Q.RHO] = rho
+    q[Q.U] = un
+    q[Q.V] = ut
+    q[Q.S] = snn
+    q[Q.TAU] = snt
+    q[Q.RHO_STAR] = rs
+
+
+@unmanaged
+def face_flux(prm, mats, cells, face, rec, scratch):
+    """Decay, fluxes and contact at one face into its record ``rec`` (a row of FI or FJ).
+
+    At a boundary (face.code >= 0) ``face.side`` says where the medium lies
+    (+1 below/left of the face, -1 above/right, as in riemann/boundary.py) and
+    the other cell is not read.  face.dsl, face.dsr shift the sides' normal
+    stresses to the face (the equilibrium reconstruction, :func:`radial_shift`).
+    ``scratch`` rows: ql, qr, out, sampled face values.  Returns False if the
+    decay failed.
+    """
+    kind = prm.kind
+    bkind = face.code
+    side = face.side
+    il = face.il
+    jl = face.jl
+    ir = face.ir
+    jr = face.jr
+    nx_ = face.nx
+    ny_ = face.ny
+    area = face.area
+    w = face.w
+    mid = cells.mid
+    W = cells.W
+    aux = cells.aux
+    ql = scratch[0, :Q.NQ]
+    qr = scratch[1, :Q.NQ]
+    out = scratch[2]
+    res = scratch[3]
+    if bkind >= 0:
+        if side > 0:
+            ir = il
+            jr = jl
+        else:
+            il = ir
+            jl = jr
+    tx = -ny_
+    ty = nx_
+    rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, il, jl, nx_, ny_, tx, ty)
+    rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, ir, jr, nx_, ny_, tx, ty)
+    ml = mid[il, jl]
+    mr = mid[ir, jr]
+    sigl_cell = snl - pl
+    sigr_cell = snr - pr
+    snl += face.dsl
+    snr += face.dsr
+    sigl = sigl_cell + face.dsl
+    sigr = sigr_cell + face.dsr
+    material_surface = (bkind >= 0 and bkind != BC_TRANSMIT) or bkind == FACE_INTERFACE
+    fast = False
+    if bkind < 0:
+        U, sig, V, T, RL, RR, UR, flag = acoustic(
+            rl, unl, utl, sigl, stl, al * al, mats[ml, L.SHEAR_MODULUS],
+            rr, unr, utr, sigr, str_, ar * ar, mats[mr, L.SHEAR_MODULUS],
+            tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]), mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
+        fast = acoustic_is_taken(kind, prm.tol, rl, unl, sigl_cell, rsl, al, rr, unr, sigr_cell, rsr, ar, sigl,
+                                 sigr, sig, flag)
+    if not fast:
+        nk = decay_solver(kind)
+        if side > 0 or bkind < 0:
+            _load(ql, rl, unl, utl, snl, stl, rsl)
+        if side < 0 or bkind < 0:
+            _load(qr, rr, unr, utr, snr, str_, rsr)
+        if bkind < 0:
+            decay(nk, ql, qr, mats[ml], mats[mr], out)
+        else:
+            q = ql if side > 0 else qr
+            other = qr if side > 0 else ql
+            boundary_decay(nk, bkind, q, other, mats[ml], side, face.bvalue, out)  # transmitting: other = q
+        U = out[Q.OUT_U]
+        sig = out[Q.OUT_SIGMA]
+        V = out[Q.OUT_V]
+        T = out[Q.OUT_T]
+        UR = out[Q.OUT_UR]
+        flag = int(out[Q.OUT_FLAG])
+    if flag == Q.FLAG_FAILED or not (math.isfinite(sig) and math.isfinite(T)):
+        return False
+    if material_surface:
+        fm = 0.0
+        un_f = U
+        ut_f = V
+        sig_f = sig
+        tau_f = T
+    else:
+        if fast:
+            rho_f, un_f, sig_f = acoustic_sample(w, U, UR, sig, rl, unl, sigl_cell, sigl, al, mats[ml, L.RHO_MAX],
+                                                 rr, unr, sigr_cell, sigr, ar, mats[mr, L.RHO_MAX])
+        else:
+            sample_decay(ql, qr, mats[ml], mats[mr], out, w, res)
+            rho_f = res[FACE_RHO]
+            un_f = res[FACE_U]
+            sig_f = res[FACE_SIGMA]
+        # the shear waves (2.14) run at u -/+ b about the contact
+        bl = math.sqrt(mats[ml, L.SHEAR_MODULUS] / rl)
+        br = math.sqrt(mats[mr, L.SHEAR_MODULUS] / rr)
+        if w <= U:
+            ut_f, tau_f = (utl, stl) if w < U - bl else (V, T)
+        else:
+            ut_f, tau_f = (utr, str_) if w > UR + br else (V, T)
+        fm = area * rho_f * (un_f - w)
+    uxf = un_f * nx_ + ut_f * tx
+    uyf = un_f * ny_ + ut_f * ty
+    rec[F_MASS] = fm
+    rec[F_PX] = fm * uxf - area * (sig_f * nx_ + tau_f * tx)
+    rec[F_PY] = fm * uyf - area * (sig_f * ny_ + tau_f * ty)
+    di = il if fm > 0.0 else ir
+    dj = jl if fm > 0.0 else jr
+    rec[F_DONOR + 0] = W[di, dj, SXX]
+    rec[F_DONOR + 1] = W[di, dj, SYY]
+    rec[F_DONOR + 2] = W[di, dj, SXY]
+    rec[F_DONOR + 3] = W[di, dj, STT]
+    rec[F_DONOR + 4] = W[di, dj, RHO_STAR]
+    rec[F_ULX] = U * nx_ + V * tx
+    rec[F_ULY] = U * ny_ + V * ty
+    rec[F_URX] = UR * nx_ + V * tx
+    rec[F_URY] = UR * ny_ + V * ty
+    rec[F_SIGMA] = sig
+    rec[F_TAU] = T
+    return True
+
+
+@njit(cache=True, inline="always")
+def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
+    """Change of the normal stress from the centre of cell (i, j) to a face at radius y_face.
+
+    The 2D form of godunov1d.kernels.equilibrium_shift: at rest a radial
+    equilibrium has d sigma_yy / dy = (s_thth - s_yy) / y ((1.1), erratum 4);
+    extrapolating sigma_yy along it to the face (the face's normal stress
+    takes the part n_y^2) keeps such a state from creeping.  Planar: zero.
+    """
+    if nu == 0 or ny_ == 0.0:
+        return 0.0
+    yc = 0.25 * (Y[i, j] + Y[i + 1, j] + Y[i + 1, j + 1] + Y[i, j + 1])
+    return ny_ * ny_ * (W[i, j, STT] - W[i, j, SYY]) / yc * (y_face - yc)
+
+
+@njit(cache=True, inline="always")
+def _face(prm, mats, nodes, cells, code, side, vi, rec, il, jl, ir, jr, geom, y_face, scratch):
+    """One face by its code: geometry into its record, then the decay and fluxes (none between voids).
+
+    ``geom`` = (n_x, n_y, length, area, w) of :func:`face_geometry`.
+    """
+    nx_, ny_, ln, area, w = geom
+    rec[F_NX] = nx_
+    rec[F_NY] = ny_
+    rec[F_LEN] = ln
+    rec[F_AREA] = area
+    if code == FACE_NONE or code == FACE_SLIDE:  # a slide face: slide_line fills it
+        for k in range(F_NX):
+            rec[k] = 0.0
+        return True
+    bvalue = prm.bc_value[vi] if vi >= 0 else 0.0
+    nu = prm.nu
+    W = cells.W
+    dsl = radial_shift(nu, nodes.X, nodes.Y, W, il, jl, ny_, y_face) if code < 0 or side > 0 else 0.0
+    dsr = radial_shift(nu, nodes.X, nodes.Y, W, ir, jr, ny_, y_face) if code < 0 or side < 0 else 0.0
+    return face_flux(prm, mats, cells, Face(code, side, bvalue, il, jl, ir, jr, nx_, ny_, ln, area, w, dsl, dsr),
+                     rec, scratch)
+
+
+@njit(cache=True, inline="always")
+def i_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
+    """The i-face (i, j), from node (i, j) to (i, j+1), n towards +i: its half-step geometry, then _face.
+
+    ``moving`` False: the face on the current grid, at rest (the decays the
+    node velocities come from).  Ghosted indices; at a side of the grid the
+    ghost cell beyond it is named but not read (the face's boundary form).
+    """
+    X = nodes.X
+    Y = nodes.Y
+    if moving:
+        vxa, vya, vxb, vyb = nodes.VX[i, j], nodes.VY[i, j], nodes.VX[i, j + 1], nodes.VY[i, j + 1]
+    else:
+        vxa, vya, vxb, vyb = 0.0, 0.0, 0.0, 0.0
+    geom = face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1], vxa, vya, vxb, vyb)
+    return _face(prm, mats, nodes, cells, faces.CI[i, j], faces.SI[i, j], faces.VI[i, j], faces.FI[i, j],
+                 i - 1, j, i, j, geom, 0.5 * (Y[i, j] + Y[i, j + 1]), scratch)
+
+
+@njit(cache=True, inline="always")
+def j_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
+    """The j-face (i, j), from node (i, j) to (i+1, j), n towards +j (see i_face)."""
+    X = nodes.X
+    Y = nodes.Y
+    if moving:
+        vxa, vya, vxb, vyb = nodes.VX[i, j], nodes.VY[i, j], nodes.VX[i + 1, j], nodes.VY[i + 1, j]
+    else:
+        vxa, vya, vxb, vyb = 0.0, 0.0, 0.0, 0.0
+    nx_, ny_, ln, area, w = face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j], vxa, vya,
+                                          vxb, vyb)
+    # a -> b runs along +i: its clockwise normal points to -j
+    return _face(prm, mats, nodes, cells, faces.CJ[i, j], faces.SJ[i, j], faces.VJ[i, j], faces.FJ[i, j],
+                 i, j - 1, i, j, (-nx_, -ny_, ln, area, -w), 0.5 * (Y[i, j] + Y[i + 1, j]), scratch)
+
+
+@njit(cache=True, inline="always")
+def face_geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
+    """Half-step normal (left of a -> b turned clockwise), length, mean area, normal speed.
+
+    The face from node a to node b moves with the node velocities over dt;
+    its swept volume (positive along n) is exact for that motion.
+    """
+    xa1 = xa + dt * vxa
+    ya1 = ya + dt * vya
+    xb1 = xb + dt * vxb
+    yb1 = yb + dt * vyb
+    hx = 0.5 * (xa + xa1) - 0.5 * (xb + xb1)
+    hy = 0.5 * (ya + ya1) - 0.5 * (yb + yb1)
+    length = math.sqrt(hx * hx + hy * hy)
+    if not length > 0.0:  # the side of an empty cell of a slide line's row
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    tx = -hx / length
+    ty = -hy / length
+    nx_ = ty
+    ny_ = -tx
+    rbar = 0.25 * (ya + ya1 + yb + yb1) if nu == 1 else 1.0
+    area = length * rbar
+    swept = polygon_volume(nu, xa, ya, xa1, ya1, xb1, yb1, xb, yb)
+    w = swept / (dt * area) if area > 0.0 else 0.0
+    return nx_, ny_, length, area, w

@@ -1,0 +1,220 @@
+"""The slide line: two blocks of one grid whose nodes along one grid row need not match.
+
+A slide line runs along a grid line j = const between two blocks: the node
+row js is the top of the lower block, the node row js + 1 the bottom of the
+upper block, and the cell row js between them is empty (void, of no area).
+The upper row's nodes are kept on the lower row's polyline (the simulation
+snaps them there) and slide along it.  The faces of the two rows (code
+FACE_SLIDE) get their decays here, one for each pair of a lower and an upper
+face that overlap, in the lower face's frame; each pair's fluxes enter both
+faces' records, so the exchange is conservative.  A pair of the same
+material is an interior face of the flow (face_flux: mass crosses it, shear
+included): the soil ahead of a rod flows out across the line around the
+rod's corner.  A pair of two materials is a contact that slips freely (no
+mass crosses; T = 0, each side keeps its tangential velocity: a rod sliding
+in soil without friction).  Against void, or where a face has no partner, a
+free surface.  (docs/models.md, section 15.)
+"""
+
+from __future__ import annotations
+
+import math
+
+from ...kernel import unmanaged
+from ...mesh.ghosts import NG
+from ...mesh.grid2d import FACE_FLOW
+from ...riemann import state as Q
+from ...riemann.boundary import boundary_decay
+from ...riemann.dispatch import decay
+from ..core.boundaries import BC_FREE
+from ..core.predictor import decay_solver
+from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
+                   F_URX, F_URY)
+from .faces import Face, _face_frame, _load, face_flux, radial_shift
+
+
+@unmanaged
+def _slide_pair(prm, mats, nodes, cells, faces, work, moving, a, b, fa, fb):
+    """One overlapping pair: lower face a (fraction fa of it), upper face b (fraction fb). False: failed.
+
+    a < 0: an upper face without partner, b < 0: a lower one (free surfaces).
+    The pair's mass flux is added to F_MASS and its donor terms (mass flux
+    times the donor's s_xx, s_yy, s_xy, s_tt, rho*) to F_DONOR of both
+    records; slide_line turns those into donor values at the end.
+    """
+    nk = decay_solver(prm.kind)
+    nu = prm.nu
+    js = prm.js
+    X = nodes.X
+    Y = nodes.Y
+    VX = nodes.VX
+    VY = nodes.VY
+    mid = cells.mid
+    W = cells.W
+    aux = cells.aux
+    FJ = faces.FJ
+    scratch = work.scratch
+    ql = scratch[0, :Q.NQ]
+    qr = scratch[1, :Q.NQ]
+    out = scratch[2]
+    if a >= 0:  # the pair's frame: the lower face's (an upper face's own without a partner)
+        nx_ = FJ[a, js, F_NX]
+        ny_ = FJ[a, js, F_NY]
+    else:
+        nx_ = FJ[b, js + 1, F_NX]
+        ny_ = FJ[b, js + 1, F_NY]
+    tx = -ny_
+    ty = nx_
+    ma = mid[a, js - 1] if a >= 0 else -1
+    mb = mid[b, js + 1] if b >= 0 else -1
+    if ma < 0 and mb < 0:
+        return True
+    if a >= 0:
+        ya = 0.5 * (Y[a, js] + Y[a + 1, js])
+        area = fa * FJ[a, js, F_AREA]
+        ln = fa * FJ[a, js, F_LEN]
+    else:
+        ya = 0.5 * (Y[b, js + 1] + Y[b + 1, js + 1])
+        area = fb * FJ[b, js + 1, F_AREA]
+        ln = fb * FJ[b, js + 1, F_LEN]
+    if ma >= 0 and ma == mb:
+        # the same material: an interior face of the flow, moving with the lower face's nodes
+        w = 0.0
+        if moving:
+            w = 0.5 * ((VX[a, js] + VX[a + 1, js]) * nx_ + (VY[a, js] + VY[a + 1, js]) * ny_)
+        dsl = radial_shift(nu, X, Y, W, a, js - 1, ny_, ya)
+        dsr = radial_shift(nu, X, Y, W, b, js + 1, ny_, ya)
+        frec = work.frec[0, 0]
+        frec[F_NX] = nx_
+        frec[F_NY] = ny_
+        if not face_flux(prm, mats, cells, Face(FACE_FLOW, 0, 0.0, a, js - 1, b, js + 1, nx_, ny_, ln, area, w,
+                                                dsl, dsr), frec, scratch):
+            return False
+        fm = frec[F_MASS]
+        for fi, fj, wgt, lo in ((a, js, fa, True), (b, js + 1, fb, False)):
+            FJ[fi, fj, F_MASS] += fm
+            FJ[fi, fj, F_PX] += frec[F_PX]
+            FJ[fi, fj, F_PY] += frec[F_PY]
+            for k in range(5):
+                FJ[fi, fj, F_DONOR + k] += fm * frec[F_DONOR + k]
+            FJ[fi, fj, F_ULX if lo else F_URX] += wgt * frec[F_ULX if lo else F_URX]
+            FJ[fi, fj, F_ULY if lo else F_URY] += wgt * frec[F_ULY if lo else F_URY]
+            FJ[fi, fj, F_SIGMA] += wgt * frec[F_SIGMA]
+            FJ[fi, fj, F_TAU] += wgt * frec[F_TAU]
+        return True
+    if ma >= 0:
+        rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, a, js - 1, nx_, ny_, tx, ty)
+        _load(ql, rl, unl, utl, snl + radial_shift(nu, X, Y, W, a, js - 1, ny_, ya), stl, rsl)
+    if mb >= 0:
+        rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, b, js + 1, nx_, ny_, tx, ty)
+        _load(qr, rr, unr, utr, snr + radial_shift(nu, X, Y, W, b, js + 1, ny_, ya), str_, rsr)
+    if ma >= 0 and mb >= 0:
+        decay(nk, ql, qr, mats[ma], mats[mb], out)
+    elif ma >= 0:
+        boundary_decay(nk, BC_FREE, ql, qr, mats[ma], 1, 0.0, out)
+    else:
+        boundary_decay(nk, BC_FREE, qr, ql, mats[mb], -1, 0.0, out)
+    if int(out[Q.OUT_FLAG]) == Q.FLAG_FAILED or not math.isfinite(out[Q.OUT_SIGMA]):
+        return False
+    U = out[Q.OUT_U]
+    UR = out[Q.OUT_UR]
+    sig = out[Q.OUT_SIGMA]
+    v_lo = out[Q.OUT_V]
+    v_up = v_lo
+    T = out[Q.OUT_T]
+    if ma >= 0 and mb >= 0:  # free slip between two materials
+        T = 0.0
+        v_lo = ql[Q.V]
+        v_up = qr[Q.V]
+    px = -area * (sig * nx_ + T * tx)
+    py = -area * (sig * ny_ + T * ty)
+    if ma >= 0:
+        FJ[a, js, F_PX] += px
+        FJ[a, js, F_PY] += py
+        FJ[a, js, F_ULX] += fa * (U * nx_ + v_lo * tx)
+        FJ[a, js, F_ULY] += fa * (U * ny_ + v_lo * ty)
+        FJ[a, js, F_SIGMA] += fa * sig
+        FJ[a, js, F_TAU] += fa * T
+    if mb >= 0:
+        FJ[b, js + 1, F_PX] += px
+        FJ[b, js + 1, F_PY] += py
+        FJ[b, js + 1, F_URX] += fb * (UR * nx_ + v_up * tx)
+        FJ[b, js + 1, F_URY] += fb * (UR * ny_ + v_up * ty)
+        FJ[b, js + 1, F_SIGMA] += fb * sig
+        FJ[b, js + 1, F_TAU] += fb * T
+    return True
+
+
+@unmanaged
+def slide_line(prm, mats, nodes, cells, faces, work, moving):
+    """The decays and fluxes of the slide line between node rows prm.js and prm.js + 1 into FJ.
+
+    The records of the two face rows hold their geometry already (faces._face);
+    work.cover (3, nx + 2 NG) receives the fraction of each lower and upper
+    face the pairs cover, and of each lower face the pairs of one material
+    cover (where mass crosses); work.frec (1, 1, NF) is a work record.
+    ``moving`` False: on the current grid (the decays the node velocities come
+    from).  Returns False if a decay failed.
+    """
+    js = prm.js
+    X = nodes.X
+    VX = nodes.VX
+    mid = cells.mid
+    FJ = faces.FJ
+    cover = work.cover
+    nx = cells.W.shape[0] - 2 * NG
+    i0 = NG
+    i1 = NG + nx
+    h = 0.5 * prm.dt if moving else 0.0
+    for jr in (js, js + 1):
+        for i in range(i0, i1):
+            for k in range(F_NX):
+                FJ[i, jr, k] = 0.0
+    for i in range(i0, i1):
+        cover[0, i] = 0.0
+        cover[1, i] = 0.0
+        cover[2, i] = 0.0
+    b = i0
+    for a in range(i0, i1):
+        xa0 = X[a, js] + h * VX[a, js]
+        xa1 = X[a + 1, js] + h * VX[a + 1, js]
+        la = xa1 - xa0
+        if not la > 0.0:
+            continue
+        while b < i1:
+            xb0 = X[b, js + 1] + h * VX[b, js + 1]
+            xb1 = X[b + 1, js + 1] + h * VX[b + 1, js + 1]
+            ov = min(xa1, xb1) - max(xa0, xb0)
+            if ov > 0.0 and xb1 > xb0:
+                fa = ov / la
+                fb = ov / (xb1 - xb0)
+                if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, a, b, fa, fb):
+                    return False
+                cover[0, a] += fa
+                cover[1, b] += fb
+                if mid[a, js - 1] >= 0 and mid[a, js - 1] == mid[b, js + 1]:
+                    cover[2, a] += fa  # soil flows across here
+            if xb1 >= xa1:
+                break
+            b += 1
+    # what no partner covers (beyond the other row's ends) is a free surface
+    for a in range(i0, i1):
+        rest = 1.0 - cover[0, a]
+        if rest > 1e-12 and mid[a, js - 1] >= 0:
+            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, a, -1, rest, 0.0):
+                return False
+    for b in range(i0, i1):
+        rest = 1.0 - cover[1, b]
+        if rest > 1e-12 and mid[b, js + 1] >= 0:
+            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, -1, b, 0.0, rest):
+                return False
+    for i in range(i0, i1):
+        for jr in (js, js + 1):
+            fm = FJ[i, jr, F_MASS]
+            for k in range(5):  # the pairs' donor terms as the face's donor values (fm * donor = their sum)
+                FJ[i, jr, F_DONOR + k] = FJ[i, jr, F_DONOR + k] / fm if fm != 0.0 else 0.0
+        FJ[i, js, F_URX] = FJ[i, js, F_ULX]  # each record serves one cell: the other side is the empty row
+        FJ[i, js, F_URY] = FJ[i, js, F_ULY]
+        FJ[i, js + 1, F_ULX] = FJ[i, js + 1, F_URX]
+        FJ[i, js + 1, F_ULY] = FJ[i, js + 1, F_URY]
+    return True
