@@ -27,12 +27,15 @@ __all__ = ["ADAPTIVE", "LINEARIZED", "NONLINEAR", "PREDICTORS", "acoustic_is_tak
 
 
 @unmanaged
-def jump_is_small(rl, ul, sl, rsl, al, rr, ur, sr, rsr, ar, tol):
+def jump_is_small(left, right, tol):
     """Adaptive predictor: is the acoustic decay good enough between these two states?
 
-    The jumps of normal stress, velocity and compaction memory, each
-    relative to the acoustic scale of the softer side, all below ``tol``.
+    ``left``, ``right``: (rho, u, sigma, rho*, a) of the two sides.  The jumps
+    of normal stress, velocity and compaction memory, each relative to the
+    acoustic scale of the softer side, all below ``tol``.
     """
+    rl, ul, sl, rsl, al = left
+    rr, ur, sr, rsr, ar = right
     a = min(al, ar)
     rho = min(rl, rr)
     if a <= 0.0:
@@ -41,20 +44,20 @@ def jump_is_small(rl, ul, sl, rsl, al, rr, ur, sr, rsr, ar, tol):
 
 
 @njit(cache=True, inline="always")
-def acoustic_is_taken(kind, tol, rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, sl, sr, sig, flag):
+def acoustic_is_taken(kind, tol, left, right, sl, sr, sig, flag):
     """Does predictor ``kind`` take the acoustic decay (contact stress sig, flag) at an interior face?
 
-    The side scalars are those of :func:`jump_is_small` (sigma at the cells)
-    and sl, sr the stresses the decay saw.  Linearized: always; adaptive:
-    where the jump is small; nonlinear (and adaptive): where the acoustic
-    decay is the nonlinear one to that solver's tolerance, both waves being
-    linear to it.
+    ``left``, ``right`` are the sides of :func:`jump_is_small` (sigma at the
+    cells) and sl, sr the stresses the decay saw.  Linearized: always;
+    adaptive: where the jump is small; nonlinear (and adaptive): where the
+    acoustic decay is the nonlinear one to that solver's tolerance, both
+    waves being linear to it.
     """
     if kind == LINEARIZED:
         return True
-    if kind == ADAPTIVE and jump_is_small(rl, ul, sl_cell, rsl, al, rr, ur, sr_cell, rsr, ar, tol):
+    if kind == ADAPTIVE and jump_is_small(left, right, tol):
         return True
-    return flag == Q.FLAG_OK and linear_waves_suffice(sl, rl, al, sr, rr, ar, sig)
+    return flag == Q.FLAG_OK and linear_waves_suffice(sl, left[0], left[4], sr, right[0], right[4], sig)
 
 
 @njit(cache=True, inline="always")

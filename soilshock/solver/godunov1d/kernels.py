@@ -286,8 +286,8 @@ def _face_decay(f, prm, mats, faces, cells, states, ql, qr, out):
             sr = sr_face + equilibrium_shift(nu, rf[f], rf[f + 1], W[cr, Q.S], stt[cr], rf[f])
         U, sig, UR, flag = acoustic_contact(ul, sl, rl * al, ur, sr, rr * ar,
                                             tension_limit(mats[mid[cl], L.P_CUT], mats[mid[cr], L.P_CUT]))
-        if acoustic_is_taken(prm.kind, prm.tol, rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, sl, sr, sig,
-                             flag):
+        if acoustic_is_taken(prm.kind, prm.tol, (rl, ul, sl_face, rsl, al), (rr, ur, sr_face, rsr, ar), sl, sr,
+                             sig, flag):
             return True, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar
     _general_decay(f, decay_solver(prm.kind), prm, mats, faces, cells, states, ql, qr, out)
     return (False, out[Q.OUT_U], out[Q.OUT_UR], out[Q.OUT_SIGMA], int(out[Q.OUT_FLAG]),

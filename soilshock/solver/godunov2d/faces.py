@@ -136,8 +136,8 @@ def face_flux(prm, mats, cells, face, rec, scratch):
             rl, unl, utl, sigl, stl, al * al, mats[ml, L.SHEAR_MODULUS],
             rr, unr, utr, sigr, str_, ar * ar, mats[mr, L.SHEAR_MODULUS],
             tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]), mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
-        fast = acoustic_is_taken(kind, prm.tol, rl, unl, sigl_cell, rsl, al, rr, unr, sigr_cell, rsr, ar, sigl,
-                                 sigr, sig, flag)
+        fast = acoustic_is_taken(kind, prm.tol, (rl, unl, sigl_cell, rsl, al), (rr, unr, sigr_cell, rsr, ar),
+                                 sigl, sigr, sig, flag)
     if not fast:
         nk = decay_solver(kind)
         if side > 0 or bkind < 0:
@@ -218,11 +218,15 @@ def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
 
 
 @njit(cache=True, inline="always")
-def _face(prm, mats, nodes, cells, code, side, vi, rec, il, jl, ir, jr, geom, y_face, scratch):
+def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
     """One face by its code: geometry into its record, then the decay and fluxes (none between voids).
 
-    ``geom`` = (n_x, n_y, length, area, w) of :func:`face_geometry`.
+    ``codes`` = (code, side, value index) of the face (data.Faces), ``pair`` =
+    (il, jl, ir, jr) its cells, ``geom`` = (n_x, n_y, length, area, w) of
+    :func:`face_geometry`.
     """
+    code, side, vi = codes
+    il, jl, ir, jr = pair
     nx_, ny_, ln, area, w = geom
     rec[F_NX] = nx_
     rec[F_NY] = ny_
@@ -256,8 +260,8 @@ def i_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
     else:
         vxa, vya, vxb, vyb = 0.0, 0.0, 0.0, 0.0
     geom = face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1], vxa, vya, vxb, vyb)
-    return _face(prm, mats, nodes, cells, faces.CI[i, j], faces.SI[i, j], faces.VI[i, j], faces.FI[i, j],
-                 i - 1, j, i, j, geom, 0.5 * (Y[i, j] + Y[i, j + 1]), scratch)
+    return _face(prm, mats, nodes, cells, (faces.CI[i, j], faces.SI[i, j], faces.VI[i, j]), faces.FI[i, j],
+                 (i - 1, j, i, j), geom, 0.5 * (Y[i, j] + Y[i, j + 1]), scratch)
 
 
 @njit(cache=True, inline="always")
@@ -272,8 +276,8 @@ def j_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
     nx_, ny_, ln, area, w = face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j], vxa, vya,
                                           vxb, vyb)
     # a -> b runs along +i: its clockwise normal points to -j
-    return _face(prm, mats, nodes, cells, faces.CJ[i, j], faces.SJ[i, j], faces.VJ[i, j], faces.FJ[i, j],
-                 i, j - 1, i, j, (-nx_, -ny_, ln, area, -w), 0.5 * (Y[i, j] + Y[i + 1, j]), scratch)
+    return _face(prm, mats, nodes, cells, (faces.CJ[i, j], faces.SJ[i, j], faces.VJ[i, j]), faces.FJ[i, j],
+                 (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w), 0.5 * (Y[i, j] + Y[i + 1, j]), scratch)
 
 
 @njit(cache=True, inline="always")

@@ -34,14 +34,16 @@ from .faces import Face, _face_frame, _load, face_flux, radial_shift
 
 
 @unmanaged
-def _slide_pair(prm, mats, nodes, cells, faces, work, moving, a, b, fa, fb):
-    """One overlapping pair: lower face a (fraction fa of it), upper face b (fraction fb). False: failed.
+def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
+    """One overlapping pair (a, b, fa, fb): lower face a (fraction fa of it), upper face b (fraction fb).
 
+    Returns False if its decay failed.
     a < 0: an upper face without partner, b < 0: a lower one (free surfaces).
     The pair's mass flux is added to F_MASS and its donor terms (mass flux
     times the donor's s_xx, s_yy, s_xy, s_tt, rho*) to F_DONOR of both
     records; slide_line turns those into donor values at the end.
     """
+    a, b, fa, fb = pair
     nk = decay_solver(prm.kind)
     nu = prm.nu
     js = prm.js
@@ -188,7 +190,7 @@ def slide_line(prm, mats, nodes, cells, faces, work, moving):
             if ov > 0.0 and xb1 > xb0:
                 fa = ov / la
                 fb = ov / (xb1 - xb0)
-                if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, a, b, fa, fb):
+                if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, (a, b, fa, fb)):
                     return False
                 cover[0, a] += fa
                 cover[1, b] += fb
@@ -201,12 +203,12 @@ def slide_line(prm, mats, nodes, cells, faces, work, moving):
     for a in range(i0, i1):
         rest = 1.0 - cover[0, a]
         if rest > 1e-12 and mid[a, js - 1] >= 0:
-            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, a, -1, rest, 0.0):
+            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, (a, -1, rest, 0.0)):
                 return False
     for b in range(i0, i1):
         rest = 1.0 - cover[1, b]
         if rest > 1e-12 and mid[b, js + 1] >= 0:
-            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, -1, b, 0.0, rest):
+            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, (-1, b, 0.0, rest)):
                 return False
     for i in range(i0, i1):
         for jr in (js, js + 1):

@@ -1,0 +1,205 @@
+"""The shared solver core: ghost layers, declared checkpoint fields and their versions, the layering."""
+
+from __future__ import annotations
+
+import ast
+import pathlib
+
+import h5py
+import numpy as np
+import pytest
+
+from soilshock.io.checkpoint import CheckpointError, read_checkpoint, restore_simulation, write_checkpoint
+from soilshock.materials import preset
+from soilshock.mesh.ghosts import NG
+from soilshock.riemann import SideState
+from soilshock.riemann import state as Q
+from soilshock.solver import Block, Boundary, Region, Region2D, Simulation1D, Simulation2D
+from soilshock.solver import godunov2d as G2
+
+TABLE1 = preset("table1")
+PACKAGE = pathlib.Path(__file__).resolve().parents[2] / "soilshock"
+
+
+def _sim1d(left="wall", right="transmitting", n=20, order=1):
+    a = SideState(1100.0, u=30.0, s=-2e6)
+    b = SideState(1000.0, u=-10.0)
+    return Simulation1D("planar", [Block(TABLE1, 0.0, 1.0, n, [Region(0, 0.5, a), Region(0.5, 1, b)])],
+                        left=Boundary(left), right=Boundary(right), order=order)
+
+
+# ---------------------------------------------------------------- ghost layers
+def test_1d_ghosts_mirror_a_wall_and_repeat_the_edge_at_a_transmitting_end():
+    sim = _sim1d("wall", "transmitting")
+    W = sim.cell_data.W
+    n = sim.cells
+    # left (wall): ghost k is interior cell k - 1 mirrored: u and tau reversed
+    for k in range(1, NG + 1):
+        src = W[NG + k - 1]
+        dst = W[NG - k]
+        assert dst[Q.RHO] == src[Q.RHO] and dst[Q.S] == src[Q.S]
+        assert dst[Q.U] == -src[Q.U] and dst[Q.TAU] == -src[Q.TAU]
+    # right (transmitting): every ghost is the edge cell
+    for k in range(1, NG + 1):
+        assert np.array_equal(W[NG + n - 1 + k], W[NG + n - 1])
+    # ghost faces are the interior ones reflected through the end face
+    r = sim.face_data.r
+    assert r[NG - 1] == pytest.approx(2 * r[NG] - r[NG + 1])
+    assert r[NG + n + 2] == pytest.approx(2 * r[NG + n] - r[NG + n - 2])
+
+
+def test_1d_ghosts_follow_the_state_after_a_step():
+    sim = _sim1d("symmetry", "free")
+    sim.run(2e-5)
+    W = sim.cell_data.W
+    # the ghosts were filled at the start of the last step, from the state before it: fill again and compare
+    before = W.copy()
+    sim.refresh()
+    n = sim.cells
+    assert W[NG - 1, Q.U] == -W[NG, Q.U]
+    assert np.array_equal(W[NG + n], W[NG + n - 1])
+    assert np.array_equal(W[NG:NG + n], before[NG:NG + n])  # the interior is untouched by a refresh
+
+
+def test_interior_views_share_memory_with_the_kernels_containers():
+    sim = _sim1d()
+    assert np.shares_memory(sim.W, sim.cell_data.W) and np.shares_memory(sim.rf, sim.face_data.r)
+    assert sim.W.shape == (sim.cells, Q.NQ) and sim.rf.shape == (sim.cells + 1,)
+    s2 = _sim2d()
+    assert np.shares_memory(s2.W, s2.cell_data.W) and np.shares_memory(s2.X, s2.nodes_data.X)
+    assert s2.W.shape[:2] == s2.shape and s2.FI.shape[:2] == (s2.shape[0] + 1, s2.shape[1])
+
+
+def _sim2d(**kw):
+    hi = SideState.from_stress(TABLE1, 1100.0, -50e6)
+    lo = SideState(1000.0)
+    return Simulation2D("planar", TABLE1, (-1.0, 1.0, 12), (0.0, 1.0, 6),
+                        [Region2D(-9, 0, -9, 9, hi), Region2D(0, 9, -9, 9, lo)],
+                        boundaries={"left": Boundary("wall"), "right": Boundary("transmitting"),
+                                    "bottom": Boundary("symmetry"), "top": Boundary("transmitting")}, **kw)
+
+
+def test_2d_ghost_cells_mirror_walls_and_repeat_transmitting_sides_corners_included():
+    sim = _sim2d()
+    sim.W[:, :, G2.UX] = np.linspace(1, 2, sim.W.shape[0])[:, None]
+    sim.W[:, :, G2.UY] = np.linspace(3, 4, sim.W.shape[1])[None, :]
+    sim.W[:, :, G2.SXY] = 1e5
+    sim.refresh()
+    W = sim.cell_data.W
+    nx, ny = sim.shape
+    j = NG + 2
+    # left wall: mirror, u_x and s_xy reversed
+    assert W[NG - 1, j, G2.UX] == -W[NG, j, G2.UX] and W[NG - 2, j, G2.UX] == -W[NG + 1, j, G2.UX]
+    assert W[NG - 1, j, G2.SXY] == -W[NG, j, G2.SXY] and W[NG - 1, j, G2.UY] == W[NG, j, G2.UY]
+    # right transmitting: the edge cell repeated
+    assert np.array_equal(W[NG + nx, j], W[NG + nx - 1, j]) and np.array_equal(W[NG + nx + 1, j], W[NG + nx - 1, j])
+    # bottom symmetry: u_y and s_xy reversed; top transmitting: repeated
+    i = NG + 3
+    assert W[i, NG - 1, G2.UY] == -W[i, NG, G2.UY] and W[i, NG - 1, G2.SXY] == -W[i, NG, G2.SXY]
+    assert np.array_equal(W[i, NG + ny], W[i, NG + ny - 1])
+    # the corner below the left wall: the bottom's mirror of the left wall's ghost
+    assert W[NG - 1, NG - 1, G2.UX] == -W[NG, NG, G2.UX] and W[NG - 1, NG - 1, G2.UY] == -W[NG, NG, G2.UY]
+    # ghost nodes: reflections through the boundary node
+    X, Y = sim.nodes_data.X, sim.nodes_data.Y
+    assert X[NG - 1, j] == pytest.approx(2 * X[NG, j] - X[NG + 1, j])
+    assert Y[i, NG - 2] == pytest.approx(2 * Y[i, NG] - Y[i, NG + 2])
+
+
+# ------------------------------------------------------- declared fields, checkpoints
+def test_a_checkpoint_holds_exactly_the_declared_fields_with_their_roles(tmp_path):
+    sim = _sim1d()
+    sim.run(1e-5)
+    path = write_checkpoint(tmp_path / "c.h5", sim, case_text="{}", bookkeeping={})
+    with h5py.File(path) as f:
+        assert int(f.attrs["format_version"]) == 2
+        assert int(f.attrs["fields_version"]) == Simulation1D.FIELDS_VERSION
+        assert sorted(f["state"]) == sorted(fs.name for fs in Simulation1D.FIELDS)
+        assert f["state/W"].attrs["role"] == "state" and f["state/mid"].attrs["role"] == "constant"
+        assert f["state/W"].shape == sim.W.shape   # the interior: ghosts are not stored
+
+
+def test_restore_is_bit_for_bit_and_refuses_another_case(tmp_path):
+    a = _sim1d()
+    a.run(1e-5)
+    path = write_checkpoint(tmp_path / "c.h5", a, case_text="{}", bookkeeping={})
+    a.run(3e-5)
+    b = _sim1d()
+    restore_simulation(b, read_checkpoint(path))
+    b.run(3e-5)
+    assert np.array_equal(a.W, b.W) and np.array_equal(a.rf, b.rf) and a.step == b.step
+    other = _sim1d(left="symmetry")   # other boundaries: a constant field differs
+    with pytest.raises(CheckpointError, match="bc_kind"):
+        restore_simulation(other, read_checkpoint(path))
+    finer = _sim1d(n=21)
+    with pytest.raises(CheckpointError, match="another grid"):
+        restore_simulation(finer, read_checkpoint(path))
+
+
+def test_a_format_1_checkpoint_loads_and_one_without_a_field_is_refused(tmp_path):
+    a = _sim1d(order=2)
+    a.run(1e-5)
+    path = write_checkpoint(tmp_path / "c.h5", a, case_text="{}", bookkeeping={})
+    with h5py.File(path, "r+") as f:   # as format 1 wrote it: every array attribute, no fields version
+        f.attrs["format_version"] = 1
+        del f.attrs["fields_version"]
+        f["state"].create_dataset("scratch", data=np.zeros((4, Q.NOUT)))
+    a.run(2e-5)
+    b = _sim1d(order=2)
+    restore_simulation(b, read_checkpoint(path))
+    b.run(2e-5)
+    assert np.array_equal(a.W, b.W)
+    with h5py.File(path, "r+") as f:
+        del f["state/cons"]
+    with pytest.raises(CheckpointError, match="lacks the fields cons"):
+        restore_simulation(_sim1d(order=2), read_checkpoint(path))
+    with h5py.File(path, "r+") as f:
+        f.attrs["format_version"] = 7
+    with pytest.raises(CheckpointError, match="format version 7"):
+        read_checkpoint(path)
+
+
+def test_2d_restore_is_bit_for_bit(tmp_path):
+    a = _sim2d()
+    a.run(2e-5)
+    path = write_checkpoint(tmp_path / "c.h5", a, case_text="{}", bookkeeping={})
+    a.run(5e-5)
+    b = _sim2d()
+    restore_simulation(b, read_checkpoint(path))
+    b.run(5e-5)
+    assert np.array_equal(a.W, b.W) and np.array_equal(a.FI, b.FI) and a.step == b.step
+
+
+# --------------------------------------------------------------------- layering
+def _imports(path: pathlib.Path) -> set[str]:
+    """Modules a file imports (absolute dotted names; relative ones resolved)."""
+    rel = path.relative_to(PACKAGE.parent).with_suffix("")
+    pkg = list(rel.parts[:-1]) if rel.name != "__init__" else list(rel.parts[:-1])
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = pkg[: len(pkg) - node.level + 1] if node.level else []
+            mod = ".".join(base + ([node.module] if node.module else []))
+            out.add(mod)
+            out |= {f"{mod}.{a.name}" for a in node.names}
+        elif isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+    return out
+
+
+def test_no_2d_module_imports_a_1d_module_and_the_core_imports_no_scheme():
+    for path in (PACKAGE / "solver" / "godunov2d").glob("*.py"):
+        bad = {m for m in _imports(path) if ".godunov1d" in m or ".cross1d" in m}
+        assert not bad, f"{path.name} imports {bad}"
+    for path in list((PACKAGE / "solver" / "core").glob("*.py")) + list((PACKAGE / "mesh").glob("*.py")):
+        bad = {m for m in _imports(path) if any(s in m for s in (".godunov1d", ".godunov2d", ".cross1d"))}
+        assert not bad, f"{path.name} imports {bad}"
+
+
+def test_every_step_kernel_takes_at_most_ten_or_so_parameters():
+    """The solver's kernels take named containers, not dozens of arrays (the Riemann layer's scalar
+    functions are pure functions of the two sides' scalars and are not counted)."""
+    for path in (PACKAGE / "solver").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and any(
+                    "njit" in ast.unparse(d) or "unmanaged" in ast.unparse(d) for d in node.decorator_list):
+                assert len(node.args.args) <= 10, f"{path.name}:{node.name} takes {len(node.args.args)} parameters"
