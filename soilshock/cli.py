@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import logs
 from .io.history import history_files
 
 EXIT_FAILED = 1       # the simulation went bad (SimulationError)
@@ -132,6 +133,7 @@ def _simulate(args, fn, **kw) -> int:
     out = Path(kw["out_dir"])
     try:
         res = fn(**kw)
+        logs.note_result(res)
     except SimulationError as exc:
         print(f"soilshock {args.command}: simulation failed: {exc}", file=sys.stderr)
         folder = out.parent if out.suffix == ".h5" else out
@@ -164,7 +166,7 @@ def cmd_run(args) -> int:
 
     case = _load_run_case(args.case, args.set)
     stop = _positive_int("--stop-after", args.stop_after)
-    return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=not args.quiet,
+    return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=logs.progress_wanted(args.quiet),
                      stop_after_steps=stop)
 
 
@@ -172,7 +174,8 @@ def cmd_restart(args) -> int:
     from .runner import restart
 
     stop = _positive_int("--stop-after", args.stop_after)
-    return _simulate(args, restart, out_dir=Path(args.output), progress=not args.quiet, stop_after_steps=stop)
+    return _simulate(args, restart, out_dir=Path(args.output), progress=logs.progress_wanted(args.quiet),
+                     stop_after_steps=stop)
 
 
 def _results(path: str) -> Path:
@@ -189,10 +192,30 @@ def _results(path: str) -> Path:
         raise InputError(str(exc)) from None
 
 
+def _export_netcdf(args) -> None:
+    """`soilshock export OUT --netcdf FILE.nc`: the whole run (1D or 2D) as one netCDF file."""
+    from .io.dataset import RunFolderError, open_run, write_netcdf
+
+    try:
+        tree = open_run(args.output)
+    except RunFolderError as exc:
+        raise InputError(str(exc)) from None
+    path = write_netcdf(tree, args.netcdf)
+    if not args.quiet:
+        print(f"wrote {path}: groups {', '.join(sorted(tree.children))} (open with soilshock.open or "
+              "xarray.open_datatree)")
+
+
 def cmd_export(args) -> int:
     from .io.hdf5 import nearest_snapshot
     from .io.profiles import write_profile_csv
 
+    if not (args.csv or args.netcdf):
+        raise InputError("give --csv FILE (a snapshot's columns) or --netcdf FILE.nc (the whole run), or both")
+    if args.netcdf:
+        _export_netcdf(args)
+        if not args.csv:
+            return 0
     results = _results(args.output)
     t = parse_time(args.time, allow_zero=True) if args.time else None
     snap = nearest_snapshot(results, t)
@@ -296,6 +319,8 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__
 
     p.add_argument("--version", action="version", version=f"soilshock {__version__}")
+    p.add_argument("--log-level", default="warning", help="messages on stderr from this level: debug, info, "
+                   "warning (default), error; a run also writes them to OUT/run.log (INFO or DEBUG)")
     sub = p.add_subparsers(dest="command", required=True)
 
     def add_set(sp):
@@ -321,7 +346,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("output", metavar="OUT", help="output folder of a run (or its results.h5)")
     e.add_argument("--time", help="time of the snapshot (the nearest one is taken), units allowed (1ms); "
                    "default: the last")
-    e.add_argument("--csv", required=True, help="CSV file to write")
+    e.add_argument("--csv", help="CSV file to write")
+    e.add_argument("--netcdf", metavar="FILE.nc", help="write the whole run (snapshots or fields, history, "
+                   "gauges, the resolved case) as netCDF-4 groups, as soilshock.open reads it")
     e.add_argument("--quiet", action="store_true", help="print nothing but errors")
     e.set_defaults(func=cmd_export)
 
@@ -376,9 +403,12 @@ def _join_values(argv: list[str]) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(_join_values(list(sys.argv[1:] if argv is None else argv)))
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(_join_values(logs.hoist_log_level(argv)))
     try:
-        return args.func(args)
+        logs.configure(args.log_level)
+        with logs.for_command(args, argv):
+            return args.func(args)
     except InputError as exc:
         print(f"soilshock {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
