@@ -39,8 +39,13 @@ def _restart(out_dir: Path, *, progress: bool, figure: bool):
 
 
 def _load_case(source, overrides: Sequence[str]):
+    """``load_case`` of the package; None is the embedded Table 1 case (as ``soilshock run``)."""
     from .io.case import load_case as _load
 
+    if source is None:
+        from .problems.table1 import default_case_path
+
+        source = default_case_path()
     return _load(source, list(overrides))
 
 
@@ -105,7 +110,8 @@ def load_case(source, set: Iterable[str] = ()):  # noqa: A002 - the name of the 
     Parameters
     ----------
     source
-        A case file (TOML), TOML text, or a dict of the same tables.
+        A case file (TOML), TOML text, or a dict of the same tables; None: the embedded Table 1
+        case (the default of ``soilshock run``).
     set
         Overrides ``"key.path=value"`` as for ``soilshock run --set`` (``"problem.velocity=100 m/s"``).
 
@@ -141,7 +147,8 @@ def run(case_or_path, out: str | os.PathLike = "soilshock-out", set: Iterable[st
     Parameters
     ----------
     case_or_path
-        A :class:`~soilshock.io.case.Case`, a case file, TOML text or a dict.
+        A :class:`~soilshock.io.case.Case`, a case file, TOML text or a dict; None: the embedded
+        Table 1 case.
     out
         Output folder (created; an earlier run's files there are replaced).
     set

@@ -292,6 +292,29 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    """`soilshock sweep CASE --set KEY=V1,V2 ...`: the product of the values, in parallel, and a summary."""
+    from .sweeps import SweepInputError, run_sweep
+
+    workers = _positive_int("--workers", args.workers)
+    try:
+        ds = run_sweep(args.case, args.set, args.out, workers=workers, scheduler=args.scheduler,
+                       scalars=args.scalar or None, retry_failed=args.retry_failed, verbose=not args.quiet)
+    except SweepInputError as exc:
+        raise InputError(str(exc)) from None
+    except KeyboardInterrupt:
+        print(f"\nsoilshock sweep: interrupted; the finished cases are kept: run the same command again to "
+              f"resume ({args.out})", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    status = ds.status.values.ravel().tolist()
+    failed = [f for f, s in zip(ds.folder.values.ravel().tolist(), status) if s == "failed"]
+    if not args.quiet:
+        print(f"{len(status)} cases: {status.count('completed')} completed, {len(failed)} failed"
+              + (f" ({', '.join(failed)})" if failed else "") + f"; wrote {Path(args.out) / 'summary.csv'}, "
+              f"summary.nc, summary.png")
+    return EXIT_FAILED if failed else 0
+
+
 def cmd_material(args) -> int:
     """Show a material (a preset, or a material of a case) and optionally draw its curves."""
     from .material_report import describe, plot_material
@@ -358,6 +381,21 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--time", help="draw only the snapshot nearest to this time (units allowed)")
     pl.add_argument("--quiet", action="store_true", help="print nothing but errors")
     pl.set_defaults(func=cmd_plot)
+
+    sw = sub.add_parser("sweep", help="run a case over lists and products of values, in parallel, with a summary")
+    sw.add_argument("case", nargs="?", help="case file (TOML); omitted: the embedded Table 1 case")
+    sw.add_argument("--set", action="append", default=[], metavar="KEY.PATH=V1,V2,...",
+                    help="values of a key, comma-separated (one value: a fixed override); repeatable, the "
+                    "cases are the product of the lists")
+    sw.add_argument("--out", default="soilshock-sweep", help="sweep folder (default ./soilshock-sweep)")
+    sw.add_argument("--workers", metavar="N", help="local worker processes (default: the number of cores)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler (tcp://host:8786) "
+                    "instead; needs soilshock[sweep]")
+    sw.add_argument("--scalar", action="append", metavar="NAME", help="a scalar of the summary (repeatable; "
+                    "default every one: peak_contact_force, final_penetration, peak_p_GAUGE, ...)")
+    sw.add_argument("--retry-failed", action="store_true", help="run the cases that failed before again")
+    sw.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    sw.set_defaults(func=cmd_sweep)
 
     mt = sub.add_parser("material", help="show a material's parameters and draw its curves")
     mt.add_argument("name", help="a preset name, or with --case the name of a material of that case")
