@@ -315,6 +315,33 @@ def cmd_sweep(args) -> int:
     return EXIT_FAILED if failed else 0
 
 
+def cmd_report(args) -> int:
+    """`soilshock report OUT`: the ground-shock table of an explosion run at its fixed gauges."""
+    from .groundshock import GroundShockError, ground_shock, table_text, write_report
+    from .io.dataset import RunFolderError
+
+    def number(name, text):
+        if text is None:
+            return None
+        try:
+            return float(text)
+        except ValueError:
+            raise InputError(f"{name} must be a number, got {text!r}") from None
+
+    try:
+        ds = ground_shock(args.output, arrival_fraction=number("--arrival-fraction", args.arrival_fraction) or 0.05,
+                          tnt_equivalence=number("--tnt-equivalence", args.tnt_equivalence),
+                          charge_mass=number("--charge-mass", args.charge_mass))
+    except (GroundShockError, RunFolderError) as exc:
+        raise InputError(str(exc)) from None
+    folder = Path(args.output).parent if Path(args.output).is_file() else Path(args.output)
+    paths = write_report(ds, Path(args.out) if args.out else folder)
+    if not args.quiet:
+        print(table_text(ds))
+        print(f"wrote {', '.join(str(p) for p in paths.values())}")
+    return 0
+
+
 def cmd_material(args) -> int:
     """Show a material (a preset, or a material of a case) and optionally draw its curves."""
     from .material_report import describe, plot_material
@@ -396,6 +423,19 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--retry-failed", action="store_true", help="run the cases that failed before again")
     sw.add_argument("--quiet", action="store_true", help="print nothing but errors")
     sw.set_defaults(func=cmd_sweep)
+
+    rp = sub.add_parser("report", help="ground-shock table of an explosion run: peak velocity and stress, arrival, "
+                        "positive phase, impulse against range and scaled range")
+    rp.add_argument("output", metavar="OUT", help="output folder of an explosion run with fixed gauges")
+    rp.add_argument("--arrival-fraction", metavar="F", help="arrival when the stress first reaches F of its peak "
+                    "(default 0.05)")
+    rp.add_argument("--tnt-equivalence", metavar="F", help="TNT equivalence of the charge, W = F m (default 1 for "
+                    "the TNT presets)")
+    rp.add_argument("--charge-mass", metavar="KG", help="the charge's mass instead of the case's (kg; kg/m for a "
+                    "line charge)")
+    rp.add_argument("--out", help="folder for ground_shock.csv/.nc/.png (default OUT)")
+    rp.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    rp.set_defaults(func=cmd_report)
 
     mt = sub.add_parser("material", help="show a material's parameters and draw its curves")
     mt.add_argument("name", help="a preset name, or with --case the name of a material of that case")

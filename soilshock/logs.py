@@ -39,6 +39,18 @@ log = logging.getLogger(LOGGER_NAME)
 _state: dict[str, Any] = {"level": logging.WARNING, "active": []}
 
 
+class _StderrHandler(logging.StreamHandler):
+    """A handler on whatever ``sys.stderr`` is when a message comes (a test or a notebook may swap it)."""
+
+    @property
+    def stream(self):
+        return sys.stderr
+
+    @stream.setter
+    def stream(self, value):  # StreamHandler.__init__ sets it; the property always follows sys.stderr
+        pass
+
+
 def configure(level: str | None) -> None:
     """Send the ``soilshock`` logger's messages at ``level`` and above to stderr.
 
@@ -54,7 +66,7 @@ def configure(level: str | None) -> None:
     _state["level"] = number
     for h in [h for h in log.handlers if getattr(h, "_soilshock_stderr", False)]:
         log.removeHandler(h)
-    handler = logging.StreamHandler(sys.stderr)
+    handler = _StderrHandler()
     handler.setLevel(number)
     handler.setFormatter(logging.Formatter("soilshock: %(levelname)s %(message)s"))
     handler._soilshock_stderr = True  # type: ignore[attr-defined]
@@ -192,11 +204,9 @@ def run_log(out_dir: str | Path, *, command: str = "run", case=None, argv: list[
         with installed:
             try:
                 yield rl
-            except KeyboardInterrupt:
-                log.warning("interrupted")
-                raise
             except BaseException as exc:
-                log.error("stopped by %s: %s", type(exc).__name__, exc)
+                # INFO, not ERROR: the caller reports the error itself (the command line on stderr)
+                log.info("stopped by %s: %s", type(exc).__name__, exc)
                 raise
             finally:
                 log.info("numba compile time %.3g s (0: every kernel from the cache)", rl.compile_time)
