@@ -46,6 +46,12 @@ GAUGE_2D = {"rho": ("kg/m^3", "density"), "u_x": ("m/s", "velocity along x"),
             "u_y": ("m/s", "velocity along y"), "p": ("Pa", "pressure"),
             "sigma_xx": ("Pa", "stress sigma_xx (tension positive)"), "sigma_yy": ("Pa", "stress sigma_yy"),
             "sigma_xy": ("Pa", "shear stress sigma_xy")}
+#: short names of the 1D quantities for plot labels (long_name); the description says more
+SHORT_NAMES = {"x": "x", "rho": "density", "u": "velocity u", "p": "pressure", "s": "deviator s_rr",
+               "sigma": "stress sigma_rr", "stt": "deviator s_thth", "rf": "face position",
+               "wf": "face velocity", "mid": "material index", "v": "tangential velocity",
+               "tau": "shear stress", "rho_star": "compaction memory rho*", "cons": "conserved quantities",
+               "un": "node velocity", "mass": "cell mass"}
 #: columns of the W array of a 1D snapshot that are not already profile columns
 _W_EXTRA = {"v": 2, "tau": 4, "rho_star": 5}
 _PROFILE = ("rho", "u", "p", "s", "sigma")
@@ -187,16 +193,16 @@ def read_snapshots(results: str | Path):
                                          _var_attrs(units_w[k] if k < len(units_w) else "",
                                                     {"v": "tangential velocity", "tau": "shear stress",
                                                      "rho_star": "compaction memory rho*, the largest density "
-                                                                 "reached"}[col]))
+                                                                 "reached"}[col], SHORT_NAMES[col]))
                     continue
                 if stack.ndim == 3:  # cons: (time, cell, conserved)
                     cols = str(_plain(a.get("columns", ""))).split(",")
                     coords.setdefault("conserved", ("conserved", cols))
-                    data[name] = (("time", "cell", "conserved"), stack, _var_attrs(units, desc))
+                    data[name] = (("time", "cell", "conserved"), stack, _var_attrs(units, desc, SHORT_NAMES.get(name)))
                     continue
                 n = stack.shape[1]
                 dim = "face" if n == groups[0]["x"].shape[0] + 1 else "cell"
-                entry = ((("time", dim)), stack, _var_attrs(units, desc))
+                entry = ((("time", dim)), stack, _var_attrs(units, desc, SHORT_NAMES.get(name)))
                 if name in ("x", "rf"):
                     coords[name] = entry
                 else:
@@ -204,11 +210,13 @@ def read_snapshots(results: str | Path):
         reference = None
         if "reference/exact" in f:
             g = f["reference/exact"]
-            ref_vars = {k: ("cell", np.asarray(g[k][()]), _var_attrs(str(_plain(g[k].attrs.get("units", ""))),
-                                                                      f"exact: {_plain(g[k].attrs.get('description', k))}"))
+            ref_vars = {k: ("cell", np.asarray(g[k][()]),
+                            _var_attrs(str(_plain(g[k].attrs.get("units", ""))),
+                                       f"exact solution: {_plain(g[k].attrs.get('description', k))}",
+                                       f"exact {SHORT_NAMES.get(k, k)}"))
                         for k in g if k != "x"}
             reference = xr.Dataset(ref_vars, coords={"x": ("cell", np.asarray(g["x"][()]),
-                                                          _var_attrs("m", "cell centre"))},
+                                                          _var_attrs("m", "cell centre", "x"))},
                                    attrs=_attrs(g.attrs))
     ds = xr.Dataset(data, coords=coords, attrs=_child_attrs(attrs, "snapshots of the 1D run (results.h5)"))
     if reference is not None:
@@ -377,7 +385,7 @@ def read_gauges(path: str | Path, case: dict | str | None = None):
         for k, g in enumerate(gauges):
             if f"{g}.{q}" in cols:
                 arr[k] = cols[f"{g}.{q}"]
-        data[q] = (("gauge", "time"), arr, _var_attrs(units, desc))
+        data[q] = (("gauge", "time"), arr, _var_attrs(units, desc, SHORT_NAMES.get(q, q.replace("_", " "))))
     lag = np.array([f"{g}.x" in cols for g in gauges], dtype=bool)
     axes = ("x", "y") if two_d else ("x",)
     pos0 = {}
