@@ -1,4 +1,4 @@
-"""Command line: ``soilshock run | restart | export | plot | validate | riemann``.
+"""Command line: ``soilshock run | restart | export | plot | sweep | report | validate | riemann``.
 
 Input errors (bad case files, bad options) print one clear message and exit
 with status 2, never a traceback; a simulation that goes bad prints the cell,
@@ -135,6 +135,7 @@ def _simulate(args, fn, **kw) -> int:
         res = fn(**kw)
         logs.note_result(res)
     except SimulationError as exc:
+        logs.note_failure(exc)
         print(f"soilshock {args.command}: simulation failed: {exc}", file=sys.stderr)
         folder = out.parent if out.suffix == ".h5" else out
         results = folder / RESULTS_NAME
@@ -486,7 +487,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         logs.configure(args.log_level)
         with logs.for_command(args, argv):
-            return args.func(args)
+            return logs.note_exit(args.func(args))
     except InputError as exc:
         print(f"soilshock {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT

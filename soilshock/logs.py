@@ -13,7 +13,10 @@ The run layer calls, per run::
         res = run_case(...)
         log.result(res)          # status, t, step, steps, wall and set-up time, cell-updates/s
 
-:func:`note_result` does the same for the log that is open (the command line's).
+(``run_log`` itself measures the numba compile time, with numba's event listener, and the total
+wall time, and logs an exception that leaves the block.)  :func:`note_result`,
+:func:`note_failure` and :func:`note_exit` log into the run.log that is open (the command
+line's, which catches the run's errors itself).
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 __all__ = ["LOGGER_NAME", "LOG_NAME", "LEVELS", "configure", "hoist_log_level", "progress_wanted", "run_log",
-           "RunLog", "note_result", "for_command"]
+           "RunLog", "note_result", "note_failure", "note_exit", "for_command"]
 
 LOGGER_NAME = "soilshock"
 LOG_NAME = "run.log"
@@ -222,6 +225,19 @@ def note_result(res) -> None:
     """Log a run's result into the run.log that is open (the command line's); no-op without one."""
     if _state["active"]:
         _state["active"][-1].result(res)
+
+
+def note_failure(exc: BaseException) -> None:
+    """Log why a run stopped (an error the caller handles itself) into the run.log that is open."""
+    if _state["active"]:
+        log.info("stopped by %s: %s", type(exc).__name__, exc)
+
+
+def note_exit(status: int) -> int:
+    """Log a command's exit status into the run.log that is open; returns it."""
+    if _state["active"]:
+        log.info("exit status %s", status)
+    return status
 
 
 def for_command(args, argv: list[str] | None = None):

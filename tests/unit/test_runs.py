@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 
 import h5py
 import numpy as np
@@ -43,6 +44,7 @@ def default_run(tmp_path_factory):
 
 def test_default_run_writes_results_gauges_and_figure(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)  # the bar is drawn on a terminal only
     assert main(["run"]) == 0  # ./soilshock-out, progress bar and summary
     out = tmp_path / "soilshock-out"
     cap = capsys.readouterr()
