@@ -1,4 +1,4 @@
-"""Command line: ``soilshock run | restart | export | plot | validate | riemann``.
+"""Command line: ``soilshock run | restart | export | plot | sweep | report | validate | riemann``.
 
 Input errors (bad case files, bad options) print one clear message and exit
 with status 2, never a traceback; a simulation that goes bad prints the cell,
@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import logs
 from .io.history import history_files
 
 EXIT_FAILED = 1       # the simulation went bad (SimulationError)
@@ -132,7 +133,9 @@ def _simulate(args, fn, **kw) -> int:
     out = Path(kw["out_dir"])
     try:
         res = fn(**kw)
+        logs.note_result(res)
     except SimulationError as exc:
+        logs.note_failure(exc)
         print(f"soilshock {args.command}: simulation failed: {exc}", file=sys.stderr)
         folder = out.parent if out.suffix == ".h5" else out
         results = folder / RESULTS_NAME
@@ -164,7 +167,7 @@ def cmd_run(args) -> int:
 
     case = _load_run_case(args.case, args.set)
     stop = _positive_int("--stop-after", args.stop_after)
-    return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=not args.quiet,
+    return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=logs.progress_wanted(args.quiet),
                      stop_after_steps=stop)
 
 
@@ -172,7 +175,8 @@ def cmd_restart(args) -> int:
     from .runner import restart
 
     stop = _positive_int("--stop-after", args.stop_after)
-    return _simulate(args, restart, out_dir=Path(args.output), progress=not args.quiet, stop_after_steps=stop)
+    return _simulate(args, restart, out_dir=Path(args.output), progress=logs.progress_wanted(args.quiet),
+                     stop_after_steps=stop)
 
 
 def _results(path: str) -> Path:
@@ -189,10 +193,30 @@ def _results(path: str) -> Path:
         raise InputError(str(exc)) from None
 
 
+def _export_netcdf(args) -> None:
+    """`soilshock export OUT --netcdf FILE.nc`: the whole run (1D or 2D) as one netCDF file."""
+    from .io.dataset import RunFolderError, open_run, write_netcdf
+
+    try:
+        tree = open_run(args.output)
+    except RunFolderError as exc:
+        raise InputError(str(exc)) from None
+    path = write_netcdf(tree, args.netcdf)
+    if not args.quiet:
+        print(f"wrote {path}: groups {', '.join(sorted(tree.children))} (open with soilshock.open or "
+              "xarray.open_datatree)")
+
+
 def cmd_export(args) -> int:
     from .io.hdf5 import nearest_snapshot
     from .io.profiles import write_profile_csv
 
+    if not (args.csv or args.netcdf):
+        raise InputError("give --csv FILE (a snapshot's columns) or --netcdf FILE.nc (the whole run), or both")
+    if args.netcdf:
+        _export_netcdf(args)
+        if not args.csv:
+            return 0
     results = _results(args.output)
     t = parse_time(args.time, allow_zero=True) if args.time else None
     snap = nearest_snapshot(results, t)
@@ -269,6 +293,56 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    """`soilshock sweep CASE --set KEY=V1,V2 ...`: the product of the values, in parallel, and a summary."""
+    from .sweeps import SweepInputError, run_sweep
+
+    workers = _positive_int("--workers", args.workers)
+    try:
+        ds = run_sweep(args.case, args.set, args.out, workers=workers, scheduler=args.scheduler,
+                       scalars=args.scalar or None, retry_failed=args.retry_failed, verbose=not args.quiet)
+    except SweepInputError as exc:
+        raise InputError(str(exc)) from None
+    except KeyboardInterrupt:
+        print(f"\nsoilshock sweep: interrupted; the finished cases are kept: run the same command again to "
+              f"resume ({args.out})", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    status = ds.status.values.ravel().tolist()
+    failed = [f for f, s in zip(ds.folder.values.ravel().tolist(), status) if s == "failed"]
+    if not args.quiet:
+        print(f"{len(status)} cases: {status.count('completed')} completed, {len(failed)} failed"
+              + (f" ({', '.join(failed)})" if failed else "") + f"; wrote {Path(args.out) / 'summary.csv'}, "
+              f"summary.nc, summary.png")
+    return EXIT_FAILED if failed else 0
+
+
+def cmd_report(args) -> int:
+    """`soilshock report OUT`: the ground-shock table of an explosion run at its fixed gauges."""
+    from .groundshock import GroundShockError, ground_shock, table_text, write_report
+    from .io.dataset import RunFolderError
+
+    def number(name, text):
+        if text is None:
+            return None
+        try:
+            return float(text)
+        except ValueError:
+            raise InputError(f"{name} must be a number, got {text!r}") from None
+
+    try:
+        ds = ground_shock(args.output, arrival_fraction=number("--arrival-fraction", args.arrival_fraction) or 0.05,
+                          tnt_equivalence=number("--tnt-equivalence", args.tnt_equivalence),
+                          charge_mass=number("--charge-mass", args.charge_mass))
+    except (GroundShockError, RunFolderError) as exc:
+        raise InputError(str(exc)) from None
+    folder = Path(args.output).parent if Path(args.output).is_file() else Path(args.output)
+    paths = write_report(ds, Path(args.out) if args.out else folder)
+    if not args.quiet:
+        print(table_text(ds))
+        print(f"wrote {', '.join(str(p) for p in paths.values())}")
+    return 0
+
+
 def cmd_material(args) -> int:
     """Show a material (a preset, or a material of a case) and optionally draw its curves."""
     from .material_report import describe, plot_material
@@ -296,6 +370,8 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__
 
     p.add_argument("--version", action="version", version=f"soilshock {__version__}")
+    p.add_argument("--log-level", default="warning", help="messages on stderr from this level: debug, info, "
+                   "warning (default), error; a run also writes them to OUT/run.log (INFO or DEBUG)")
     sub = p.add_subparsers(dest="command", required=True)
 
     def add_set(sp):
@@ -321,7 +397,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("output", metavar="OUT", help="output folder of a run (or its results.h5)")
     e.add_argument("--time", help="time of the snapshot (the nearest one is taken), units allowed (1ms); "
                    "default: the last")
-    e.add_argument("--csv", required=True, help="CSV file to write")
+    e.add_argument("--csv", help="CSV file to write")
+    e.add_argument("--netcdf", metavar="FILE.nc", help="write the whole run (snapshots or fields, history, "
+                   "gauges, the resolved case) as netCDF-4 groups, as soilshock.open reads it")
     e.add_argument("--quiet", action="store_true", help="print nothing but errors")
     e.set_defaults(func=cmd_export)
 
@@ -331,6 +409,34 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--time", help="draw only the snapshot nearest to this time (units allowed)")
     pl.add_argument("--quiet", action="store_true", help="print nothing but errors")
     pl.set_defaults(func=cmd_plot)
+
+    sw = sub.add_parser("sweep", help="run a case over lists and products of values, in parallel, with a summary")
+    sw.add_argument("case", nargs="?", help="case file (TOML); omitted: the embedded Table 1 case")
+    sw.add_argument("--set", action="append", default=[], metavar="KEY.PATH=V1,V2,...",
+                    help="values of a key, comma-separated (one value: a fixed override); repeatable, the "
+                    "cases are the product of the lists")
+    sw.add_argument("--out", default="soilshock-sweep", help="sweep folder (default ./soilshock-sweep)")
+    sw.add_argument("--workers", metavar="N", help="local worker processes (default: the number of cores)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler (tcp://host:8786) "
+                    "instead; needs soilshock[sweep]")
+    sw.add_argument("--scalar", action="append", metavar="NAME", help="a scalar of the summary (repeatable; "
+                    "default every one: peak_contact_force, final_penetration, peak_p_GAUGE, ...)")
+    sw.add_argument("--retry-failed", action="store_true", help="run the cases that failed before again")
+    sw.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    sw.set_defaults(func=cmd_sweep)
+
+    rp = sub.add_parser("report", help="ground-shock table of an explosion run: peak velocity and stress, arrival, "
+                        "positive phase, impulse against range and scaled range")
+    rp.add_argument("output", metavar="OUT", help="output folder of an explosion run with fixed gauges")
+    rp.add_argument("--arrival-fraction", metavar="F", help="arrival when the stress first reaches F of its peak "
+                    "(default 0.05)")
+    rp.add_argument("--tnt-equivalence", metavar="F", help="TNT equivalence of the charge, W = F m (default 1 for "
+                    "the TNT presets)")
+    rp.add_argument("--charge-mass", metavar="KG", help="the charge's mass instead of the case's (kg; kg/m for a "
+                    "line charge)")
+    rp.add_argument("--out", help="folder for ground_shock.csv/.nc/.png (default OUT)")
+    rp.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    rp.set_defaults(func=cmd_report)
 
     mt = sub.add_parser("material", help="show a material's parameters and draw its curves")
     mt.add_argument("name", help="a preset name, or with --case the name of a material of that case")
@@ -376,9 +482,12 @@ def _join_values(argv: list[str]) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(_join_values(list(sys.argv[1:] if argv is None else argv)))
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(_join_values(logs.hoist_log_level(argv)))
     try:
-        return args.func(args)
+        logs.configure(args.log_level)
+        with logs.for_command(args, argv):
+            return logs.note_exit(args.func(args))
     except InputError as exc:
         print(f"soilshock {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
