@@ -3,8 +3,8 @@
 Input errors (bad case files, bad options) print one clear message and exit
 with status 2, never a traceback; a simulation that goes bad prints the cell,
 the step and the time and exits with status 1 (its output so far stays
-readable).  The commands are thin layers on :mod:`soilshock.runner` and
-:mod:`soilshock.io`.
+readable).  The commands are thin layers on :mod:`soilshock.run` (one run
+controller for every problem type) and :mod:`soilshock.io`.
 """
 
 from __future__ import annotations
@@ -123,11 +123,11 @@ def _positive_int(name: str, value) -> int | None:
 
 
 def _simulate(args, fn, **kw) -> int:
-    """Call the runner; a run that goes bad is exit status 1 with one message."""
+    """Call the run controller; a run that goes bad is exit status 1 with one message."""
     from .io.case import CaseError
     from .io.checkpoint import CheckpointError
     from .io.hdf5 import RESULTS_NAME, snapshot_index
-    from .solver.run1d import SimulationError
+    from .solver import SimulationError
 
     out = Path(kw["out_dir"])
     try:
@@ -160,7 +160,7 @@ def _simulate(args, fn, **kw) -> int:
 
 
 def cmd_run(args) -> int:
-    from .runner import run_case
+    from .run import run_case
 
     case = _load_run_case(args.case, args.set)
     stop = _positive_int("--stop-after", args.stop_after)
@@ -169,7 +169,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_restart(args) -> int:
-    from .runner import restart
+    from .run import restart
 
     stop = _positive_int("--stop-after", args.stop_after)
     return _simulate(args, restart, out_dir=Path(args.output), progress=not args.quiet, stop_after_steps=stop)

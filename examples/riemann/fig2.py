@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from soilshock.io.case import load_case
+from soilshock.io.case import end_time, load_case
 from soilshock.plot import plot_profiles
-from soilshock.problems.setup1d import end_time, simulation_from_case
+from soilshock.problems.registry import simulation_from_case
 from soilshock.riemann import solve
 
 HERE = Path(__file__).resolve().parent

@@ -1,7 +1,8 @@
 """The history CSVs of 2D runs: '#' lines saying what the run was, then one row per step (SI).
 
-``forces.csv`` of a rod impact, ``history.csv`` of a grid (soilshock.runner2d
-writes them; docs/outputs.md lists their columns).  Numbers are written with
+``forces.csv`` of a rod impact, ``history.csv`` of a grid (the History tracker
+of :mod:`soilshock.run.trackers` writes them with the rows of the problem's
+recorder; docs/outputs.md lists their columns).  Numbers are written with
 ``repr``, so a value read back is the float that was computed.  No numerical
 modules are imported here: the command line reads these files to tell a 2D
 run's folder.

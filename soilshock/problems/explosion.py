@@ -15,10 +15,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..io.case import Case, LayersProblem
+from ..io.case import Case, end_time
 from ..riemann import state as Q
 from ..solver import godunov1d as G
-from .setup1d import end_time, simulation_from_case
+from .layers import LayersProblem
+from .registry import simulation_from_case
 
 #: a soil cell belongs to the disturbed region once its pressure exceeds this
 FRONT_PRESSURE = 1e5  # Pa

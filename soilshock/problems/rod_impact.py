@@ -16,21 +16,37 @@ once the rod has penetrated about four cells.
 Recorded every step: the contact force on the rod's end, the force across
 the rod five diameters from its end (the paper's "inverse experiment"
 reading), and the penetration on the axis.
+
+This module is also the problem type ``rod_impact`` of case files: its
+``[problem]`` table (:class:`RodImpactProblem`), its checks, the set-up from
+a case (:func:`rod_impact_from_case`, :func:`rod_impact_simulation`) and its
+outputs (fields snapshots, gauges, ``forces.csv`` by :class:`RodForces` and
+``forces.png``).  The solver is imported when a simulation is built, not
+with this module (validating a case imports it).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
+from pydantic import Field, model_validator
 
+from ..io.history import FORCES_NAME, read_history
+from ..io.sections import NO_VALUE, Length, MaterialRef, Section, Time, Velocity, err, raise_errors
 from ..materials import preset
 from ..materials.model import Material
-from ..riemann import SideState
-from ..solver import godunov2d as G2
-from ..solver.run1d import Boundary, SimulationError
-from ..solver.run2d import Region2D, Simulation2D
+from .registry import ProblemType
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..io.case import Case
+    from ..solver import Simulation2D
+
+#: the columns of forces.csv
+FORCE_COLUMNS = ("t [s]", "contact force [N]", "section force [N]", "penetration [m]")
 
 
 @dataclass
@@ -70,11 +86,14 @@ class ForceHistory:
     section: list[float] = field(default_factory=list)   # force across the rod five diameters from its end [N]
     penetration: list[float] = field(default_factory=list)  # displacement of the contact on the axis [m]
     stopped: str | None = None   # why the run ended before t_end (the SimulationError's message), if it did
-    simulation: Simulation2D | None = field(default=None, repr=False)   # the run, as it ended
+    simulation: "Simulation2D | None" = field(default=None, repr=False)   # the run, as it ended
 
 
-def rod_impact_simulation(case: RodImpact) -> Simulation2D:
+def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
     """The Simulation2D of the problem (x: the axis, y: the radius)."""
+    from ..riemann import SideState
+    from ..solver import Boundary, Region2D, Simulation2D
+
     steel, sand = case.materials()
     if case.rear not in ("transmitting", "free"):
         raise ValueError(f"rear must be 'transmitting' or 'free', got {case.rear!r}")
@@ -101,14 +120,18 @@ def rod_impact_simulation(case: RodImpact) -> Simulation2D:
                         slide_y=ny_rod * h if case.slide else None)
 
 
-def contact_force(sim: Simulation2D) -> float:
+def contact_force(sim: "Simulation2D") -> float:
     """Force of the sand on the rod's end face, 2 pi sum(-Sigma A) over the contact faces [N]."""
+    from ..solver import godunov2d as G2
+
     inter = sim.CI == G2.FACE_INTERFACE
     return float(2.0 * math.pi * np.sum(-sim.FI[:, :, G2.F_SIGMA][inter] * sim.FI[:, :, G2.F_AREA][inter]))
 
 
-def section_force(sim: Simulation2D, x: float, rod: str = "steel") -> float:
+def section_force(sim: "Simulation2D", x: float, rod: str = "steel") -> float:
     """Compressive force across the cells of material ``rod`` whose column holds x: 2 pi sum(-sigma_xx y dy) [N]."""
+    from ..solver import godunov2d as G2
+
     steel_id = next(k for k, m in enumerate(sim.materials) if m.name == rod)
     xc, _ = sim.centres()
     col = int(np.argmin(np.abs(xc[:, 0] - x)))
@@ -145,22 +168,184 @@ def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistor
     edge after about four cells of penetration) ends early: the history
     keeps what was recorded and ``stopped`` says why, with the step and time.
     """
+    from ..solver import SimulationError
+
     sim = rod_impact_simulation(case)
     hist = ForceHistory(simulation=sim)
     try:
         sim.run(t_end, on_step=force_recorder(case, hist, every))
-    except SimulationError as err:
-        hist.stopped = str(err)
+    except SimulationError as failure:
+        hist.stopped = str(failure)
     return hist
 
 
-def rod_impact_from_case(case) -> RodImpact:
-    """The RodImpact of a validated case whose problem is ``rod_impact`` (soilshock.io.case)."""
+def rod_impact_from_case(case: "Case") -> RodImpact:
+    """The RodImpact of a validated case whose problem is ``rod_impact``."""
     prob = case.problem
     return RodImpact(velocity=prob.velocity, rod_radius=prob.rod_radius, rod_length=prob.rod_length,
                      sand_depth=prob.soil_depth, sand_radius=prob.soil_radius, cell=prob.cell,
                      predictor=case.solver.predictor, cfl=0.5 if case.solver.cfl is None else case.solver.cfl,
                      adaptive_tolerance=case.solver.adaptive_tolerance,
                      section=prob.section, slide=prob.slide_line, rear=prob.rear,
-                     rod_material=case.problem_material("rod"),
-                     sand_material=case.problem_material("soil"))
+                     rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
+                     sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
+
+
+# --------------------------------------------------------------------------
+# the problem type of case files
+# --------------------------------------------------------------------------
+class RodImpactProblem(Section):
+    """A flat-ended rod striking a soil half-space head on, axisymmetric 2D (the paper's Fig. 4).
+
+    The rod (x < 0, r < rod_radius) moves at ``velocity`` into the soil
+    (x > 0) at rest; beside the rod is void.  One structured grid of square
+    cells of side ``cell``; the contact is a Lagrangian interface, the rod's
+    side and rear and the soil's surface are free surfaces, the soil's far
+    sides transmitting (docs/models.md, section 15).  Recorded every step:
+    the contact force on the rod's end, the force across the rod at
+    ``section`` from its end, the penetration on the axis.
+    """
+
+    type: Literal["rod_impact"] = Field(..., description="problem type")
+    rod_material: MaterialRef = Field("steel", description="material of the rod: a name defined in [materials], a "
+                                      "preset name, or an inline material table", json_schema_extra={"kind": "material"})
+    soil_material: MaterialRef = Field("sand", description="material of the soil: a name defined in [materials], a "
+                                       "preset name, or an inline material table",
+                                       json_schema_extra={"kind": "material"})
+    velocity: Velocity = Field(200.0, gt=0, description="impact velocity (the paper gives none)")
+    rod_radius: Length = Field(0.010, gt=0, description="rod radius (the paper: 20 mm diameter)")
+    rod_length: Length = Field(0.400, gt=0, description="modelled length of the rod (the paper's is 1 m; the "
+                               "reflection from a free rear reaches the end after 2 L / c, 158 us in steel)")
+    rear: Literal["free", "transmitting"] = Field("free", description="the modelled rod's rear: its free end, or "
+                                                  "transmitting (the rod goes on; in 2D about 10 % of a bar wave "
+                                                  "comes back from it)")
+    slide_line: bool = Field(True, strict=True, description="a slide line along the rod's radius (free slip of "
+                             "rod on soil, soil flowing across it ahead of the rod), so the rod can penetrate; "
+                             "without it the grid folds at the rod's edge after about four cells")
+    soil_depth: Length = Field(0.060, gt=0, description="depth of the soil along the axis")
+    soil_radius: Length = Field(0.040, gt=0, description="radius of the soil")
+    cell: Length = Field(1e-3, gt=0, description="cell size (square cells)")
+    section: Length | None = Field(None, gt=0, description="distance from the rod's end of the section whose "
+                                   "force is recorded (default five diameters, the paper's)")
+    time: Time = Field(25e-6, gt=0, description="end time of the run")
+
+    @model_validator(mode="after")
+    def _check(self):
+        h = self.cell
+        errors = []
+        if round(self.rod_radius / h) < 2:
+            errors.append(err(("cell",), f"must give the rod at least 2 cells across its radius "
+                               f"({self.rod_radius:g} m)", h))
+        if round(self.soil_radius / h) <= round(self.rod_radius / h):
+            errors.append(err(("soil_radius",), f"must exceed the rod radius ({self.rod_radius:g} m) by a cell "
+                               f"({h:g} m) at least", self.soil_radius))
+        for name in ("rod_length", "soil_depth"):
+            if round(getattr(self, name) / h) < 2:
+                errors.append(err((name,), f"must hold at least 2 cells of {h:g} m", getattr(self, name)))
+        if not self.section_distance <= self.rod_length - 2 * h:
+            errors.append(err(("section",), f"{self.section_distance:g} m from the rod's end must lie inside the "
+                               f"modelled rod, two cells from its rear at least (rod_length {self.rod_length:g} m)",
+                               self.section if self.section is not None else "five diameters (the default)"))
+        if errors:
+            raise_errors(errors)
+        return self
+
+    @property
+    def section_distance(self) -> float:
+        return 10.0 * self.rod_radius if self.section is None else self.section
+
+
+def check(case: "Case", errors: list) -> None:
+    """Two different materials; Godunov's first-order scheme; no grid, motion or sides of [solver], [boundaries]."""
+    prob: RodImpactProblem = case.problem
+    mats = [case.resolve_material(getattr(prob, f"{role}_material"), ("problem", f"{role}_material"), errors)
+            for role in ("rod", "soil")]
+    if all(m is not None for m in mats) and mats[0].name == mats[1].name:
+        errors.append(err(("problem", "soil_material"), f"must be another material than the rod's "
+                          f"({mats[0].name!r}: the forces are read by material)", prob.soil_material))
+    solver = case.solver
+    if solver.scheme != "godunov":
+        errors.append(err(("solver", "scheme"), "a rod_impact problem runs with the godunov scheme only",
+                          solver.scheme))
+    # (compared with the defaults, not with what was set: a resolved case lists every key)
+    for key in ("cells", "motion"):
+        if getattr(solver, key) != type(solver).model_fields[key].default:
+            errors.append(err(("solver", key), "not used by a rod_impact problem (its grid is set by "
+                              "problem.cell, its nodes follow the surfaces)", getattr(solver, key)))
+    default_ends = type(case.boundaries)()
+    for key in ("left", "right", "bottom", "top"):
+        if getattr(case.boundaries, key) != getattr(default_ends, key):
+            errors.append(err(("boundaries", key), "not used by a rod_impact problem (the rod's sides "
+                              "are free, the soil's far sides transmitting)", NO_VALUE))
+    if solver.order != 1:
+        errors.append(err(("solver", "order"), "the 2D scheme is first order (order = 1)", solver.order))
+
+
+def build(case: "Case") -> "Simulation2D":
+    """The Simulation2D of a rod_impact case at t = 0."""
+    return rod_impact_simulation(rod_impact_from_case(case))
+
+
+class RodForces:
+    """forces.csv of a rod impact: the contact and section forces and the penetration, a row per step
+    (the recorder of a :class:`soilshock.run.trackers.History`)."""
+
+    file_name = FORCES_NAME
+    columns = FORCE_COLUMNS
+
+    def __init__(self, problem: RodImpact):
+        self.problem = problem
+        self.hist = ForceHistory()
+        self.record = force_recorder(problem, self.hist)
+
+    @property
+    def rows(self) -> dict[str, list]:
+        h = self.hist
+        return {"t": h.t, "contact": h.contact, "section": h.section, "penetration": h.penetration}
+
+    def header(self) -> dict:
+        pb = self.problem
+        return {"velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
+                "section [m from the rod's end]": pb.section_distance}
+
+    def notes(self) -> list[str]:
+        from ..run.trackers import format_time
+
+        h = self.hist
+        if not h.contact:
+            return []
+        k = max(range(len(h.contact)), key=lambda i: h.contact[i])
+        return [f"contact force: first {h.contact[0] / 1e3:.4g} kN, largest {h.contact[k] / 1e3:.4g} kN at "
+                f"{format_time(h.t[k])}, last {h.contact[-1] / 1e3:.4g} kN; penetration "
+                f"{h.penetration[-1] * 1e3:.3g} mm"]
+
+    def plot(self, path: Path, title: str) -> Path:
+        return plot_forces(path, self.hist, title, self.problem.section_distance * 1e3)
+
+
+def read_forces(path: str | Path) -> dict[str, list[float]]:
+    """The columns of a rod impact's forces.csv by short name (t, contact, section, penetration)."""
+    cols = read_history(path)
+    return dict(zip(("t", "contact", "section", "penetration"), (cols[c] for c in FORCE_COLUMNS)))
+
+
+def plot_forces(path: Path, hist: ForceHistory, title: str, section_mm: float) -> Path:
+    """The contact force and the section force against time."""
+    from ..plot import plot_force_histories
+
+    return plot_force_histories(path, hist.t, [("contact, rod's end", hist.contact, {"color": "k", "ls": "-"}),
+                                               (f"section {section_mm:g} mm up the rod", hist.section,
+                                                {"color": "k", "ls": "-."})], title)
+
+
+def outputs(case: "Case") -> list:
+    """fields_NNNN.h5/.xmf, forces.csv, gauges.csv and forces.png."""
+    from ..io.gauges import Sampler2D
+    from ..run.trackers import FieldsSnapshots, Gauges, History, HistoryFigure
+
+    history = History(RodForces(rod_impact_from_case(case)))
+    return [FieldsSnapshots(), history, Gauges(Sampler2D()), HistoryFigure(history)]
+
+
+PROBLEM_TYPE = ProblemType(name="rod_impact", schema=RodImpactProblem, dimension=2, build=build, outputs=outputs,
+                           check=check, order=30)

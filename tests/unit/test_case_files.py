@@ -489,7 +489,8 @@ def test_docs_are_generated_from_the_schema():
 
 def test_docs_cover_every_key_and_preset():
     text = schema_doc.render()
-    from soilshock.io.case import RiemannOptions, RiemannProblem, StateSpec
+    from soilshock.io.case import RiemannOptions, StateSpec
+    from soilshock.problems.riemann import RiemannProblem
     for model in (Case, RiemannProblem, StateSpec, RiemannOptions, MaterialSpec):
         for name in model.model_fields:
             assert f"| `{name}` |" in text, name

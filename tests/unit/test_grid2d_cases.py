@@ -13,9 +13,9 @@ from soilshock.cli import main
 from soilshock.io.case import CaseError, load_case
 from soilshock.materials import preset
 from soilshock.riemann import SideState
-from soilshock.runner import run_case
 from soilshock.io.history import read_history
-from soilshock.runner2d import GRID_COLUMNS
+from soilshock.problems.grid2d import GRID_COLUMNS
+from soilshock.run import run_case
 from soilshock.solver.run1d import Boundary
 from soilshock.solver.run2d import Region2D, Simulation2D
 

@@ -16,8 +16,8 @@ from soilshock.io.checkpoint import read_checkpoint, write_checkpoint
 from soilshock.io.gauges import GAUGE_QUANTITIES, read_gauges_csv
 from soilshock.io.hdf5 import nearest_snapshot, read_case_dict, read_meta, read_snapshot, snapshot_index
 from soilshock.io.profiles import PROFILE_COLUMNS, read_profile_csv
-from soilshock.problems.setup1d import simulation_from_case
-from soilshock.runner import restart, run_case, snapshot_plan
+from soilshock.problems.registry import simulation_from_case
+from soilshock.run import restart, run_case, snapshot_plan
 
 U_CONTACT = 70.804  # Table 1 plateau (seed-notes' corrected values)
 
@@ -223,7 +223,11 @@ def _same_outputs(a, b):
             va = sa.profile.get(k, sa.arrays.get(k))
             vb = sb.profile.get(k, sb.arrays.get(k))
             assert np.array_equal(va, vb), (name, k)
-    assert (a / "gauges.csv").read_bytes() == (b / "gauges.csv").read_bytes()
+    ga, gb = (a / "gauges.csv").read_bytes(), (b / "gauges.csv").read_bytes()
+    # the '#' lines hold the resolved case, which differs where a test changes the checkpoint settings
+    assert ga.split(b"\nt,", 1)[1] == gb.split(b"\nt,", 1)[1]
+    if read_case_dict(a) == read_case_dict(b):
+        assert ga == gb
 
 
 #: Lagrangian faces: the face velocities of the last step matter for the next step's dt

@@ -10,9 +10,8 @@ import pytest
 
 from soilshock.cli import main
 from soilshock.io.case import CaseError, load_case
-from soilshock.problems.rod_impact import RodImpact, run_rod_impact
-from soilshock.runner import run_case
-from soilshock.runner2d import FORCE_COLUMNS, read_forces
+from soilshock.problems.rod_impact import FORCE_COLUMNS, RodImpact, read_forces, run_rod_impact
+from soilshock.run import run_case
 from soilshock.solver.run1d import SimulationError
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -338,7 +338,7 @@ def test_linear_viscosity_comes_from_the_case_file():
     from pathlib import Path
 
     from soilshock.io.case import load_case
-    from soilshock.problems.setup1d import simulation_from_case
+    from soilshock.problems.registry import simulation_from_case
 
     case = load_case(Path(__file__).resolve().parents[2] / "examples" / "riemann" / "table1.toml",
                      ["solver.scheme=cross", "solver.viscosity=2", "solver.linear_viscosity=0.1", "solver.cells=50"])

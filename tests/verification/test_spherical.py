@@ -85,7 +85,7 @@ def _sand_case(overrides=()):
 
 def test_explosion_conserves_mass_to_round_off():
     case = _sand_case(["solver.predictor=linearized", "boundaries.right=wall"])
-    from soilshock.problems.setup1d import simulation_from_case
+    from soilshock.problems.registry import simulation_from_case
 
     sim = simulation_from_case(case)
     m0 = sim.totals()[0]

@@ -1,0 +1,13 @@
+"""Running a case: one controller for every problem type and dimension, its outputs as plug-ins.
+
+``run_case(case, out_dir, ...)`` runs a case from its start, ``restart(out_dir, ...)``
+continues it from its checkpoint; both return a :class:`RunResult`.  The loop is
+:mod:`soilshock.run.controller`, the outputs (snapshots, gauges, histories,
+checkpoints, the progress bar, the figures) are the trackers of
+:mod:`soilshock.run.trackers`; ``docs/architecture-run.md`` describes both.
+"""
+
+from .controller import RunResult, restart, run_case, snapshot_plan
+from .trackers import format_time
+
+__all__ = ["RunResult", "format_time", "restart", "run_case", "snapshot_plan"]

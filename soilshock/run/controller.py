@@ -1,0 +1,423 @@
+"""The run controller: one loop for every problem type and dimension, fresh runs and restarts alike.
+
+Pipeline::
+
+    Case --registry: problem_type(case).build--> simulation (1D or 2D) at t = 0
+         --sim.run(t_end, stop_times, on_step, max_steps)--> every step: each tracker's step(sim)
+                                                             (the problem's outputs, the progress bar,
+                                                             the checkpoints, then the callbacks)
+
+A run is one :class:`Run`: its case, output folder, simulation and
+trackers (:mod:`soilshock.run.trackers`): the outputs its problem type
+declares (``ProblemType.outputs``), then :class:`~soilshock.run.trackers.Progress`
+and :class:`~soilshock.run.trackers.Checkpoints`.  A fresh run (:func:`run_case`)
+removes the files of its trackers, then starts each; a restart
+(:func:`restart`) rebuilds the simulation from the case stored in the
+checkpoint, restores every array and resumes each tracker from its state
+in the checkpoint's bookkeeping -- then both step through the same
+:meth:`Run.execute` and end in the same :meth:`Run.finish`, so a restarted
+run is the uninterrupted one bit for bit.
+
+The simulation lands exactly on every snapshot time (``stop_times``); the
+end is reached when ``sim.t >= t_end (1 - 1e-14)``.  A run that goes bad
+raises :class:`~soilshock.solver.SimulationError` (naming the cell, the step
+and the time) after every tracker has recorded the failure (results.h5
+``status = "failed"``, a 2D run's history and last fields), and an
+interruption (Ctrl-C, an exception from a callback) is recorded the same
+way as ``interrupted``; what was written before stays readable.
+
+>>> from soilshock.problems.table1 import default_case
+>>> from soilshock.run import run_case
+>>> res = run_case(default_case(["solver.cells=200"]), "out", progress=False)  # doctest: +SKIP
+>>> res.status, res.step, res.paths["results"]  # doctest: +SKIP
+('completed', 146, PosixPath('out/results.h5'))
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from .. import __version__
+from ..io.case import Case, end_time, load_case
+from ..io.checkpoint import CHECKPOINT_NAME, CheckpointError, read_checkpoint, restore_simulation, write_checkpoint
+from ..io.hdf5 import case_json, now_iso
+from ..problems.registry import problem_type
+from ..solver import SimulationError
+from .trackers import TIME_RTOL, Checkpoints, Progress, RunEnd, Tracker, format_time
+
+__all__ = ["Run", "RunResult", "run_case", "restart", "snapshot_plan", "format_time", "explain_failure"]
+
+
+def snapshot_plan(case: Case, t_end: float | None = None) -> list[float]:
+    """Sorted snapshot times: output.times, output.snapshots evenly spaced ones, and the end.
+
+    Times closer than 1e-12 of the end time are merged (the earlier value is
+    kept unless one of them is the end).  Raises ValueError for a time outside
+    [0, end] (validation refuses such a case already: ``Case`` checks).
+    """
+    t_end = end_time(case) if t_end is None else t_end
+    out = case.output
+    bad = [t for t in out.times if not (0 <= t <= t_end * (1 + 1e-12))]
+    if bad:
+        raise ValueError(f"output.times: {', '.join(format_time(t) for t in bad)} outside the run "
+                         f"(0 .. {format_time(t_end)}; the end is solver.end_time or problem.time)")
+    times = [min(float(t), t_end) for t in out.times]
+    n = out.snapshots
+    times += [t_end * k / n for k in range(1, n)] if n > 1 else []
+    merged: list[float] = []
+    for t in sorted(times):
+        if merged and t - merged[-1] <= 1e-12 * t_end:
+            continue
+        merged.append(t)
+    merged = [t for t in merged if t_end - t > 1e-12 * t_end] + [t_end]
+    return merged
+
+
+@dataclass
+class RunResult:
+    """What a run did: the final simulation, files written, timings."""
+
+    case: Case
+    simulation: Any
+    out_dir: Path
+    paths: dict[str, Path]
+    status: str                      # "completed" | "stopped" (failures raise SimulationError)
+    t: float
+    t_end: float
+    step: int
+    steps: int                       # steps taken by this call
+    wall_time: float                 # seconds spent stepping (with the output plugins), this call
+    setup_time: float                # seconds to build (or restore) the simulation
+    snapshot_times: list[float]      # times of every snapshot written (results.h5, or the fields files)
+    errors: dict[str, float] | None = None   # L1 error against the exact solution (Riemann problems)
+    restarted_from: int | None = None        # step of the checkpoint this call started from
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def cell_updates_per_second(self) -> float:
+        return self.simulation.cells * self.steps / self.wall_time if self.wall_time > 0 else math.nan
+
+    @property
+    def completed(self) -> bool:
+        return self.status == "completed"
+
+    def summary(self) -> str:
+        case, sim = self.case, self.simulation
+        opts = case.solver
+        what = f"{opts.scheme}" + (f", {opts.predictor} predictor" if opts.scheme == "godunov" else "")
+        lines = [f"{case.title}: {what}, {sim.cells} cells, {getattr(sim, 'geometry', 'planar')}"]
+        if self.restarted_from is not None:
+            lines.append(f"  restarted from the checkpoint at step {self.restarted_from}")
+        state = ("completed at" if self.completed else "stopped at")
+        if self.steps == 0 and self.restarted_from is not None:
+            lines += [f"  note: {n}" for n in self.notes]
+            return "\n".join(lines)
+        lines.append(f"  {state} t = {format_time(self.t)} (end {format_time(self.t_end)}), step {self.step}: "
+                     f"{self.steps} steps in {self.wall_time:.3g} s (set-up {self.setup_time:.3g} s), "
+                     f"{self.cell_updates_per_second:.3g} cell-updates/s")
+        if self.errors:
+            lines.append(f"  L1 error against the exact solution (mean |error| over the cells): "
+                         f"u {self.errors['u']:.4g} m/s, sigma {self.errors['sigma'] * 1e-6:.4g} MPa")
+        lines += [f"  note: {n}" for n in self.notes]
+        files = []
+        for key, p in self.paths.items():
+            if key == "results":
+                k = len(self.snapshot_times)
+                files.append(f"{p} ({k} snapshot{'s' if k != 1 else ''})")
+            else:
+                files.append(str(p))
+        lines.append("  wrote " + ", ".join(files))
+        return "\n".join(lines)
+
+
+def _limiting_cell(sim) -> tuple[int, float] | None:
+    """The cell of a 1D run that sets the CFL step (index, centre), for messages; None if unknown."""
+    try:
+        from ..materials.eos import pressure_c2
+        from ..materials.strength import longitudinal_speed2
+        from ..riemann import state as Q
+
+        w = getattr(sim, "wf", None)
+        if w is None:
+            w = getattr(sim, "u")  # node velocities of a Lagrangian grid
+        best, cell = math.inf, -1
+        for i in range(sim.cells):
+            mat = sim.mats[sim.mid[i]]
+            rho = float(sim.W[i, Q.RHO])
+            c2 = pressure_c2(mat, rho, float(sim.W[i, Q.RHO_STAR]))[1]
+            a = math.sqrt(max(longitudinal_speed2(mat, rho, c2), 0.0))
+            u = float(sim.W[i, Q.U])
+            v = max(abs(u - w[i]), abs(u - w[i + 1]))
+            d = (sim.rf[i + 1] - sim.rf[i]) / (v + a) if v + a > 0 else math.inf
+            if not d >= best:  # NaN also ends up here
+                best, cell = d, i
+                if math.isnan(d):
+                    break
+        return (cell, 0.5 * (sim.rf[cell] + sim.rf[cell + 1])) if cell >= 0 else None
+    except Exception:  # a diagnostic must never hide the error it explains
+        return None
+
+
+def explain_failure(sim, exc: SimulationError) -> SimulationError:
+    """``exc`` with the cell that limits the step added when it names none (1D runs; 2D errors name theirs)."""
+    if exc.index >= 0 or getattr(sim, "rf", None) is None:
+        return exc
+    where = _limiting_cell(sim)
+    if where is None:
+        return exc
+    cell, r = where
+    return SimulationError(f"{exc}; the step is limited by cell {cell} (r = {r:.6g} m)",
+                           step=exc.step, time=exc.time, index=cell)
+
+
+class Run:
+    """One invocation of a run (fresh or restarted): its case, folder, simulation and trackers.
+
+    The trackers read what they need from here (see :mod:`soilshock.run.trackers`):
+    ``case``, ``out``, ``sim``, ``t_end``, ``times``, ``case_text``,
+    ``created``, ``restarts``, ``figure``, :meth:`wall_time`, and write a
+    checkpoint with :meth:`checkpoint`.
+    """
+
+    def __init__(self, case: Case, out_dir: Path, sim, *, progress: bool = True, figure: bool = True,
+                 callbacks: Sequence[Callable] = ()):
+        self.case = case
+        self.out = Path(out_dir)
+        self.sim = sim
+        self.problem = problem_type(case)
+        self.case_text = case_json(case)
+        self.t_end = end_time(case)
+        self.times = snapshot_plan(case, self.t_end)
+        self.figure = figure
+        self.callbacks = list(callbacks)
+        self.created = now_iso()
+        self.restarts = 0
+        self.wall_before = 0.0   # wall time of earlier invocations
+        self._w0: float | None = None
+        self._wall: float | None = None
+        self.limit = case.solver.max_steps
+        out = case.output
+        self.checkpoints = Checkpoints(out.checkpoint_every_steps, out.checkpoint_every_seconds)
+        self.trackers: list[Tracker] = list(self.problem.outputs(case)) + [Progress(progress), self.checkpoints]
+        names = [t.name for t in self.trackers if t.name]
+        if len(set(names)) != len(names):
+            raise ValueError(f"problem type {self.problem.name!r}: two outputs keep their state under one name "
+                             f"({', '.join(names)})")
+
+    # ---- bookkeeping ----
+    def wall_time(self) -> float:
+        """Seconds of stepping so far, over every invocation of the run."""
+        if self._wall is not None:
+            return self.wall_before + self._wall
+        return self.wall_before + (time.perf_counter() - self._w0 if self._w0 is not None else 0.0)
+
+    def snapshot_times(self) -> list[float]:
+        return [t for tr in self.trackers for t in tr.snapshot_times]
+
+    def bookkeeping(self) -> dict[str, Any]:
+        """The run's state besides the simulation's arrays: the controller's and each tracker's."""
+        return {"problem": self.case.problem.type, "planned_times": self.times, "t_end": self.t_end,
+                "wall_time": self.wall_time(), "restarts": self.restarts, "created": self.created,
+                "snapshot_times": self.snapshot_times(),
+                "trackers": {tr.name: tr.state() for tr in self.trackers if tr.name}}
+
+    def checkpoint(self, complete: bool = False) -> Path:
+        """Write checkpoint.h5: the simulation and :meth:`bookkeeping` (atomically)."""
+        return write_checkpoint(self.out / CHECKPOINT_NAME, self.sim, case_text=self.case_text,
+                                bookkeeping=self.bookkeeping(), complete=complete, version=__version__)
+
+    # ---- fresh start / resume ----
+    def start(self) -> None:
+        """A fresh run: the files of every tracker removed, then each tracker started (t = 0)."""
+        self.out.mkdir(parents=True, exist_ok=True)
+        for tr in self.trackers:
+            for pattern in tr.patterns:
+                for old in self.out.glob(pattern):
+                    old.unlink(missing_ok=True)
+        for tr in self.trackers:
+            tr.start(self)
+
+    def resume(self, book: dict[str, Any], source: Path | str = "the checkpoint") -> None:
+        """Continue from a checkpoint's bookkeeping (the simulation is restored already)."""
+        states = book.get("trackers")
+        if not isinstance(states, dict):
+            raise CheckpointError(f"{source} was written by an earlier soilshock (its bookkeeping has no tracker "
+                                  "states): its run cannot be continued; run the case again")
+        if [float(t) for t in book["planned_times"]] != self.times:
+            raise CheckpointError("the checkpoint's snapshot times differ from the case's")
+        self.wall_before = float(book.get("wall_time", 0.0))
+        self.restarts = int(book.get("restarts", 0)) + 1
+        self.created = str(book.get("created", self.created))
+        for tr in self.trackers:
+            if tr.name and tr.name not in states:
+                raise CheckpointError(f"{source} has no state of the output {tr.name!r}")
+            tr.resume(self, states.get(tr.name))
+
+    # ---- the loop ----
+    def _tell(self, hook: str, exc: BaseException) -> None:
+        for tr in self.trackers:
+            try:
+                getattr(tr, hook)(self, exc)
+            except Exception:  # keep the original error
+                pass
+
+    def _close(self) -> None:
+        for tr in self.trackers:
+            try:
+                tr.close()
+            except Exception:
+                pass
+
+    def execute(self, stop_after_steps: int | None = None) -> int:
+        """Step to the end (or ``solver.max_steps``, or ``stop_after_steps`` more steps); returns the steps taken."""
+        sim = self.sim
+        self.limit = self.case.solver.max_steps
+        if stop_after_steps is not None:
+            self.limit = min(self.limit, sim.step + int(stop_after_steps))
+        step0 = sim.step
+        actions = [tr.step for tr in self.trackers if type(tr).step is not Tracker.step] + self.callbacks
+
+        def on_step(s) -> None:
+            for act in actions:
+                act(s)
+
+        stops = sorted({t for tr in self.trackers for t in tr.stop_times(self)})
+        self._w0 = time.perf_counter()
+        try:
+            if sim.step < self.limit:
+                sim.run(self.t_end, stop_times=stops, on_step=on_step, max_steps=self.limit)
+        except SimulationError as exc:
+            self._wall = time.perf_counter() - self._w0
+            exc = explain_failure(sim, exc)
+            self._tell("failed", exc)
+            self._close()
+            raise exc from None
+        except BaseException as exc:
+            self._wall = time.perf_counter() - self._w0
+            self._tell("interrupted", exc)
+            self._close()
+            raise
+        self._wall = time.perf_counter() - self._w0
+        return sim.step - step0
+
+    def end(self) -> RunEnd:
+        """How the stepping ended: completed, or stopped (by ``solver.max_steps`` or on request)."""
+        sim = self.sim
+        if sim.t >= self.t_end * (1 - TIME_RTOL):
+            return RunEnd("completed")
+        max_steps = self.case.solver.max_steps
+        msg = f"stopped at step {sim.step}, t = {sim.t!r} s, before the end {self.t_end!r} s: "
+        if sim.step >= max_steps:
+            return RunEnd("stopped", "max_steps", msg + f"solver.max_steps = {max_steps} reached (a restart would "
+                          "stop again: run the case with a larger solver.max_steps)")
+        return RunEnd("stopped", "stop_after", msg + "stop requested; continue with `soilshock restart`")
+
+    def finish(self, steps: int, setup_time: float, restarted_from: int | None = None) -> RunResult:
+        """The end of the stepping: a checkpoint if one is due, each tracker's finish; the result."""
+        end = self.end()
+        checkpoint = None
+        try:
+            if not end.completed or self.checkpoints.cadence or (self.out / CHECKPOINT_NAME).exists():
+                checkpoint = self.checkpoint(complete=end.completed)
+            for tr in self.trackers:
+                tr.finish(self, end)
+        finally:
+            self._close()
+        paths: dict[str, Path] = {}
+        for tr in self.trackers:
+            paths.update(tr.paths)
+        if checkpoint is not None:
+            paths["checkpoint"] = checkpoint
+        notes = ([end.message] if end.message else []) + [n for tr in self.trackers for n in tr.notes]
+        errors = next((tr.errors for tr in self.trackers if tr.errors is not None), None)
+        sim = self.sim
+        return RunResult(case=self.case, simulation=sim, out_dir=self.out, paths=paths, status=end.status,
+                         t=float(sim.t), t_end=self.t_end, step=int(sim.step), steps=steps,
+                         wall_time=self._wall or 0.0, setup_time=setup_time, snapshot_times=self.snapshot_times(),
+                         errors=errors, restarted_from=restarted_from, notes=notes)
+
+
+# --------------------------------------------------------------------------
+# the API
+# --------------------------------------------------------------------------
+def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
+             figure: bool = True, simulation=None, callbacks: Sequence[Callable] = ()) -> RunResult:
+    """Run a case from its start, writing its outputs into ``out_dir`` (any problem type, 1D or 2D).
+
+    Parameters
+    ----------
+    case
+        A validated case (:func:`soilshock.io.case.load_case`).
+    out_dir
+        Output folder (created); the files an earlier run of the same kind
+        wrote there (results.h5 or fields_*, gauges.csv, the history CSV,
+        checkpoint.h5, the figure) are replaced.
+    progress
+        Show a tqdm progress bar (stderr).
+    stop_after_steps
+        Stop after this many steps and write a checkpoint (continue with
+        :func:`restart`).
+    figure
+        Draw the figure at the end (``profiles.png`` of a 1D run, against the
+        exact solution for a Riemann problem; the history's of a 2D run).
+    simulation
+        A simulation already built from ``case`` (at t = 0) to use instead of
+        the one its problem type builds.
+    callbacks
+        Functions ``f(sim)`` called after every step, after the outputs.
+
+    Raises
+    ------
+    SimulationError
+        The run went bad (the message names the cell, the step and the time);
+        what was written stays readable (results.h5 ``status = "failed"``; a
+        2D run's history and the fields of its last state).
+    ValueError
+        Input that passed validation but cannot be run.
+    """
+    out = Path(out_dir)
+    t0 = time.perf_counter()
+    sim = problem_type(case).build(case) if simulation is None else simulation
+    if sim.step != 0 or sim.t != 0:
+        raise ValueError("run_case needs a simulation at its start (t = 0, step 0); continue with restart()")
+    run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
+    run.start()
+    setup = time.perf_counter() - t0
+    steps = run.execute(stop_after_steps)
+    return run.finish(steps, setup)
+
+
+def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
+            figure: bool = True, callbacks: Sequence[Callable] = ()) -> RunResult:
+    """Continue the run of ``out_dir`` (or of its ``results.h5``) from its checkpoint.
+
+    The case is the one stored in the checkpoint; every array is restored, so
+    the result is bit-identical to an uninterrupted run.  Snapshots and gauge
+    rows written after the checkpoint are dropped, then written again.  A
+    complete run is left as it is.
+    """
+    out = Path(out_dir)
+    if out.suffix == ".h5" and out.is_file():
+        out = out.parent
+    t0 = time.perf_counter()
+    ckpt = read_checkpoint(out)
+    case = load_case(ckpt.case_dict)
+    sim = problem_type(case).build(case)
+    restore_simulation(sim, ckpt)
+    run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
+    if ckpt.complete:
+        note = f"the run was already complete (t = {sim.t!r} s, step {sim.step}); nothing done"
+        return RunResult(case=case, simulation=sim, out_dir=out, paths={"checkpoint": ckpt.path},
+                         status="completed", t=float(sim.t), t_end=run.t_end, step=int(sim.step), steps=0,
+                         wall_time=0.0, setup_time=time.perf_counter() - t0,
+                         snapshot_times=[float(t) for t in ckpt.bookkeeping.get("snapshot_times", [])],
+                         restarted_from=int(sim.step), notes=[note])
+    run.resume(ckpt.bookkeeping, ckpt.path)
+    setup = time.perf_counter() - t0
+    step0 = sim.step
+    steps = run.execute(stop_after_steps)
+    return run.finish(steps, setup, restarted_from=step0)
