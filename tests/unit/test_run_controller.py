@@ -190,3 +190,19 @@ def test_a_problem_type_s_outputs_are_plain_trackers(tmp_path):
     steps = [s for k, s in calls if k == "step"]
     assert calls[0] == ("start", 0) and steps == list(range(1, res.step + 1)) and calls[-1] == ("finish", "completed")
     assert sum(k == "state" for k, _ in calls) == res.step // 10 + 1  # every 10 steps, and at the end
+
+
+def test_a_checkpoint_without_tracker_states_is_refused_by_name(tmp_path, capsys):
+    """A checkpoint written before the run controller (its bookkeeping has no 'trackers') cannot be
+    continued: restart says so, with exit status 2 and no traceback."""
+    from soilshock.io.checkpoint import read_checkpoint, write_checkpoint
+
+    out = tmp_path / "out"
+    assert main(["run", "--out", str(out), "--quiet", "--set", "solver.cells=60", "--stop-after", "5"]) == 0
+    ck = read_checkpoint(out)
+    book = {k: v for k, v in ck.bookkeeping.items() if k != "trackers"}
+    sim = registry.simulation_from_case(load_case(ck.case_dict))
+    write_checkpoint(out / "checkpoint.h5", sim, case_text=ck.case_text, bookkeeping=book)
+    assert main(["restart", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "written by an earlier soilshock" in err and "run the case again" in err and "Traceback" not in err
