@@ -10,7 +10,7 @@ stays fast:
 * :func:`report` -- the ground-shock table of an explosion run.
 """
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 #: the API names, each from soilshock.api (``open`` is left out of ``__all__`` so that
 #: ``from soilshock import *`` does not hide the built-in ``open``)

@@ -3,8 +3,8 @@
 Input errors (bad case files, bad options) print one clear message and exit
 with status 2, never a traceback; a simulation that goes bad prints the cell,
 the step and the time and exits with status 1 (its output so far stays
-readable).  The commands are thin layers on :mod:`soilshock.runner` and
-:mod:`soilshock.io`.
+readable).  The commands are thin layers on :mod:`soilshock.runner` (one run
+controller for every problem type) and :mod:`soilshock.io`.
 """
 
 from __future__ import annotations
@@ -124,7 +124,7 @@ def _positive_int(name: str, value) -> int | None:
 
 
 def _simulate(args, fn, **kw) -> int:
-    """Call the runner; a run that goes bad is exit status 1 with one message."""
+    """Call the run controller; a run that goes bad is exit status 1 with one message."""
     from .io.case import CaseError
     from .io.checkpoint import CheckpointError
     from .io.hdf5 import RESULTS_NAME, snapshot_index
@@ -367,7 +367,7 @@ def cmd_material(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="soilshock", description=__doc__.splitlines()[0])
-    from . import __version__
+    from ._version import __version__
 
     p.add_argument("--version", action="version", version=f"soilshock {__version__}")
     p.add_argument("--log-level", default="warning", help="messages on stderr from this level: debug, info, "

@@ -152,17 +152,15 @@ def charge_of_case(case, fields0: Path | None = None, tnt_equivalence: float | N
     GroundShockError
         The case has no charge (no material with a products EOS), or its geometry has no ranges.
     """
-    from .io.case import Grid2DProblem, LayersProblem
-
     pb = case.problem
-    if isinstance(pb, LayersProblem):
+    if pb.type == "layers":
         if pb.geometry == "planar":
             raise GroundShockError("a planar layered case has no range from a charge: ground-shock tables are "
                                    "for spherical and cylindrical layers and for 2D grids")
         mass, mats, names = 0.0, [], []
         r0 = pb.inner
         for k, layer in enumerate(pb.layers):
-            _, mat = case.layer_state(k)
+            _, mat = case.state_at(layer, ("problem", "layers", k))
             if _is_products(mat):
                 if pb.geometry == "spherical":
                     mass += layer.density * 4.0 / 3.0 * math.pi * (layer.outer ** 3 - r0 ** 3)
@@ -172,13 +170,13 @@ def charge_of_case(case, fields0: Path | None = None, tnt_equivalence: float | N
                 names.append(mat.name)
             r0 = layer.outer
         geometry, centre = pb.geometry, (0.0,)
-    elif isinstance(pb, Grid2DProblem):
+    elif pb.type == "grid2d":
         if fields0 is None:
             raise GroundShockError("a 2D charge is read from the fields at t = 0 (fields_0000.h5): none given")
         by_name = {}
         for k, reg in enumerate(pb.regions):
             if not reg.void:
-                _, mat = case.region_state(k)
+                _, mat = case.state_at(reg, ("problem", "regions", k))
                 by_name[mat.name] = mat
         mass, mats, names, centre, geometry = _charge_2d(fields0, by_name)
     else:
@@ -337,8 +335,8 @@ def ground_shock(path: str | Path, *, arrival_fraction: float = DEFAULT_ARRIVAL_
     """
     import xarray as xr
 
-    from . import __version__
-    from .api import _load_case
+    from ._version import __version__
+    from .io.case import load_case
     from .io.dataset import open_run
 
     if not (0.0 < arrival_fraction < 1.0):
@@ -347,7 +345,7 @@ def ground_shock(path: str | Path, *, arrival_fraction: float = DEFAULT_ARRIVAL_
     folder = Path(str(tree.attrs.get("source", path)))
     if "case" not in tree.attrs:
         raise GroundShockError(f"{path}: the run's files hold no resolved case")
-    case = _load_case(json.loads(tree.attrs["case"]), [])
+    case = load_case(json.loads(tree.attrs["case"]), [])
     fields0 = None
     if "fields" in tree.children:
         fields0 = sorted(folder.glob("fields_[0-9][0-9][0-9][0-9].h5"))[0]

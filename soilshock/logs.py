@@ -177,7 +177,7 @@ def run_log(out_dir: str | Path, *, command: str = "run", case=None, argv: list[
     argv
         The command line, to log it.
     """
-    from . import __version__
+    from ._version import __version__
 
     out = Path(out_dir)
     if out.suffix == ".h5":

@@ -313,8 +313,10 @@ def run_one(task: Mapping[str, Any]) -> dict[str, Any]:
     message), not raised: the other cases go on.  An interrupt is raised (no record: the case runs
     again when the sweep resumes).
     """
-    from . import __version__
-    from .api import _load_case, _run_case, _simulation_error
+    from ._version import __version__
+    from .errors import SimulationError
+    from .io.case import load_case
+    from .runner import run_case
     from .logs import run_log
 
     folder = Path(task["folder"])
@@ -326,12 +328,12 @@ def run_one(task: Mapping[str, Any]) -> dict[str, Any]:
                                   timespec="seconds")}
     t0 = time.perf_counter()
     try:
-        case = _load_case(json.loads(json.dumps(task["base"])), list(task["overrides"]))
+        case = load_case(json.loads(json.dumps(task["base"])), list(task["overrides"]))
         with run_log(folder, command="run", case=case) as log:
-            res = _run_case(case, folder, progress=False, figure=bool(task.get("figure", True)))
+            res = run_case(case, folder, progress=False, figure=bool(task.get("figure", True)))
             log.result(res)
         record.update(status=res.status, message="; ".join(getattr(res, "notes", []) or []))
-    except _simulation_error() as exc:
+    except SimulationError as exc:
         record.update(status="failed", message=f"simulation failed: {exc}")
     except Exception as exc:  # a case that cannot run must not stop the sweep
         record.update(status="failed", message=f"{type(exc).__name__}: {exc}")
@@ -491,7 +493,7 @@ def run_sweep(case_or_path, sets: Sequence[str], out: str | os.PathLike = "soils
         Interrupted: the finished cases keep their records and the summary so far is written;
         the same call resumes.
     """
-    from . import __version__
+    from ._version import __version__
 
     plan = plan_sweep(case_or_path, sets)
     out = Path(out)
@@ -546,7 +548,7 @@ def _summary(plan: SweepPlan, records, reused, chosen, available):
     """The summary dataset: one dimension per swept key, the scalars and the status of each case."""
     import xarray as xr
 
-    from . import __version__
+    from ._version import __version__
 
     dims = plan.dims
     shape = tuple(len(plan.values[k]) for k in plan.keys)

@@ -509,7 +509,7 @@ def _root_attrs(attrs: dict[str, Any], source: Path) -> dict[str, Any]:
     out = dict(attrs)
     if "soilshock" in out and "soilshock_version" not in out:
         out["soilshock_version"] = out.pop("soilshock")
-    from .. import __version__
+    from .._version import __version__
 
     out["source"] = str(source)
     out["opened_with"] = f"soilshock {__version__}"

@@ -104,7 +104,8 @@ def test_1d_gauges_are_the_csv_values(run1d):
 
 def test_a_gauges_csv_with_comment_lines_reads_the_same(run1d, tmp_path):
     _, out = run1d
-    text = (out / "gauges.csv").read_text()
+    # the rows without the file's own commented header, then a header of other values
+    text = "".join(ln for ln in (out / "gauges.csv").read_text().splitlines(True) if not ln.startswith("#"))
     case = json.loads(soilshock.open(out).attrs["case"])
     commented = tmp_path / "gauges.csv"
     commented.write_text(f"# title: a title\n# soilshock: 9.9\n# case: {json.dumps(case)}\n# status: completed\n"

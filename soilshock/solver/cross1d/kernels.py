@@ -7,7 +7,7 @@ artificial viscosity with Courant number equal to unity (relative to the rate
 of propagation of elastic longitudinal waves)".  This module is that scheme
 for the 1D equations of scheme-notes.md (planar, cylindrical, spherical;
 nu = 0, 1, 2), with the same materials, plasticity and boundary kinds as the
-Godunov run (:mod:`.run1d`).
+Godunov run (:mod:`soilshock.solver.godunov1d`).
 
 Grid and unknowns (the "cross" of the stencil: velocities and stresses
 staggered in space and time)::

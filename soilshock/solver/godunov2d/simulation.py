@@ -6,9 +6,10 @@ regions, the five boundary kinds on the four sides, free surfaces where a
 material meets void, Lagrangian contacts between materials, the three
 predictors; the nodes fixed (``motion = "euler"``), moving with the material
 surfaces and redistributed between them (``"surfaces"``), or prescribed as a
-velocity field; a slide line along one grid row (``slide_y``).  Case files,
-outputs and checkpoints are soilshock.runner2d's; not yet: second order
-(docs/models.md, section 15).
+velocity field; a slide line along one grid row (``slide_y``).  Case files
+are the problem types' (problems/grid2d.py, rod_impact.py), outputs the
+runner's trackers, checkpoints the declared fields (data.FIELDS); not yet:
+second order (docs/models.md, section 15).
 """
 
 from __future__ import annotations
