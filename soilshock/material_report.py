@@ -21,14 +21,14 @@ from .units import SI_UNITS
 
 def describe(mat: Material) -> str:
     """The material's parameters, one per line, with units."""
-    from .io.case import field_dimension
-    from .materials.model import MaterialSpec
+    from .materials.spec import FAMILIES, parameter_field
+    from .units import dimension_of
 
     lines = [f"material {mat.name}", mat.spec.description, ""]
-    for name, value in mat.spec.model_dump(exclude_none=True).items():
+    for name, value in mat.spec.model_dump(exclude_none=True).items():  # the flat form
         if name == "description":
             continue
-        dim = field_dimension(MaterialSpec.model_fields[name])
+        dim = None if name in FAMILIES else dimension_of(parameter_field(name))
         unit = SI_UNITS.get(dim or "", "")
         lines.append(f"  {name:26s} {value!s:>14s} {unit}")
     rho0 = mat.reference_density
@@ -42,7 +42,7 @@ def describe(mat: Material) -> str:
 def density_range(mat: Material) -> tuple[float, float]:
     rho0 = mat.reference_density
     hi = min(mat.max_density * 0.97, rho0 * 1.5) if mat.max_density < np.inf else rho0 * 1.3
-    if mat.spec.eos == "polytropic" or mat.spec.eos == "jwl":
+    if mat.spec.eos.expands_to_vacuum:  # products isentropes
         return 0.05 * rho0, rho0
     lo = 0.9 * rho0 if not mat.has_memory else rho0
     return lo, hi

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import re
 from functools import lru_cache
-from typing import Annotated, Any
+from typing import Annotated, Any, get_args
 
 from pydantic import BeforeValidator
 
@@ -114,6 +114,7 @@ def quantity(dimension: str):
             return to_si(v, dimension)
         return v  # let pydantic's float validation report the type error
 
+    _convert.dimension = dimension
     return Annotated[float, BeforeValidator(_convert)]
 
 
@@ -125,7 +126,23 @@ def quantity_list(dimension: str):
             return [to_si(x, dimension) if isinstance(x, (str, int, float)) else x for x in v]
         return v
 
+    _convert.dimension = dimension
     return Annotated[list[float], BeforeValidator(_convert)]
+
+
+def dimension_of(field: Any) -> str | None:
+    """The dimension of a pydantic field typed by :func:`quantity` or :func:`quantity_list`.
+
+    None if it is not a quantity.  (The converters carry their dimension as ``.dimension``.)
+    """
+    stack = [field.annotation, *field.metadata]
+    while stack:
+        a = stack.pop()
+        dim = getattr(getattr(a, "func", None), "dimension", None)
+        if isinstance(dim, str):
+            return dim
+        stack += list(getattr(a, "__metadata__", ())) + [x for x in get_args(a) if x is not type(None)]
+    return None
 
 
 Density = quantity("density")

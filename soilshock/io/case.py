@@ -48,9 +48,10 @@ from pydantic.fields import FieldInfo
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from .. import units
-from ..materials.model import (ALWAYS, EOS_PARAMETERS, STRENGTH_PARAMETERS, UNLOADING_PARAMETERS,
-                               Material, MaterialSpec, build_material)
+from ..materials.model import Material, MaterialSpec, build_material
 from ..materials.presets import PRESETS, preset_names
+from ..materials.spec import MaterialInput, MaterialRef, expand_preset
+from ..materials.spec import spec_dict as _spec_dict
 
 __all__ = [
     "Case", "CaseError", "Issue", "Section", "RiemannProblem", "LayersProblem", "LayerSpec", "StateSpec",
@@ -187,132 +188,7 @@ Time = _q("time")
 SolverName = Literal["exact", "nonlinear", "linearized"]
 
 
-class _FiniteMaterialSpec(MaterialSpec):
-    """MaterialSpec that also refuses inf and nan (a case file must not carry them)."""
-
-    model_config = ConfigDict(allow_inf_nan=False)
-
-
-_KIND_FIELDS = {"eos": EOS_PARAMETERS, "unloading": UNLOADING_PARAMETERS, "strength": STRENGTH_PARAMETERS}
-_ELASTIC_PAIR = ("youngs_modulus", "poisson_ratio")
-
-
-def expand_preset(name: str, overrides: Mapping[str, Any]) -> dict[str, Any]:
-    """Parameters of preset ``name`` with ``overrides`` (raw values) applied.
-
-    Rules that keep overrides useful (TOML cannot delete a key):
-
-    * overriding ``eos``, ``unloading`` or ``strength`` drops the preset's
-      parameters that the new combination of kinds does not take;
-    * giving ``bulk_modulus`` or ``shear_modulus`` for a preset described by
-      ``youngs_modulus`` and ``poisson_ratio`` converts the pair to K and mu
-      first; giving either of the pair drops the preset's K and mu.
-
-    Parameters given explicitly are never dropped: a wrong one is reported.
-    """
-    base = dict(PRESETS[name])
-    over = dict(overrides)
-    if any(k in over for k in _KIND_FIELDS):
-        kinds = {k: over.get(k, base.get(k, MaterialSpec.model_fields[k].default)) for k in _KIND_FIELDS}
-        if all(isinstance(kinds[k], str) and kinds[k] in _KIND_FIELDS[k] for k in kinds):
-            allowed = set(ALWAYS)
-            for k, table in _KIND_FIELDS.items():
-                req, opt = table[kinds[k]]
-                allowed |= set(req) | set(opt)
-            base = {k: v for k, v in base.items() if k in allowed}
-    has_pair = all(isinstance(base.get(k), (int, float)) for k in _ELASTIC_PAIR)
-    if has_pair and ({"bulk_modulus", "shear_modulus"} & over.keys()) and not (set(_ELASTIC_PAIR) & over.keys()):
-        E, nu = base.pop("youngs_modulus"), base.pop("poisson_ratio")
-        base.setdefault("bulk_modulus", E / (3 * (1 - 2 * nu)))
-        base.setdefault("shear_modulus", E / (2 * (1 + nu)))
-    if set(_ELASTIC_PAIR) & over.keys():
-        base.pop("bulk_modulus", None)
-        base.pop("shear_modulus", None)
-    return {**base, **over}
-
-
-def _validate_material(value: Any) -> MaterialSpec:
-    """A material table: ``preset = NAME`` plus overrides, or a full MaterialSpec."""
-    if isinstance(value, MaterialSpec):
-        return value
-    if not isinstance(value, Mapping):
-        raise PydanticCustomError(
-            "material_type", "{message}",
-            {"message": "expected a material table: { preset = NAME, ... } or the full parameter set"})
-    data = dict(value)
-    if "preset" in data:
-        name = data.pop("preset")
-        if not isinstance(name, str) or name not in PRESETS:
-            _raise([_err(("preset",), f"unknown material preset; presets: {', '.join(preset_names())}"
-                         + _did_you_mean(name, PRESETS), name, "unknown_preset")])
-        data = expand_preset(name, data)
-    bad = _precheck_material(data)
-    if bad:  # validate the rest too, so that every problem is reported at once
-        rest = {k: v for k, v in data.items() if k not in {e["loc"][0] for e in bad}}
-        try:
-            _FiniteMaterialSpec.model_validate(rest)
-        except ValidationError as exc:
-            bad += [_err(tuple(e["loc"]), e["msg"].removeprefix("Value error, "), e.get("input"), e["type"])
-                    for e in exc.errors(include_url=False)
-                    if e["loc"] and e["type"] != "missing"]  # field errors only: rest lacks keys
-        except Exception:
-            pass
-        _raise(bad)
-    try:
-        checked = _FiniteMaterialSpec.model_validate(data)
-    except ValidationError:
-        raise
-    except Exception as exc:  # a cross-field check that tripped on an odd value
-        raise PydanticCustomError("material_invalid", "{message}",
-                                  {"message": f"invalid material ({type(exc).__name__}: {exc})"}) from None
-    return MaterialSpec.model_validate(checked.model_dump())
-
-
-def _precheck_material(data: Mapping[str, Any]) -> list[InitErrorDetails]:
-    """What MaterialSpec's own types would let through or crash on: booleans taken
-    as numbers, and unit conversions failing with other errors than UnitError
-    (those escape pydantic).  Ordinary unit errors are left to MaterialSpec."""
-    errors = []
-    for k, v in data.items():
-        dim = _MATERIAL_DIMENSIONS.get(k)
-        if dim is None:
-            continue
-        items = list(enumerate(v)) if isinstance(v, list) else [(None, v)]
-        for i, x in items:
-            loc = (k,) if i is None else (k, i)
-            if isinstance(x, bool):
-                errors.append(_err(loc, "expected a number or a quantity string, not a boolean", x, "bool_value"))
-            elif isinstance(x, (str, int, float)):
-                try:
-                    units.to_si(x, dim)
-                except units.UnitError:
-                    pass
-                except Exception as exc:
-                    errors.append(_err(loc, f"cannot read {_short(x, 40)} as a {dim} ({type(exc).__name__}: "
-                                       f"{exc})", x, "unit_error"))
-    return errors
-
-
-def _validate_material_ref(value: Any) -> str | MaterialSpec:
-    if isinstance(value, str):
-        if not value.strip():
-            raise PydanticCustomError("material_ref", "{message}",
-                                      {"message": "empty material name"})
-        return value
-    if isinstance(value, Mapping):
-        return _validate_material(value)
-    if isinstance(value, MaterialSpec):
-        return value
-    raise PydanticCustomError(
-        "material_ref", "{message}",
-        {"message": "expected a material name (from [materials] or a preset) or an inline material table"})
-
-
-_MATERIAL_DIMENSIONS = {name: d for name, f in MaterialSpec.model_fields.items()
-                        if (d := field_dimension(f)) is not None}
-
-MaterialInput = Annotated[MaterialSpec, PlainValidator(_validate_material)]
-MaterialRef = Annotated[Union[str, MaterialSpec], PlainValidator(_validate_material_ref)]
+# materials: MaterialInput, MaterialRef and expand_preset are in soilshock/materials/spec.py
 
 
 # --------------------------------------------------------------------------
@@ -1180,10 +1056,6 @@ def _allowed_keys(loc: tuple, raw: Any) -> list[str]:
 # --------------------------------------------------------------------------
 # the resolved case, for outputs
 # --------------------------------------------------------------------------
-def _spec_dict(spec: MaterialSpec) -> dict[str, Any]:
-    return spec.model_dump(exclude_none=True)
-
-
 def case_to_dict(case: Case) -> dict[str, Any]:
     """The resolved case: SI numbers, every material as its full parameter set.
 

@@ -3,9 +3,9 @@
     python -m soilshock.io.schema_doc > docs/case-files.md
 
 The reference tables are read from the pydantic models of :mod:`.case` and
-from :class:`~soilshock.materials.model.MaterialSpec`, the kind tables from
-``EOS_PARAMETERS`` & co., the presets from ``PRESETS``; a test regenerates the
-page and fails if the committed file differs.
+from :class:`~soilshock.materials.spec.MaterialSpec`, one table per kind from the
+schema members of each family (``materials.spec.FAMILIES``), the presets from
+``PRESETS``; a test regenerates the page and fails if the committed file differs.
 """
 
 from __future__ import annotations
@@ -21,9 +21,8 @@ from pydantic.fields import FieldInfo
 from pydantic_core import PydanticUndefined
 
 from .. import units
-from ..materials.model import (ALWAYS, EOS_PARAMETERS, STRENGTH_PARAMETERS, UNLOADING_PARAMETERS,
-                               MaterialSpec)
 from ..materials.presets import PRESETS, preset_names
+from ..materials.spec import FAMILIES, MaterialSpec
 from . import case as C
 
 INTRO = '''\
@@ -65,7 +64,19 @@ preset = "sand"              # any preset below
 shear_modulus = "80 MPa"     # any material parameter overrides the preset's value
 ```
 
-or the full parameter set:
+or the full parameter set: a reference density, an optional tension cut-off and one kind of
+each of three families, `eos` (the loading curve), `unloading` and `strength`. Each family is
+a table with its `kind` and that kind's parameters (the reference below lists every kind):
+
+```toml
+[materials.medium]
+reference_density = "1 g/cm^3"
+eos = { kind = "linear", bulk_modulus = "250 MPa" }
+strength = { kind = "mises", shear_modulus = "150 MPa", yield_stress = "15 MPa" }
+```
+
+The flat form, in which the family keys name the kinds and the parameters stand beside
+them, means the same and is what the presets and examples use:
 
 ```toml
 [materials.medium]
@@ -77,17 +88,24 @@ shear_modulus = "150 MPa"
 yield_stress = "15 MPa"
 ```
 
+A parameter has the same name in both forms, and no two families share a name. Each family
+is written one way or the other (a family table and flat parameters of the same family are an
+error), but the families of one material may differ. A parameter that the chosen kind does not
+take is an error that names the kinds that take it. The resolved case that outputs embed
+writes every material flat.
+
 Wherever a state names its material (`material = ...`) you may give a name from
 `[materials]`, a preset name (`material = "sand"`), or an inline table
 (`material = { preset = "sand", yield_slope = 1.0 }`). A name in `[materials]` hides a
 preset of the same name.
 
-TOML cannot delete a key, so overrides follow two rules: overriding `eos`, `unloading` or
-`strength` drops the preset's parameters that the new kinds do not take; giving
-`bulk_modulus` or `shear_modulus` to a preset described by `youngs_modulus` and
-`poisson_ratio` (steel) converts that pair to K and mu first, and giving either of the pair
-drops the preset's K and mu. A parameter you give yourself is never dropped: if the chosen
-kinds do not use it, that is an error.
+TOML cannot delete a key, so overrides follow these rules: overriding a kind (`eos = "..."`,
+or the `kind` of a family table) drops the preset's parameters that the new kind does not
+take; a family table without `kind` keeps the preset's kind and overrides only the parameters
+it gives (`strength = { yield_slope = 1.0 }`); giving `bulk_modulus` or `shear_modulus` to a
+preset described by `youngs_modulus` and `poisson_ratio` (steel) converts that pair to K and
+mu first, and giving either of the pair drops the preset's K and mu. A parameter you give
+yourself is never dropped: if the chosen kinds do not use it, that is an error.
 
 ## Changing a case from the command line: `--set`
 
@@ -246,12 +264,53 @@ def _table(model: type[BaseModel]) -> list[str]:
     return rows
 
 
-def _kinds_table(title: str, table: dict) -> list[str]:
-    rows = [f"| {title} | requires | may take |", "|---|---|---|"]
-    for kind, (req, opt) in table.items():
-        rows.append(f"| `{kind}` | {', '.join(f'`{r}`' for r in req) or '-'} | "
-                    f"{', '.join(f'`{o}`' for o in opt) or '-'} |")
-    return rows
+_FAMILY_TITLES = {"eos": "Loading curves: `eos`", "unloading": "Unloading branches: `unloading`",
+                  "strength": "Strength: `strength`"}
+
+
+def _source(f: FieldInfo) -> str:
+    extra = f.json_schema_extra if isinstance(f.json_schema_extra, dict) else {}
+    return str(extra.get("source", ""))
+
+
+def _materials_section() -> list[str]:
+    """The top-level keys of a material, then each kind of each family in its own table."""
+    lines = ["## `[materials.NAME]`", "",
+             "Either `preset = NAME` with overrides, or the full parameter set: the keys below, each "
+             "family (`eos`, `unloading`, `strength`) a table `{ kind = ..., parameters }` or, in the "
+             "flat form, a kind name with the parameters of that kind beside it (see "
+             "[Materials](#materials-presets-and-overrides)). Every kind takes only its own parameters.",
+             "", "| key | type | default | constraints | description |", "|---|---|---|---|---|",
+             f"| `preset` | one of {', '.join(f'`{p}`' for p in preset_names())} | absent | | "
+             "start from this preset; the other keys override its values |"]
+    for name, f in MaterialSpec.model_fields.items():
+        if name in FAMILIES:
+            fam = FAMILIES[name]
+            typ = "kind table, or kind name (flat form): " + ", ".join(f"`{k}`" for k in fam.members)
+            default = "**required**" if fam.default is None else f'`"{fam.default}"`'
+            lines.append("| " + " | ".join(_cell(x) for x in (
+                f"`{name}`", typ, default, "", (f.description or "") + " (tables below)")) + " |")
+        else:
+            lines.append("| " + " | ".join(_cell(x) for x in (
+                f"`{name}`", _type(f), _default(f), _constraints(f), f.description or "")) + " |")
+    lines.append("")
+    for fam_name, fam in FAMILIES.items():
+        lines += [f"### {_FAMILY_TITLES.get(fam_name, f'`{fam_name}`')}", ""]
+        for kind, member in fam.members.items():
+            default = " (the default)" if kind == fam.default else ""
+            lines += [f'#### `{fam_name} = "{kind}"`{default}', "", inspect.cleandoc(member.__doc__ or ""), ""]
+            if not member.parameters():
+                lines += ["No parameters.", ""]
+                continue
+            lines += ["| parameter | type | default | constraints | description | source |",
+                      "|---|---|---|---|---|---|"]
+            for pname in member.parameters():
+                f = member.model_fields[pname]
+                lines.append("| " + " | ".join(_cell(x) for x in (
+                    f"`{pname}`", _type(f), _default(f), _constraints(f), f.description or "",
+                    _source(f))) + " |")
+            lines.append("")
+    return lines
 
 
 def _preset_value(v: Any) -> str:
@@ -280,19 +339,7 @@ def render() -> str:
                          ("`[boundaries.left]`, `[boundaries.right]`", C.BoundarySpec),
                          ("`[output]`", C.OutputOptions), ("`[[output.gauges]]`", C.GaugeSpec)):
         lines += [f"## {title}", "", inspect.cleandoc(model.__doc__ or ""), "", *_table(model), ""]
-    lines += ["## `[materials.NAME]`", "",
-              "Either `preset = NAME` with any of the parameters below as overrides, or the full "
-              "parameter set. The parameters a material takes depend on its kinds (`eos`, "
-              "`unloading`, `strength`, next section); a parameter the kinds do not use is an error.",
-              "", "| key | type | default | constraints | description |", "|---|---|---|---|---|",
-              f"| `preset` | one of {', '.join(f'`{p}`' for p in preset_names())} | absent | | "
-              "start from this preset; the other keys override its values |"]
-    lines += _table(MaterialSpec)[2:]
-    lines += ["", "### Which kinds use which parameters", "",
-              f"Always allowed: {', '.join(f'`{a}`' for a in ALWAYS)}.", ""]
-    lines += _kinds_table("`eos`", EOS_PARAMETERS) + [""]
-    lines += _kinds_table("`unloading`", UNLOADING_PARAMETERS) + [""]
-    lines += _kinds_table("`strength`", STRENGTH_PARAMETERS) + [""]
+    lines += _materials_section()
     lines += ["### Presets", "", "Values in SI.", ""]
     for name in preset_names():
         p = PRESETS[name]

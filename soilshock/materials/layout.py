@@ -6,22 +6,12 @@ no other module uses a bare index.  Tables (tabulated loading curves and
 unloading sound speeds) are stored after the header and located by an
 offset/length pair in the header.
 
-Slot meanings by EOS kind (``P1 .. P8``):
-
-=========== ================== ================== ========== ========== ======== ========
-kind        P1                 P2                 P3         P4         P5       P6..P8
-=========== ================== ================== ========== ========== ======== ========
-LINEAR      K (Pa)
-POWER       K (Pa)             n (-)
-HUGONIOT    A (m/s)            B (-)
-POLYTROPIC  p_H (Pa)           gamma (-)
-TABLE       (table in TAB_*)
-SAND        M (Pa)             n (-)              A (m/s)    B (-)      rho1     rho4
-JWL         A (Pa)             B (Pa)             R1 (-)     R2 (-)     omega    C (Pa)
-=========== ================== ================== ========== ========== ======== ========
-
-For SAND the cubic Hermite bridge between rho1 and rho4 is rebuilt from the
-end values and slopes of the two curves it joins (see ``eos.py``).
+Slots ``P1 .. P8`` hold the parameters of the loading curve; each curve module
+of :mod:`soilshock.materials.eos` says which it uses (and the value of
+``EOS_KIND`` that selects it, its ``CODE``).  The unloading and strength slots
+below are filled by :mod:`~soilshock.materials.unloading` and
+:mod:`~soilshock.materials.strength`, whose kind codes are listed here because
+kernels throughout compare with them.
 """
 
 # --- header slots -----------------------------------------------------------
@@ -51,46 +41,15 @@ TAB_UNLOAD_OFF = 22  # offset of the unloading speed table (rho*_i, C_i), 2*n va
 TAB_UNLOAD_N = 23
 HEADER = 24
 
-# --- kinds --------------------------------------------------------------------
-EOS_LINEAR = 0
-EOS_POWER = 1
-EOS_HUGONIOT = 2
-EOS_POLYTROPIC = 3
-EOS_TABLE = 4
-EOS_SAND = 5
-EOS_JWL = 6
-
-EOS_KINDS = {
-    "linear": EOS_LINEAR,
-    "power": EOS_POWER,
-    "hugoniot": EOS_HUGONIOT,
-    "polytropic": EOS_POLYTROPIC,
-    "table": EOS_TABLE,
-    "sand": EOS_SAND,
-    "jwl": EOS_JWL,
-}
-
+# --- unloading and strength kinds (EOS kinds: the CODE of each materials/eos module)
 UNLOAD_REVERSIBLE = 0  # unloading follows the loading curve
 UNLOAD_LINEAR = 1      # p = p* + C_u^2 (rho - rho*)
 UNLOAD_MURNAGHAN = 2   # p = p* + rho* C_u^2 / g ((rho/rho*)^g - 1)
-
-UNLOAD_KINDS = {
-    "reversible": UNLOAD_REVERSIBLE,
-    "linear": UNLOAD_LINEAR,
-    "murnaghan": UNLOAD_MURNAGHAN,
-}
 
 STRENGTH_NONE = 0       # fluid: mu = 0
 STRENGTH_ELASTIC = 1    # elastic, no yield
 STRENGTH_MISES = 2      # perfectly plastic, constant Y
 STRENGTH_GRIGORYAN = 3  # Y(p) = min(cap, b + k p), pressure dependent
-
-STRENGTH_KINDS = {
-    "none": STRENGTH_NONE,
-    "elastic": STRENGTH_ELASTIC,
-    "mises": STRENGTH_MISES,
-    "grigoryan": STRENGTH_GRIGORYAN,
-}
 
 #: A stand-in for "no bound" that numba kernels handle like any float.
 NO_BOUND = 1.0e300

@@ -99,7 +99,6 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..materials import eos as _eos
-from ..materials import layout as _L
 from ..materials import strength as _strength
 from .solution import VOID, Point, RiemannSolution, SideState, Wave
 
@@ -157,15 +156,8 @@ def _base_grid(t_end: float) -> np.ndarray:
 
 
 def _loading_nodes(mat) -> list[float]:
-    """Breakpoints of the loading curve (C1 joins; good quadrature nodes)."""
-    par = mat.params
-    kind = int(par[_L.EOS_KIND])
-    if kind == _L.EOS_SAND:
-        return [float(par[_L.P5]), float(par[_L.P6])]
-    if kind == _L.EOS_TABLE:
-        off, n = int(par[_L.TAB_LOAD_OFF]), int(par[_L.TAB_LOAD_N])
-        return [float(x) for x in par[off:off + n]]
-    return []
+    """Breakpoints of the loading curve (C1 joins; good quadrature nodes): its kind knows them."""
+    return mat.spec.eos.loading_nodes()
 
 
 class _Path:
@@ -184,7 +176,7 @@ class _Path:
         self.rho_k, self.s_k, self.rstar, self.d = rho_k, s_k, rstar, d
         self.rho_end = rho_end
         self.t_end = d * math.log(rho_end / rho_k)
-        self.grigoryan = int(self.par[_L.STRENGTH_KIND]) == _L.STRENGTH_GRIGORYAN
+        self.strength = mat.spec.strength  # its kind: dY/dp and the kinks of Y(p)
         self._cum = None
         self._build()
 
@@ -202,10 +194,7 @@ class _Path:
         return _TWO_THIRDS * _strength.yield_stress(self.par, p)
 
     def dYdp(self, p: float) -> float:
-        if not self.grigoryan:
-            return 0.0
-        y = self.par[_L.YIELD0] + self.par[_L.YIELD_SLOPE] * p
-        return float(self.par[_L.YIELD_SLOPE]) if 0.0 < y < self.par[_L.YIELD_CAP] else 0.0
+        return self.strength.yield_derivative(p)
 
     def fprime(self, rho: float) -> float:
         """d/drho of (2/3) Y(p(rho)) along the path."""
@@ -292,12 +281,9 @@ class _Path:
         pc = mat.tension_cutoff
         if pc is not None:
             preds.append(lambda rho, pc=pc: self.eos(rho)[0] > pc)
-        if self.grigoryan and self.mu > 0.0:
-            b, k, cap = (float(self.par[i]) for i in (_L.YIELD0, _L.YIELD_SLOPE, _L.YIELD_CAP))
-            if k > 0.0:
-                preds.append(lambda rho, pn=-b / k: self.eos(rho)[0] > pn)
-                if cap < _L.NO_BOUND:
-                    preds.append(lambda rho, pn=(cap - b) / k: self.eos(rho)[0] > pn)
+        if self.mu > 0.0:
+            for pn in self.strength.yield_kinks():  # where Y(p) bends (Grigoryan: b + k p = 0, = cap)
+                preds.append(lambda rho, pn=pn: self.eos(rho)[0] > pn)
         for pred in preds:
             vals = [pred(self.rho_of(t)) for t in grid]
             for i in range(len(grid) - 1):
@@ -841,8 +827,7 @@ class _Side:
         pieces = path.envelope(yq)
         if not pieces:
             return [], [p0], self.rho, self.u
-        strong = self.mu > 0.0 and float(self.mat.params[_L.STRENGTH_KIND]) in (
-            _L.STRENGTH_MISES, _L.STRENGTH_GRIGORYAN)
+        strong = self.mu > 0.0 and self.mat.spec.strength.plastic
         waves, plats = [], [p0]
         u_a = self.u
         n = len(pieces)

@@ -1,4 +1,4 @@
-"""Barotropic equations of state p(rho; rho*) with compaction memory.
+"""Barotropic equations of state p(rho; rho*) with compaction memory: the kernels.
 
 Every function here is a numba kernel of scalars and a parameter vector
 ``mat`` (layout in :mod:`soilshock.materials.layout`); the same functions are
@@ -7,9 +7,11 @@ called from Python with scalars for tests and plots.
 Model (paper, section 1: "barotropic equation p = f(rho)"; Grigoryan soil):
 
 * ``rho >= rho*`` (rho* = largest density reached): the *loading* curve
-  p = p_L(rho), sound speed c^2 = dp_L/drho.
+  p = p_L(rho), sound speed c^2 = dp_L/drho -- one module per kind in this
+  package (linear, power, hugoniot, polytropic, table, sand, jwl);
 * ``rho < rho*``: the *unloading* branch through (rho*, p_L(rho*)), stiffer
-  than loading, with sound speed C_u(rho*):
+  than loading, with sound speed C_u(rho*) (the kinds' parameters:
+  :mod:`soilshock.materials.unloading`):
 
   - reversible:  p = p_L(rho)                             (no memory)
   - linear:      p = p* + C_u^2 (rho - rho*)
@@ -20,158 +22,113 @@ Model (paper, section 1: "barotropic equation p = f(rho)"; Grigoryan soil):
   (linear in between, never below c_L(rho*)).
 * tension cut-off: p is never below ``p_cut`` (soil separates, c^2 = 0).
 
-Detonation products: the polytropic isentrope p_H (rho/rho0)^gamma, or the
-JWL isentrope through the same initial state (stiffer at low density).
+The registry
+------------
+Every module of this package whose name does not start with ``_`` is a
+loading curve; it is found and imported when the package is (:data:`KINDS`,
+kind name -> module, ordered by code).  A curve module declares
+
+* ``Spec``: its schema member (a :class:`~soilshock.materials.kinds.EOSKind`
+  with ``kind: Literal["name"]`` and only its own parameters) -- it packs
+  itself into the vector and carries the kind's checks and hooks;
+* ``CODE``: the value of the ``EOS_KIND`` slot (unique; never reuse one);
+* ``loading(mat, rho) -> (p_L, c_L^2)``: its kernel, ``@unmanaged``.
+
+numba compiles calls it can see, so :func:`_loading_curve` holds one line per
+kind (``if kind == NAME.CODE: return NAME.loading(mat, rho)``; the module name
+is bound here by its import).  That line is the only registration; a module
+without it is refused when the package is imported.  The linear curve is taken
+first, in :func:`loading`, so that it inlines (``soilshock/kernel.py``).
 """
 
 from __future__ import annotations
 
+import importlib
 import math
+import pkgutil
+from types import ModuleType
 
-from ..kernel import unmanaged
+from ...kernel import unmanaged
+from .. import layout as L
+from ..kinds import EOSKind
 
-from . import layout as L
+__all__ = ["KINDS", "SPECS", "loading", "pressure_c2", "pressure", "sound_speed2", "unloading_speed2",
+           "separation_density"]
+
+
+def _discover() -> dict[str, ModuleType]:
+    """Import every curve module of the package; kind name -> module, ordered by CODE."""
+    found: dict[str, ModuleType] = {}
+    codes: dict[int, str] = {}
+    for info in sorted(pkgutil.iter_modules(__path__), key=lambda i: i.name):
+        if info.name.startswith("_"):
+            continue
+        mod = importlib.import_module(f"{__name__}.{info.name}")
+        missing = [a for a in ("Spec", "CODE", "loading") if not hasattr(mod, a)]
+        if missing:
+            raise ImportError(f"EOS module {mod.__file__} does not declare {', '.join(missing)} "
+                              "(see soilshock/materials/eos/__init__.py)")
+        if not (isinstance(mod.Spec, type) and issubclass(mod.Spec, EOSKind)):
+            raise ImportError(f"{mod.__name__}.Spec must be a subclass of soilshock.materials.kinds.EOSKind")
+        kind = mod.Spec.kind_name()
+        if kind in found:
+            raise ImportError(f"EOS kind {kind!r} is declared by {found[kind].__name__} and {mod.__name__}")
+        if not isinstance(mod.CODE, int) or mod.CODE in codes:
+            raise ImportError(f"{mod.__name__}.CODE = {mod.CODE!r} must be an integer no other kind uses "
+                              f"(taken: {codes})")
+        codes[mod.CODE] = kind
+        found[kind] = mod
+    return dict(sorted(found.items(), key=lambda kv: kv[1].CODE))
+
+
+#: kind name -> curve module, ordered by CODE
+KINDS: dict[str, ModuleType] = _discover()
+#: the schema members, one per kind (the union of ``MaterialSpec.eos``)
+SPECS: tuple[type[EOSKind], ...] = tuple(m.Spec for m in KINDS.values())
 
 
 # --------------------------------------------------------------------------
-# loading curves
+# loading curves: the one place that knows every kind
 # --------------------------------------------------------------------------
-@unmanaged
-def _hugoniot(rho0, A, B, rho):
-    """p and dp/drho on the shock adiabat D = A + B u (from rho0, p0 = 0).
-
-    With eps = 1 - rho0/rho the Rankine-Hugoniot relations give
-    p = rho0 A^2 eps / (1 - B eps)^2.
-    """
-    eps = 1.0 - rho0 / rho
-    if eps < 0.0:
-        # in tension the adiabat has no meaning and the formula turns back
-        # (a minimum at eps = -1/B): continue it by its tangent at rho0
-        K = rho0 * A * A
-        return K * eps, K * rho0 / (rho * rho)
-    lim = (1.0 - 1e-9) / B if B > 0.0 else 1e300
-    if eps > lim:
-        eps = lim
-    d = 1.0 - B * eps
-    p = rho0 * A * A * eps / (d * d)
-    dp_deps = rho0 * A * A * (1.0 + B * eps) / (d * d * d)
-    return p, dp_deps * rho0 / (rho * rho)
-
-
-@unmanaged
-def _power_eps(M, n, rho0, rho):
-    """p = M eps^n, eps = 1 - rho0/rho (sand compaction, low pressures)."""
-    eps = 1.0 - rho0 / rho
-    if eps <= 0.0:
-        return 0.0, 0.0
-    en1 = eps ** (n - 1.0)  # one power: eps^n = eps * eps^(n-1)
-    return M * eps * en1, M * n * en1 * rho0 / (rho * rho)
-
-
-@unmanaged
-def _hermite(x0, x1, y0, m0, y1, m1, x):
-    h = x1 - x0
-    t = (x - x0) / h
-    t2 = t * t
-    t3 = t2 * t
-    h00 = 2 * t3 - 3 * t2 + 1
-    h10 = t3 - 2 * t2 + t
-    h01 = -2 * t3 + 3 * t2
-    h11 = t3 - t2
-    y = h00 * y0 + h10 * h * m0 + h01 * y1 + h11 * h * m1
-    dh00 = (6 * t2 - 6 * t) / h
-    dh10 = (3 * t2 - 4 * t + 1)
-    dh01 = (-6 * t2 + 6 * t) / h
-    dh11 = (3 * t2 - 2 * t)
-    dy = dh00 * y0 + dh10 * m0 + dh01 * y1 + dh11 * m1
-    return y, dy
-
-
-@unmanaged
-def _table_hermite(mat, off, n, rho):
-    """Piecewise cubic Hermite (PCHIP slopes stored) with linear extension."""
-    # table stored as rho_0..rho_{n-1}, p_0.., slope_0..
-    r0 = mat[off]
-    rn = mat[off + n - 1]
-    if rho <= r0:
-        m = mat[off + 2 * n]
-        return mat[off + n] + m * (rho - r0), m
-    if rho >= rn:
-        m = mat[off + 3 * n - 1]
-        return mat[off + 2 * n - 1] + m * (rho - rn), m
-    lo = 0
-    hi = n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if mat[off + mid] <= rho:
-            lo = mid
-        else:
-            hi = mid
-    return _hermite(mat[off + lo], mat[off + hi], mat[off + n + lo], mat[off + 2 * n + lo],
-                    mat[off + n + hi], mat[off + 2 * n + hi], rho)
-
-
 @unmanaged
 def loading(mat, rho):
     """Loading (virgin compression) curve: returns (p_L, c_L^2) at density rho."""
     # The linear curve is taken here, the others in a separate function: a
     # small function is inlined into the kernels that call it, and a numba
     # call that is not inlined costs more than the linear EOS itself.
-    if mat[L.EOS_KIND] == L.EOS_LINEAR:
-        K = mat[L.P1]
-        rho0 = mat[L.RHO0]
-        return K * (rho / rho0 - 1.0), K / rho0
+    if mat[L.EOS_KIND] == linear.CODE:  # noqa: F821 (bound by _discover)
+        return linear.loading(mat, rho)  # noqa: F821
     return _loading_curve(mat, rho)
 
 
 @unmanaged
 def _loading_curve(mat, rho):
     kind = int(mat[L.EOS_KIND])
-    rho0 = mat[L.RHO0]
-    if kind == L.EOS_POWER:
-        K = mat[L.P1]
-        n = mat[L.P2]
-        x = rho / rho0
-        return K * (x**n - 1.0), K * n * x ** (n - 1.0) / rho0
-    if kind == L.EOS_HUGONIOT:
-        return _hugoniot(rho0, mat[L.P1], mat[L.P2], rho)
-    if kind == L.EOS_POLYTROPIC:
-        pH = mat[L.P1]
-        g = mat[L.P2]
-        p = pH * (rho / rho0) ** g
-        return p, g * p / rho
-    if kind == L.EOS_TABLE:
-        return _table_hermite(mat, int(mat[L.TAB_LOAD_OFF]), int(mat[L.TAB_LOAD_N]), rho)
-    if kind == L.EOS_JWL:
-        # JWL isentrope p = A e^(-R1 V) + B e^(-R2 V) + C V^-(omega+1), V = rho0/rho
-        A = mat[L.P1]
-        B = mat[L.P2]
-        R1 = mat[L.P3]
-        R2 = mat[L.P4]
-        w1 = mat[L.P5] + 1.0
-        C = mat[L.P6]
-        V = rho0 / rho
-        e1 = A * math.exp(-R1 * V)
-        e2 = B * math.exp(-R2 * V)
-        e3 = C * V ** (-w1)
-        dp_dV = -R1 * e1 - R2 * e2 - w1 * e3 / V
-        return e1 + e2 + e3, -dp_dV * V / rho
-    # EOS_SAND: power law to rho1, C1 cubic bridge, shock adiabat from rho4
-    M = mat[L.P1]
-    n = mat[L.P2]
-    A = mat[L.P3]
-    B = mat[L.P4]
-    rho1 = mat[L.P5]
-    rho4 = mat[L.P6]
-    if rho <= rho1:
-        return _power_eps(M, n, rho0, rho)
-    if rho >= rho4:
-        return _hugoniot(rho0, A, B, rho)
-    p1, m1 = _power_eps(M, n, rho0, rho1)
-    p4, m4 = _hugoniot(rho0, A, B, rho4)
-    return _hermite(rho1, rho4, p1, m1, p4, m4, rho)
+    if kind == power.CODE: return power.loading(mat, rho)  # noqa: E701, F821
+    if kind == hugoniot.CODE: return hugoniot.loading(mat, rho)  # noqa: E701, F821
+    if kind == polytropic.CODE: return polytropic.loading(mat, rho)  # noqa: E701, F821
+    if kind == table.CODE: return table.loading(mat, rho)  # noqa: E701, F821
+    if kind == jwl.CODE: return jwl.loading(mat, rho)  # noqa: E701, F821
+    if kind == sand.CODE: return sand.loading(mat, rho)  # noqa: E701, F821
+    return math.nan, math.nan  # no such kind: build_material packs registered codes only
 
 
+def _check_dispatch() -> None:
+    """Refuse a curve module that has no line in the dispatch (it would give NaN)."""
+    named = set(loading.py_func.__code__.co_names) | set(_loading_curve.py_func.__code__.co_names)
+    absent = [m.__name__ for m in KINDS.values() if m.__name__.rpartition(".")[2] not in named]
+    if absent:
+        raise ImportError(f"EOS module(s) {', '.join(absent)} have no line in "
+                          "soilshock.materials.eos._loading_curve: add "
+                          "`if kind == NAME.CODE: return NAME.loading(mat, rho)`")
+
+
+_check_dispatch()
+
+
+# --------------------------------------------------------------------------
+# a material point with memory: unloading branches and the cut-off
+# --------------------------------------------------------------------------
 @unmanaged
 def unloading_speed2(mat, rho_star):
     """C_u(rho*)^2, the sound speed squared at the top of an unloading branch."""
