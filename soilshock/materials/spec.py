@@ -490,6 +490,15 @@ def _without(data: Mapping[str, Any], locs: Iterable[tuple]) -> dict[str, Any]:
 _CASE = {"case": True}
 
 
+def _field_error(e: Mapping[str, Any]) -> bool:
+    """An error of one key, not one that the keys removed by the precheck could cause (a missing
+    parameter, a check of the whole material or of a whole family table)."""
+    loc = tuple(e["loc"])
+    if not loc or e["type"] in ("missing", "missing_parameter"):
+        return False
+    return not (len(loc) == 1 and loc[0] in FAMILIES and e["type"] == "value_error")
+
+
 def _validate_material(value: Any) -> MaterialSpec:
     """A material table of a case: ``preset = NAME`` plus overrides, or a full MaterialSpec."""
     from .presets import PRESETS, preset_names
@@ -514,8 +523,7 @@ def _validate_material(value: Any) -> MaterialSpec:
             MaterialSpec.model_validate(rest, context=_CASE)
         except ValidationError as exc:
             bad += [_error(tuple(e["loc"]), e["msg"].removeprefix("Value error, "), e.get("input"), e["type"])
-                    for e in exc.errors(include_url=False)
-                    if e["loc"] and e["type"] != "missing"]  # field errors only: rest lacks keys
+                    for e in exc.errors(include_url=False) if _field_error(e)]
         except Exception:
             pass
         _raise(bad)

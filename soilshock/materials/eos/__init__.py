@@ -32,7 +32,9 @@ kind name -> module, ordered by code).  A curve module declares
   with ``kind: Literal["name"]`` and only its own parameters) -- it packs
   itself into the vector and carries the kind's checks and hooks;
 * ``CODE``: the value of the ``EOS_KIND`` slot (unique; never reuse one);
-* ``loading(mat, rho) -> (p_L, c_L^2)``: its kernel, ``@unmanaged``.
+* ``loading(mat, rho) -> (p_L, c_L^2)``: its kernel, ``@unmanaged``;
+* ``EXAMPLE``: a material of the kind in the flat form (the tests build it, compare its
+  kernel with the dispatch and check that it refuses the parameters of the other kinds).
 
 numba compiles calls it can see, so :func:`_loading_curve` holds one line per
 kind (``if kind == NAME.CODE: return NAME.loading(mat, rho)``; the module name

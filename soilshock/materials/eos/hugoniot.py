@@ -44,6 +44,9 @@ class HugoniotEOS(EOSKind):
 
 Spec = HugoniotEOS
 
+#: a material of this kind (the tests build it and check the kernel against the dispatch)
+EXAMPLE = {"reference_density": 2700.0, "eos": "hugoniot", "hugoniot_c0": 5350.0, "hugoniot_slope": 1.34}
+
 
 @unmanaged
 def shock_adiabat(rho0, A, B, rho):

@@ -52,6 +52,10 @@ class JWLEOS(EOSKind):
 
 Spec = JWLEOS
 
+#: a material of this kind (the tests build it and check the kernel against the dispatch)
+EXAMPLE = {"reference_density": 1600.0, "eos": "jwl", "state_pressure": 12e9, "jwl_a": 371.2e9, "jwl_b": 3.231e9,
+           "jwl_r1": 4.15, "jwl_r2": 0.95, "jwl_omega": 0.30}
+
 
 @unmanaged
 def loading(mat, rho):

@@ -98,6 +98,9 @@ class LinearEOS(EOSKind):
 
 Spec = LinearEOS
 
+#: a material of this kind (the tests build it and check the kernel against the dispatch)
+EXAMPLE = {"reference_density": 1000.0, "eos": "linear", "bulk_modulus": 250e6}
+
 
 @unmanaged
 def loading(mat, rho):

@@ -39,6 +39,9 @@ class PolytropicEOS(EOSKind):
 
 Spec = PolytropicEOS
 
+#: a material of this kind (the tests build it and check the kernel against the dispatch)
+EXAMPLE = {"reference_density": 1600.0, "eos": "polytropic", "state_pressure": 12e9, "gamma": 3.0}
+
 
 @unmanaged
 def loading(mat, rho):

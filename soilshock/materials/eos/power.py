@@ -35,6 +35,9 @@ class PowerEOS(EOSKind):
 
 Spec = PowerEOS
 
+#: a material of this kind (the tests build it and check the kernel against the dispatch)
+EXAMPLE = {"reference_density": 2000.0, "eos": "power", "bulk_modulus": 1.0e9, "exponent": 4.0}
+
 
 @unmanaged
 def loading(mat, rho):

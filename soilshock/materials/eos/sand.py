@@ -94,6 +94,10 @@ class SandEOS(EOSKind):
 
 Spec = SandEOS
 
+#: a material of this kind (the tests build it and check the kernel against the dispatch)
+EXAMPLE = {"reference_density": 1760.0, "eos": "sand", "hugoniot_c0": 500.0, "hugoniot_slope": 2.41,
+           "power_modulus": 2.1e9, "power_exponent": 1.8, "compaction_density": 1860.0, "hugoniot_density": 2150.0}
+
 
 @unmanaged
 def power_eps(M, n, rho0, rho):

@@ -57,6 +57,10 @@ class TableEOS(EOSKind):
 
 Spec = TableEOS
 
+#: a material of this kind (the tests build it and check the kernel against the dispatch)
+EXAMPLE = {"reference_density": 1000.0, "eos": "table", "loading_density": [1000.0, 1100.0, 1250.0, 1400.0],
+           "loading_pressure": [0.0, 30e6, 120e6, 300e6]}
+
 
 @unmanaged
 def loading(mat, rho):
