@@ -111,7 +111,8 @@ class _Branch(UnloadingKind):
 
 
 class LinearUnloading(_Branch):
-    """p = p* + C_u^2 (rho - rho*)."""
+    """p = p* + C_u^2 (rho - rho*). Give exactly one source of C_u: `unloading_sound_speed`, or the pair
+    `unloading_table_density`, `unloading_table_speed` (never softer than loading: checked)."""
 
     kind: Literal["linear"] = "linear"
     CODE: ClassVar[int] = L.UNLOAD_LINEAR
@@ -121,7 +122,8 @@ class LinearUnloading(_Branch):
 
 
 class MurnaghanUnloading(_Branch):
-    """p = p* + rho* C_u^2/g ((rho/rho*)^g - 1), c^2 = C_u^2 (rho/rho*)^(g-1)."""
+    """p = p* + rho* C_u^2/g ((rho/rho*)^g - 1), c^2 = C_u^2 (rho/rho*)^(g-1). Give exactly one source of C_u: `unloading_sound_speed`, or the pair
+    `unloading_table_density`, `unloading_table_speed` (never softer than loading: checked)."""
 
     kind: Literal["murnaghan"] = "murnaghan"
     CODE: ClassVar[int] = L.UNLOAD_MURNAGHAN

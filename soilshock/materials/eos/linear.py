@@ -25,7 +25,8 @@ _PAIR = ("youngs_modulus", "poisson_ratio")
 
 
 class LinearEOS(EOSKind):
-    """p = K (rho/rho0 - 1); K given, or from E and nu (which then also give the shear modulus)."""
+    """p = K (rho/rho0 - 1): give `bulk_modulus`, or `youngs_modulus` with `poisson_ratio` (which then
+    also give the shear modulus: not with `shear_modulus`, nor with strength 'none')."""
 
     kind: Literal["linear"] = "linear"
     bulk_modulus: Pressure | None = param(
