@@ -32,3 +32,15 @@ kernel = njit(cache=True)
 def unmanaged(fn):
     """Compile ``fn`` as a kernel without reference counting (see the module docstring)."""
     return njit(cache=True, _nrt=False)(fn)
+
+
+def unmanaged_inline(fn):
+    """``unmanaged``, and inlined by numba (at its IR level) into every kernel that calls it.
+
+    For the loading curve of each EOS kind (``materials/eos/NAME.py``): each is its own
+    function, but the dispatch that picks one must compile as if their bodies were written in
+    it.  Left to LLVM, the calls from the dispatch were not inlined and the sand's curve cost
+    a call more per evaluation (benchmarks/bench_riemann_kernels.py: 70 -> 108 ns for the
+    linearized decay of sand at rest).  Called from Python, such a function compiles as usual.
+    """
+    return njit(cache=True, _nrt=False, inline="always")(fn)

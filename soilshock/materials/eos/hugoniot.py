@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged, unmanaged_inline
 from ...units import Dimensionless, Velocity
 from .. import layout as L
 from ..kinds import EOSKind, param
@@ -70,6 +70,6 @@ def shock_adiabat(rho0, A, B, rho):
     return p, dp_deps * rho0 / (rho * rho)
 
 
-@unmanaged
+@unmanaged_inline
 def loading(mat, rho):
     return shock_adiabat(mat[L.RHO0], mat[L.P1], mat[L.P2], rho)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from typing import ClassVar, Literal
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged_inline
 from ...units import Dimensionless, Pressure
 from .. import layout as L
 from ..kinds import EOSKind, param
@@ -57,7 +57,7 @@ EXAMPLE = {"reference_density": 1600.0, "eos": "jwl", "state_pressure": 12e9, "j
            "jwl_r1": 4.15, "jwl_r2": 0.95, "jwl_omega": 0.30}
 
 
-@unmanaged
+@unmanaged_inline
 def loading(mat, rho):
     """p = A e^(-R1 V) + B e^(-R2 V) + C V^-(omega+1), V = rho0/rho, and c^2 = -dp/dV V/rho."""
     A = mat[L.P1]

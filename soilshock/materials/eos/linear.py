@@ -13,7 +13,7 @@ from typing import Any, ClassVar, Literal
 
 from pydantic import model_validator
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged_inline
 from ...units import Dimensionless, Pressure
 from .. import layout as L
 from ..kinds import EOSKind, param
@@ -103,7 +103,7 @@ Spec = LinearEOS
 EXAMPLE = {"reference_density": 1000.0, "eos": "linear", "bulk_modulus": 250e6}
 
 
-@unmanaged
+@unmanaged_inline
 def loading(mat, rho):
     """p_L and c_L^2 of the linear curve (inlined into ``eos.loading``)."""
     K = mat[L.P1]

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import ClassVar, Literal
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged_inline
 from ...units import Dimensionless, Pressure
 from .. import layout as L
 from ..kinds import EOSKind, param
@@ -43,7 +43,7 @@ Spec = PolytropicEOS
 EXAMPLE = {"reference_density": 1600.0, "eos": "polytropic", "state_pressure": 12e9, "gamma": 3.0}
 
 
-@unmanaged
+@unmanaged_inline
 def loading(mat, rho):
     pH = mat[L.P1]
     g = mat[L.P2]

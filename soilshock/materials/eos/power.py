@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged_inline
 from ...units import Dimensionless, Pressure
 from .. import layout as L
 from ..kinds import EOSKind, param
@@ -39,7 +39,7 @@ Spec = PowerEOS
 EXAMPLE = {"reference_density": 2000.0, "eos": "power", "bulk_modulus": 1.0e9, "exponent": 4.0}
 
 
-@unmanaged
+@unmanaged_inline
 def loading(mat, rho):
     K = mat[L.P1]
     n = mat[L.P2]

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged, unmanaged_inline
 from ...units import Density, Dimensionless, Pressure, Velocity
 from .. import layout as L
 from ..kinds import EOSKind, param
@@ -109,7 +109,7 @@ def power_eps(M, n, rho0, rho):
     return M * eps * en1, M * n * en1 * rho0 / (rho * rho)
 
 
-@unmanaged
+@unmanaged_inline
 def loading(mat, rho):
     """Power law to rho1, C1 cubic bridge, shock adiabat from rho4."""
     rho0 = mat[L.RHO0]

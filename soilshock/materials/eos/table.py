@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 from pydantic import model_validator
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged_inline
 from ...units import quantity_list
 from .. import layout as L
 from ..kinds import EOSKind, check_table, param
@@ -62,7 +62,7 @@ EXAMPLE = {"reference_density": 1000.0, "eos": "table", "loading_density": [1000
            "loading_pressure": [0.0, 30e6, 120e6, 300e6]}
 
 
-@unmanaged
+@unmanaged_inline
 def loading(mat, rho):
     """Piecewise cubic Hermite (PCHIP slopes stored) with linear extension."""
     off = int(mat[L.TAB_LOAD_OFF])
