@@ -32,7 +32,9 @@ kind name -> module, ordered by code).  A curve module declares
   with ``kind: Literal["name"]`` and only its own parameters) -- it packs
   itself into the vector and carries the kind's checks and hooks;
 * ``CODE``: the value of the ``EOS_KIND`` slot (unique; never reuse one);
-* ``loading(mat, rho) -> (p_L, c_L^2)``: its kernel, ``@unmanaged``;
+* ``loading(mat, rho) -> (p_L, c_L^2)``: its kernel, ``@unmanaged_inline``
+  (:mod:`soilshock.kernel`: numba inlines it into the dispatch, which then
+  compiles and runs as if every curve were written in it);
 * ``EXAMPLE``: a material of the kind in the flat form (the tests build it, compare its
   kernel with the dispatch and check that it refuses the parameters of the other kinds).
 
