@@ -313,3 +313,18 @@ def test_nested_kind_override_drops_what_the_new_kind_does_not_take():
 def test_preset_spec_takes_a_family_table_whole():
     sp = preset_spec("sand", strength={"kind": "mises", "yield_stress": 1e6, "shear_modulus": 1e8})
     assert sp.strength == "mises" and sp.yield_cohesion is None and sp.power_modulus == 2.1e9
+
+
+# --------------------------------------------------------------------------
+# soilshock material NAME: the report reads the kinds
+# --------------------------------------------------------------------------
+def test_material_report_lists_the_flat_parameters_with_units():
+    from soilshock.material_report import density_range, describe
+    from soilshock.materials import preset
+
+    text = describe(preset("sand"))
+    lines = {ln.split()[0]: ln.split()[1:] for ln in text.splitlines()[2:] if ln.startswith("  ") and ln.split()}
+    assert lines["eos"] == ["sand"] and lines["unloading"] == ["murnaghan"]
+    assert lines["power_modulus"] == ["2100000000.0", "Pa"] and lines["compaction_density"][-1] == "kg/m^3"
+    assert density_range(preset("tnt-products-jwl")) == (0.05 * 1600.0, 1600.0)
+    assert density_range(preset("sand"))[0] == 1760.0
