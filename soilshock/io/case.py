@@ -50,6 +50,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from ..materials.model import Material, MaterialSpec, build_material
 from ..materials.presets import PRESETS, preset_names
+from ..materials.spec import spec_dict as _spec_dict
 from ..problems import registry
 from .gauges import gauge_name_problem
 from .sections import (NO_VALUE, YIELD_RTOL, Density, Length, MaterialInput, MaterialRef, Pressure, Section,
@@ -620,10 +621,6 @@ def _allowed_keys(loc: tuple, raw: Any) -> list[str]:
 # --------------------------------------------------------------------------
 # the resolved case, for outputs
 # --------------------------------------------------------------------------
-def _spec_dict(spec: MaterialSpec) -> dict[str, Any]:
-    return spec.model_dump(exclude_none=True)
-
-
 def case_to_dict(case: Case) -> dict[str, Any]:
     """The resolved case: SI numbers, every material as its full parameter set.
 
