@@ -23,10 +23,18 @@ def _fig3():
 
 @pytest.fixture(scope="module")
 def runs():
-    return _fig3().compute(0.3, time="0.15ms")
+    return _fig3().compute(1.0, time="0.15ms")
 
 
-def test_predictors_differ_at_first_and_agree_when_the_front_reaches_three_radii(runs):
+def test_predictors_differ_at_first_and_come_within_ten_percent_when_the_front_reaches_three_radii(runs):
+    """The paper: "the difference practically disappears" at about 3 R0.
+
+    On the case's own grid the two predictors differ by 7.7 % in contact pressure and 6.0 % in
+    velocity when the front passes 3 R0; under refinement this converges to 6.0 % and 5.3 % (4x
+    cells), and the scheme before issue 15 converged to the same (5.8 %, 4.8 %).  Its 2.8 % on the
+    case's grid (and the 5 % this test asked at 0.3 of it) came from a near field that had come
+    apart (docs/verification.md, section 6).
+    """
     lin, nl = runs["linearized"], runs["nonlinear"]
     # the first step: the linearized decay of products against sand at rest (a = 275 m/s) is far off
     assert lin.contact_pressure[0] < 0.2 * nl.contact_pressure[0]
@@ -35,7 +43,7 @@ def test_predictors_differ_at_first_and_agree_when_the_front_reaches_three_radii
     for what in ("contact_pressure", "contact_velocity"):
         a = nl.at_front(3 * nl.R0, what)
         b = float(np.interp(t3, lin.t, getattr(lin, what)))
-        assert abs(b - a) <= 0.05 * abs(a), (what, a, b)
+        assert abs(b - a) <= 0.10 * abs(a), (what, a, b)
 
 
 def test_initial_contact_is_the_decay_of_the_initial_states(runs):

@@ -66,11 +66,14 @@ def test_an_axisymmetric_radial_problem_is_the_1d_cylindrical_scheme_to_round_of
 
     This holds with the 2D form of the equilibrium reconstruction
     (godunov2d.radial_shift); without it the two differed at first order
-    (2.2 %, 1.2 %, 0.6 % in L1(u) at 100, 200, 400 cells).
+    (2.2 %, 1.2 %, 0.6 % in L1(u) at 100, 200, 400 cells).  The 1D scheme's first-order faces
+    see the cell velocities here (``face_velocity="cell"``): the 2D scheme does not yet extrapolate
+    them along the divergence-free flow (godunov1d.kernels.divergence_free_velocity, issue 15);
+    once it does, this compares the defaults.
     """
     n = 100
     s1 = Simulation1D("cylindrical", [Block(TABLE1, 0.0, 2.0, n, [Region(0, 0.5, HIGH), Region(0.5, 2, LOW)])],
-                      Boundary("symmetry"), Boundary("wall"), predictor=predictor)
+                      Boundary("symmetry"), Boundary("wall"), predictor=predictor, face_velocity="cell")
     s2 = Simulation2D("axisymmetric", TABLE1, (0.0, 0.04, 2), (0.0, 2.0, n),
                       [Region2D(-1, 1, 0, 0.5, HIGH, "y"), Region2D(-1, 1, 0.5, 2, LOW, "y")],
                       boundaries={"top": Boundary("wall")}, predictor=predictor)

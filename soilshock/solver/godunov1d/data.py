@@ -51,6 +51,7 @@ class StepParams(NamedTuple):
     order: int           # 1 or 2
     bc_kind: np.ndarray  # (2,) int64 boundary kinds
     bc_value: np.ndarray  # (2,) normal stress prescribed at each end [Pa] (pressure: -p(t))
+    divergence_free: int = 1  # order 1: the faces see u along the divergence-free flow (kernels.py); 0: the cell u
 
 
 class Faces(NamedTuple):

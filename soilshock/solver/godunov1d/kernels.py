@@ -113,6 +113,76 @@ def equilibrium_shift(nu, r0, r1, s_rr, s_tt, r_face):
     return nu * (s_tt - s_rr) / rc * (r_face - rc)
 
 
+@unmanaged
+def divergence_free_velocity(nu, r_c, r_face, u, du_across, du_away):
+    """The velocity of a cell (centre r_c, velocity u) at its face r_face, along the divergence-free flow.
+
+    A flow that keeps every volume, u = u_c (r_c / r)^nu, has a velocity
+    gradient -nu u / r; with piecewise-constant cells, neighbours then differ
+    by Delta u ~ -nu u Delta r / r.  A first-order decay that saw the raw
+    cell values would read that jump as a collision and put
+    Z_l Z_r / (Z_l + Z_r) |Delta u| of compression into the face stress: the
+    cells are then left less compressed than their faces by about
+    rho a Delta r nu |u| / (2 r), which on the stiff unloading branch of a
+    compacted soil (rho a ~ 1e7 Pa s/m) exceeds the whole pressure and opens
+    the soil next to an expanding cavity (docs/verification.md, section 6).
+    Extrapolating u to the face along the divergence-free flow removes that
+    (exactly for such a flow), as :func:`equilibrium_shift` does for the
+    stress of a body at rest; the jump the decay sees is then that of the
+    volumetric strain rate only.
+
+    The increment u_c ((r_c / r_face)^nu - 1) is limited like a slope
+    (minmod) by the two one-sided differences of u in the face's direction,
+    ``du_across`` (the neighbour across the face minus u) and ``du_away``
+    (u minus the neighbour on the other side): it is taken only where u
+    falls off monotonically as that flow does, never beyond a neighbour's
+    value, and never larger than the divergence-free one.  Near the centre,
+    where the flow is not divergence-free (u grows with r), and at extrema,
+    the face sees the cell value; planar geometry: u.
+    """
+    if nu == 0:
+        return u
+    x = r_c / r_face
+    d = u * (x - 1.0) if nu == 1 else u * (x * x - 1.0)
+    if d * du_across <= 0.0 or d * du_away <= 0.0:
+        return u
+    m = abs(d)
+    if abs(du_across) < m:
+        m = abs(du_across)
+    if abs(du_away) < m:
+        m = abs(du_away)
+    return u + m if d > 0.0 else u - m
+
+
+@njit(cache=True, inline="always")
+def _face_velocities(prm, rf, mid, W, f):
+    """(u_l, u_r) at interior face f at first order: each cell's u along the divergence-free flow.
+
+    The one-sided differences that limit the increment (see
+    :func:`divergence_free_velocity`) are taken inside each cell's material
+    (the two media of an interface are not one flow): where one of them
+    would reach into another material the other one stands for both, and a
+    cell with no neighbour of its own material keeps its value.
+    """
+    nu = prm.nu
+    cl = f - 1
+    cr = f
+    ul = W[cl, Q.U]
+    ur = W[cr, Q.U]
+    if nu == 0 or prm.divergence_free == 0:
+        return ul, ur
+    same = mid[cl] == mid[cr]
+    across_l = ur - ul if same else 0.0
+    across_r = ul - ur if same else 0.0
+    away_l = ul - W[cl - 1, Q.U] if mid[cl - 1] == mid[cl] else across_l
+    away_r = ur - W[cr + 1, Q.U] if mid[cr + 1] == mid[cr] else across_r
+    if not same:
+        across_l = away_l
+        across_r = away_r
+    return (divergence_free_velocity(nu, 0.5 * (rf[cl] + rf[f]), rf[f], ul, across_l, away_l),
+            divergence_free_velocity(nu, 0.5 * (rf[f] + rf[f + 1]), rf[f], ur, across_r, away_r))
+
+
 @njit(cache=True, inline="always")
 def _minmod(a, b):
     if a * b <= 0.0:
@@ -235,6 +305,7 @@ def _general_decay(f, nk, prm, mats, faces, cells, states, ql, qr, out):
         else:
             _load_side(W, f - 1, equilibrium_shift(nu, rf[f - 1], rf[f], W[f - 1, Q.S], stt[f - 1], rf[f]), ql)
             _load_side(W, f, equilibrium_shift(nu, rf[f], rf[f + 1], W[f, Q.S], stt[f], rf[f]), qr)
+            ql[Q.U], qr[Q.U] = _face_velocities(prm, rf, mid, W, f)
         decay(nk, ql, qr, mats[mid[f - 1]], mats[mid[f]], out)
         return
     c = f if b == 0 else f - 1
@@ -284,6 +355,7 @@ def _face_decay(f, prm, mats, faces, cells, states, ql, qr, out):
             rr, ur, sr_face, rsr, ar = _side(W, aux, cr)
             sl = sl_face + equilibrium_shift(nu, rf[cl], rf[f], W[cl, Q.S], stt[cl], rf[f])
             sr = sr_face + equilibrium_shift(nu, rf[f], rf[f + 1], W[cr, Q.S], stt[cr], rf[f])
+            ul, ur = _face_velocities(prm, rf, mid, W, f)
         U, sig, UR, flag = acoustic_contact(ul, sl, rl * al, ur, sr, rr * ar,
                                             tension_limit(mats[mid[cl], L.P_CUT], mats[mid[cr], L.P_CUT]))
         if acoustic_is_taken(prm.kind, prm.tol, rl, ul, sl_face, rsl, al, rr, ur, sr_face, rsr, ar, sl, sr, sig,

@@ -29,6 +29,10 @@ from . import data as D
 from .kernels import conservative_from_primitive, godunov_step, refresh_aux, stable_dt
 
 
+#: first-order face velocities (StepParams.divergence_free)
+FACE_VELOCITIES = {"cell": 0, "divergence_free": 1}
+
+
 def check_run_options(geometry: str, cfl: float, left: Boundary, right: Boundary) -> int:
     """Checks shared by the 1D schemes; returns the geometry index nu."""
     if geometry not in GEOMETRIES:
@@ -81,6 +85,10 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
     cfl: float = 0.5
     adaptive_tolerance: float = 0.01
     order: int = 1
+    #: first-order face velocities: "divergence_free" (each cell's u extrapolated to its faces along
+    #: u r^nu = const, limited; kernels.divergence_free_velocity) or "cell" (the cell values, as the
+    #: scheme was before: it leaves compacted soil beside an expanding cavity unloaded, verification.md 6)
+    face_velocity: str = "divergence_free"
 
     FIELDS = D.FIELDS
     FIELDS_VERSION = D.FIELDS_VERSION
@@ -88,6 +96,8 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
     def __post_init__(self):
         if self.order not in (1, 2):
             raise ValueError(f"order must be 1 or 2, got {self.order!r}")
+        if self.face_velocity not in FACE_VELOCITIES:
+            raise ValueError(f"face_velocity must be one of {', '.join(FACE_VELOCITIES)}, got {self.face_velocity!r}")
         if self.predictor not in PREDICTORS:
             raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
         self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
@@ -151,7 +161,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         self.bc_value[1] = -self.right.pressure(self.t + 0.5 * dt)
         self._dt_next = None
         prm = D.StepParams(dt, self.cfl, self.nu, self.kind, self.adaptive_tolerance, self.order, self.bc_kind,
-                           self.bc_value)
+                           self.bc_value, FACE_VELOCITIES[self.face_velocity])
         status = godunov_step(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
         self.t += dt
         self.step += 1
