@@ -48,7 +48,7 @@ from ...riemann.boundary import boundary_decay
 from ...riemann.dispatch import decay
 from ...riemann.linearized import acoustic_contact, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
-from ..core.boundaries import BC_TRANSMIT
+from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
 from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state
 from ..core.plasticity import radial_return_1d
 from ..core.predictor import acoustic_is_taken, decay_solver
@@ -159,10 +159,11 @@ def _face_velocities(prm, rf, mid, W, f):
     """(u_l, u_r) at interior face f at first order: each cell's u along the divergence-free flow.
 
     The one-sided differences that limit the increment (see
-    :func:`divergence_free_velocity`) are taken inside each cell's material
-    (the two media of an interface are not one flow): where one of them
-    would reach into another material the other one stands for both, and a
-    cell with no neighbour of its own material keeps its value.
+    :func:`divergence_free_velocity`) are taken between interior cells of
+    one material (the two media of an interface are not one flow, and a
+    ghost cell repeats or mirrors the end cell): where one of them is not
+    available the other one stands for both, and a cell with neither keeps
+    its value.
     """
     nu = prm.nu
     cl = f - 1
@@ -171,11 +172,12 @@ def _face_velocities(prm, rf, mid, W, f):
     ur = W[cr, Q.U]
     if nu == 0 or prm.divergence_free == 0:
         return ul, ur
+    n = W.shape[0] - 2 * NG
     same = mid[cl] == mid[cr]
     across_l = ur - ul if same else 0.0
     across_r = ul - ur if same else 0.0
-    away_l = ul - W[cl - 1, Q.U] if mid[cl - 1] == mid[cl] else across_l
-    away_r = ur - W[cr + 1, Q.U] if mid[cr + 1] == mid[cr] else across_r
+    away_l = ul - W[cl - 1, Q.U] if cl - 1 >= NG and mid[cl - 1] == mid[cl] else across_l
+    away_r = ur - W[cr + 1, Q.U] if cr + 1 < NG + n and mid[cr + 1] == mid[cr] else across_r
     if not same:
         across_l = away_l
         across_r = away_r
@@ -315,6 +317,14 @@ def _general_decay(f, nk, prm, mats, faces, cells, states, ql, qr, out):
         _load_side(states.SR if b == 0 else states.SL, f, 0.0, ql)
     else:
         _load_side(W, c, equilibrium_shift(nu, rf[c], rf[c + 1], W[c, Q.S], stt[c], rf[f]), ql)
+        kind = prm.bc_kind[b]
+        if prm.divergence_free != 0 and nu > 0 and (kind == BC_FREE or kind == BC_STRESS) and rf[f] > 0.0:
+            # a material surface, like an interface: the end cell's u at it along the divergence-free
+            # flow, limited by the difference to its interior neighbour (divergence_free_velocity)
+            o = c + 1 if b == 0 else c - 1
+            if mid[o] == mid[c]:
+                d = W[c, Q.U] - W[o, Q.U]
+                ql[Q.U] = divergence_free_velocity(nu, 0.5 * (rf[c] + rf[c + 1]), rf[f], W[c, Q.U], d, d)
     boundary_decay(nk, prm.bc_kind[b], ql, qr, mat, side, prm.bc_value[b], out)
 
 
