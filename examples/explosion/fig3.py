@@ -7,7 +7,8 @@ Runs examples/explosion/sand_sphere.toml with both predictors and draws
 the contact (curves 2) against time, (b) the same for the velocity, and the
 peak soil pressure against distance r/R0.  ``--scale`` multiplies the number
 of cells.  Prints the figures the issue asks for: pressures when the shock
-front passes 1, 2, 3, 4 R0, the difference of the predictors, wall times.
+front passes 1, 2, 3, 4 R0, the difference of the predictors, what the soil cell next
+to the contact carries then (its pressure and radial stress), wall times.
 """
 
 from __future__ import annotations
@@ -56,6 +57,18 @@ def report(runs: dict) -> str:
         lines.append(f"{k:7d}R0 {t * 1e3:9.4f} {pn / 1e6:13.2f} {pl / 1e6:9.2f} {100 * (pl - pn) / pn:+6.1f}% "
                      f"{un:8.1f} {ul:8.1f} {100 * (ul - un) / un:+6.1f}% {nl.peak_at(r) / 1e6:10.2f} "
                      f"{lin.peak_at(r) / 1e6:9.2f}")
+    lines.append(f"{'front at':>9s} {'soil cell next to the contact: p nl':>36s} {'lin':>9s} {'-sigma_rr nl':>13s} "
+                 f"{'lin':>9s} {'contact nl':>11s} {'lin':>9s}  [MPa]")
+    for k in (1, 2, 3, 4, 6, 10):
+        r = k * R0
+        try:
+            t = nl.at_front(r, "t")
+        except ValueError:
+            continue
+        at = [float(np.interp(t, h.t, getattr(h, q))) for q in ("cell_pressure", "cell_stress", "contact_pressure")
+              for h in (nl, lin)]
+        lines.append(f"{k:7d}R0 {at[0] / 1e6:36.2f} {at[1] / 1e6:9.2f} {-at[2] / 1e6:13.2f} {-at[3] / 1e6:9.2f} "
+                     f"{at[4] / 1e6:11.2f} {at[5] / 1e6:9.2f}")
     for name, h in runs.items():
         lines.append(f"{name}: {h.steps} steps, {h.cells} cells, wall {h.wall_time:.1f} s, final cavity "
                      f"{h.contact_radius[-1] / R0:.3f} R0 moving at {h.contact_velocity[-1]:.1f} m/s, front "

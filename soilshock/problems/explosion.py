@@ -36,6 +36,7 @@ class ExplosionHistory:
     contact_pressure: np.ndarray
     cell_pressure: np.ndarray
     cell_velocity: np.ndarray
+    cell_stress: np.ndarray  # sigma_rr = s_rr - p of the soil cell next to the contact
     front_radius: np.ndarray
     peak_radius: np.ndarray
     peak_pressure: np.ndarray
@@ -58,7 +59,8 @@ class ExplosionHistory:
     def columns(self) -> dict[str, np.ndarray]:
         return {"t": self.t, "contact_radius": self.contact_radius, "contact_velocity": self.contact_velocity,
                 "contact_pressure": self.contact_pressure, "cell_pressure": self.cell_pressure,
-                "cell_velocity": self.cell_velocity, "front_radius": self.front_radius}
+                "cell_velocity": self.cell_velocity, "cell_stress": self.cell_stress,
+                "front_radius": self.front_radius}
 
 
 def run_explosion(case: Case, *, t_end: float | None = None, every: int = 1) -> ExplosionHistory:
@@ -73,7 +75,7 @@ def run_explosion(case: Case, *, t_end: float | None = None, every: int = 1) -> 
     R0 = case.problem.layers[0].outer
     n_soil = case.problem.layers[1].cells
     soil = slice(f, f + n_soil)
-    rec = {k: [] for k in ("t", "r", "U", "pc", "pcell", "ucell", "front")}
+    rec = {k: [] for k in ("t", "r", "U", "pc", "pcell", "ucell", "scell", "front")}
     peak_p = np.zeros(n_soil)
     peak_r = 0.5 * (sim.rf[f:f + n_soil] + sim.rf[f + 1:f + n_soil + 1])
 
@@ -92,6 +94,7 @@ def run_explosion(case: Case, *, t_end: float | None = None, every: int = 1) -> 
         rec["pc"].append(-s.FR[f, G.FR_SIGMA])
         rec["pcell"].append(p[0])
         rec["ucell"].append(s.W[f, Q.U])
+        rec["scell"].append(s.W[f, Q.S] - p[0])
         rec["front"].append(centres[hit[-1]] if len(hit) else s.rf[f])
 
     t0 = time.perf_counter()
@@ -99,5 +102,5 @@ def run_explosion(case: Case, *, t_end: float | None = None, every: int = 1) -> 
     wall = time.perf_counter() - t0
     a = {k: np.asarray(v) for k, v in rec.items()}
     return ExplosionHistory(case.solver.predictor, R0, a["t"], a["r"], a["U"], a["pc"], a["pcell"], a["ucell"],
-                            a["front"], peak_r.copy(), peak_p.copy(), wall, sim.step, sim.cells,
+                            a["scell"], a["front"], peak_r.copy(), peak_p.copy(), wall, sim.step, sim.cells,
                             info={"final_profile": sim.profile(), "mass": sim.totals()[0]})
