@@ -68,9 +68,12 @@ def test_the_table_agrees_with_the_gauges_computed_independently(sphere):
         for key in ("arrival_time", "positive_phase_duration"):
             assert ds[key].values[k] == pytest.approx(ref[key], rel=1e-12), (name, key)
         assert ds.impulse.values[k] == pytest.approx(ref["impulse"], rel=1e-6), name
-    # the wave weakens with range, arrives later; the nearest gauge's positive phase ends in the run
+    # the wave weakens with range, arrives later; at 0.3 m its positive phase ends in the run, while
+    # at 0.2 m, two charge radii from the centre, the soil stays compressed by the products' pressure
+    # to the end (the soil beside the cavity carries its stress: issue 15)
     assert np.all(np.diff(ds.peak_radial_stress.values) < 0) and np.all(np.diff(ds.arrival_time.values) > 0)
-    assert ds.positive_phase_ended.values[0] == 1 and ds.peak_radial_stress.values[0] > 100e6
+    assert ds.positive_phase_ended.values[1] == 1 and ds.peak_radial_stress.values[0] > 100e6
+    assert ds.positive_phase_ended.values[0] == 0 and cols["r200mm.sigma"][-1] < cols["r200mm.sigma"][0]
     assert ds.peak_radial_stress.attrs["units"] == "Pa" and ds.impulse.attrs["units"] == "Pa s"
 
 
