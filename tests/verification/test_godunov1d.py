@@ -277,3 +277,37 @@ def test_second_order_is_more_accurate_on_table1():
     sim.run(1e-3)
     e2 = l1_errors(sim, EXACT, 1e-3)
     assert e2["u"] < 0.5 * e1["u"] and e2["sigma"] < 0.5 * e1["sigma"], (e1, e2)
+
+
+@pytest.mark.parametrize("predictor", ["nonlinear", "adaptive"])
+def test_second_order_deviator_behind_a_slow_overdriven_shock_converges(predictor):
+    """Two table1 media meeting at 800 m/s: behind each overdriven shock s = -(2/3) Y exactly.
+
+    The left shock moves at 53.5 m/s through the grid.  A reconstruction
+    inside it overshoots and the slowly moving shock sheds that as acoustic
+    noise, which unloads the yielded material behind it elastically and for
+    good (the deviator is path-dependent): the deviator did not converge at
+    order 2 (-9.48 .. -10 MPa at 400 cells, -9.58 .. -10 at 1600, measured
+    before the flattening of strong shocks).
+    """
+    L, R = SideState(1000.0, u=800.0), SideState(1000.0)
+    exact = solve(L, R, TABLE1, TABLE1, "exact")
+    errs = {}
+    for order in (1, 2):
+        for n in (400, 1600):
+            sim = Simulation1D("planar", [Block(TABLE1, -1.0, 1.0, n, [Region(-1, 0, L), Region(0, 1, R)])],
+                               predictor=predictor, order=order)
+            sim.run(1e-3)
+            pr = sim.profile()
+            ex = exact.profile(pr["x"], 1e-3)
+            dx = np.diff(sim.rf)
+            with np.errstate(under="ignore"):  # differences of denormal size ahead of the waves
+                errs[order, n] = {q: float(np.sum(np.abs(pr[q] - ex[q]) * dx)) for q in ("u", "sigma", "s")}
+            plateau = (pr["x"] > 0.1) & (pr["x"] < 0.35)  # between the left shock (0.0535) and the contact (0.4)
+            assert np.allclose(ex["s"][plateau], -10e6, rtol=1e-12)
+            if order == 2:
+                # within 1 % of the yield limit everywhere behind the shock (first order: 0.3 %)
+                assert np.max(np.abs(pr["s"][plateau] + 10e6)) < 0.1e6, (n, pr["s"][plateau].max())
+    for q in ("u", "sigma", "s"):
+        assert errs[2, 1600][q] < 0.6 * errs[2, 400][q], (q, errs)
+        assert errs[2, 1600][q] < errs[1, 1600][q], (q, errs)

@@ -120,6 +120,36 @@ def _minmod(a, b):
     return a if abs(a) < abs(b) else b
 
 
+#: a cell whose neighbours' normal stresses differ by more than this strain (times its rho a^2)
+#: in compression lies in a strong shock: its reconstruction is flat (see _in_strong_shock)
+SHOCK_STRAIN = 0.1
+
+
+@njit(cache=True, inline="always")
+def _in_strong_shock(W, aux, i):
+    """Does cell i lie in a strong compressive shock (its reconstruction then flat, order 1)?
+
+    Compression (u_{i+1} < u_{i-1}) with a jump of the normal stress between
+    the neighbours above SHOCK_STRAIN rho_i a_i^2.  Why: a second-order
+    reconstruction inside a captured shock overshoots, and a shock moving
+    slowly through the grid sheds the overshoot behind it as acoustic noise
+    (its wavelength is the distance the waves run while the shock crosses a
+    cell).  The deviator is path-dependent: material that yielded in the
+    shock and is then unloaded by the noise leaves the yield surface by
+    (4 mu/3) ln(rho_max/rho) for good, an error that does not fall under
+    refinement (two table1 media at 800 m/s: s behind the left shock
+    -9.48 .. -10 MPa at order 2 against -10 exact; docs/verification.md).
+    Inside the shock the first-order face states (the paper's scheme, whose
+    shock profile is nearly monotone) are used, as Colella and Woodward's
+    flattening does; smooth flow and weak waves keep the second order.
+    """
+    if not W[i + 1, Q.U] < W[i - 1, Q.U]:
+        return False
+    jump = (W[i + 1, Q.S] - aux[i + 1, AUX_P]) - (W[i - 1, Q.S] - aux[i - 1, AUX_P])
+    a = aux[i, AUX_A]
+    return abs(jump) > SHOCK_STRAIN * W[i, Q.RHO] * a * a
+
+
 @unmanaged
 def muscl_hancock(prm, mats, faces, cells, states):
     """Second-order face states: limited linear reconstruction and a half-step (Hancock).
@@ -129,7 +159,8 @@ def muscl_hancock(prm, mats, faces, cells, states):
     at a free, loaded or transmitting end, the mirror image at a wall or the
     centre; zero next to another material); each cell's two face values are
     advanced by dt/2 with the primitive form of (1.1), (1.2) in 1D, evaluated
-    with the slopes, and moved with their face (w dt/2).  SL[f] is the
+    with the slopes, and moved with their face (w dt/2).  Inside a strong
+    compressive shock the slopes are zero (:func:`_in_strong_shock`).  SL[f] is the
     right-face state of the cell left of face f, SR[f] the left-face state of
     the cell right of it.  A cell whose face states would leave the
     admissible densities falls back to first order.  The compaction memory,
@@ -162,7 +193,7 @@ def muscl_hancock(prm, mats, faces, cells, states):
         g_rho = 0.0
         g_u = 0.0
         g_s = 0.0
-        if mid[i - 1] == cur and mid[i + 1] == cur:
+        if mid[i - 1] == cur and mid[i + 1] == cur and not _in_strong_shock(W, aux, i):
             rl = 0.5 * (rf[i - 1] + rf[i])
             rr = 0.5 * (rf[i + 1] + rf[i + 2])
             g_rho = _minmod((rho - W[i - 1, Q.RHO]) / (rc - rl), (W[i + 1, Q.RHO] - rho) / (rr - rc))
