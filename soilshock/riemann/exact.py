@@ -755,6 +755,10 @@ class _Side:
         if math.isfinite(rmax):
             r_end = min(r_end, self.rho + 0.5 * (rmax - self.rho))
         self._comp_end = r_end
+        # compressions are sampled to 1e6 times the denser side (solve_exact sets the other
+        # one's density): next to a near vacuum the light side is compressed far beyond 1e6
+        # times its own density (TNT products against 1e-6 kg/m^3 of them: 2e6-fold)
+        self.rho_other = 0.0
         self._comp: _Path | None = None
         self._exp: _Path | None = None
 
@@ -801,7 +805,7 @@ class _Side:
         new = self.rho + 4.0 * (old - self.rho)
         if math.isfinite(self.rmax):
             new = min(new, self.rmax - 0.1 * (self.rmax - old))
-        if new > 1e6 * self.rho or new - old <= 1e-12 * new:
+        if new > 1e6 * max(self.rho, self.rho_other) or new - old <= 1e-12 * new:
             return False
         if self._comp is not None and self._comp.truncated is not None:
             return False            # the path ends (loses hyperbolicity): no further stress
@@ -980,6 +984,7 @@ def solve_exact(left: SideState, right: SideState, mat_left, mat_right=None) -> 
     mat_right = mat_left if mat_right is None else mat_right
     L_ = _Side(left, mat_left, "left")
     R_ = _Side(right, mat_right, "right")
+    L_.rho_other, R_.rho_other = R_.rho, L_.rho
     calls = [0]
 
     def F(S):

@@ -113,8 +113,12 @@ def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur,
     zl = rl * math.sqrt(a2l)
     zr = rr * math.sqrt(a2r)
     U, sig, UR, flag = acoustic_contact(ul, sigl, zl, ur, sigr, zr, lim)
-    RL = acoustic_density(rl, a2l, sigl, sig, rmax_l)
-    RR = acoustic_density(rr, a2r, sigr, sig, rmax_r)
+    # a side much softer than the other (a near vacuum) is compressed by many times its own
+    # rho a^2, where e^x means nothing: at most 1e6 times the denser side, as the nonlinear
+    # decay searches (else 1e300 kg/m^3, whose pressure overflows)
+    big = 1e6 * (rl if rl > rr else rr)
+    RL = acoustic_density(rl, a2l, sigl, sig, rmax_l if rmax_l < big else big)
+    RR = acoustic_density(rr, a2r, sigr, sig, rmax_r if rmax_r < big else big)
     if flag == Q.FLAG_SEPARATED:
         V = vl
         T = 0.0

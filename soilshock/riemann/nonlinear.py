@@ -223,10 +223,19 @@ def density_at_stress(mat, rho_k, s_k, rs_k, target, rmax):
 
 
 @njit(cache=True, inline="always")
-def _max_density(mat, rho_k):
+def _max_density(mat, rho_k, rho_other=0.0):
+    """Largest density a compression of side k is searched to: below the material's limit density.
+
+    Without a limit density, 1e6 times the denser of the two sides
+    (``rho_other`` the other side's density; 0 at a boundary): the contact
+    density of a medium next to a near vacuum is many times the vacuum's
+    own (TNT products at 1600 kg/m^3 against 1e-6 kg/m^3 of them compress the
+    light side 2.5e6-fold; a bound of 1e6 times its own density made that
+    decay fail), and in the vacuum limit it tends to zero, not to infinity.
+    """
     r = mat[L.RHO_MAX]
     if r >= L.NO_BOUND:
-        return 1e6 * rho_k
+        return 1e6 * (rho_k if rho_k > rho_other else rho_other)
     return rho_k + (r - rho_k) * (1.0 - 1e-12)
 
 
@@ -248,7 +257,7 @@ _A2X_UNKNOWN = -2.0  # not computed (the acoustic guess has a shock on this side
 
 
 @njit(cache=True, inline="always")
-def _side(mat, q, p0, c20, expands):
+def _side(mat, q, p0, c20, expands, rho_other):
     """The side tuple of state ``q``, given p and c^2 there (an EOS call if it expands from rho_k = rho*_k)."""
     rho = q[Q.RHO]
     s = q[Q.S]
@@ -273,7 +282,7 @@ def _side(mat, q, p0, c20, expands):
             a2x = _A2X_UNKNOWN
     else:
         a2x = _A2X_UNKNOWN
-    return (rho, s, rs, sig0, a20, _max_density(mat, rho), a2x)
+    return (rho, s, rs, sig0, a20, _max_density(mat, rho, rho_other), a2x)
 
 
 @njit(cache=True, inline="always")
@@ -853,8 +862,8 @@ def nonlinear(ql, qr, matl, matr, out):
     zr = rr * math.sqrt(a2r)
     zsum = zl + zr
     sig = acoustic_contact(ul, sig_l0, zl, ur, sig_r0, zr, lim)[1]  # at most lim
-    left = _side(matl, ql, pl0, c2l, sig > sig_l0)
-    right = _side(matr, qr, pr0, c2r, sig > sig_r0)
+    left = _side(matl, ql, pl0, c2l, sig > sig_l0, rr)
+    right = _side(matr, qr, pr0, c2r, sig > sig_r0, rl)
     pscale = abs(sig_l0) + abs(sig_r0) + rl * a2l + rr * a2r
     uscale = abs(ul) + abs(ur) + math.sqrt(a2l) + math.sqrt(a2r)
     init_l = (rl, sig_l0, a2l, 0.0)

@@ -296,3 +296,49 @@ def test_acoustic_contact_of_a_uniform_state_is_that_state_to_the_last_bit():
         a = acoustic_contact(u, sig, z, -u, 0.7 * sig, 2.3 * z, math.inf)
         b = acoustic_contact(u, 0.7 * sig, 2.3 * z, -u, sig, z, math.inf)
         assert a[1] == b[1] and a[0] == -b[0]  # mirrored sides, mirrored answer, bit for bit
+
+
+def _gamma3_expansion(rho0, p0, rho_vac):
+    """Products (p = p0 (rho/rho0)^3) at rest against the same at rho_vac: (U, P, R), closed form.
+
+    gamma = 3: c = c0 rho/rho0, so the left fan gives U = c0 (1 - R/rho0); the
+    right shock [u]^2 = [p][1/rho] (the same R on both sides of the contact);
+    one equation in ln R, solved to round-off.
+    """
+    from scipy.optimize import brentq
+
+    c0 = math.sqrt(3.0 * p0 / rho0)
+    p = lambda r: p0 * (r / rho0) ** 3
+    g = lambda y: (c0 * (1.0 - math.exp(y) / rho0)) ** 2 - (p(math.exp(y)) - p(rho_vac)) * (1.0 / rho_vac
+                                                                                         - math.exp(-y))
+    y = brentq(g, math.log(rho_vac) + 1e-12, math.log(rho0), xtol=1e-15, rtol=1e-15, maxiter=500)
+    R = math.exp(y)
+    return c0 * (1.0 - R / rho0), p(R), R
+
+
+@pytest.mark.parametrize("rho_vac", [1e-4, 1e-6, 1e-8])
+def test_expansion_into_a_near_vacuum_tends_to_the_vacuum_limit(rho_vac):
+    """TNT products (gamma = 3) at 1600 kg/m^3 next to the same products at rho_vac.
+
+    Independent truth: the closed form of this gamma = 3 decay (above) and, as
+    rho_vac -> 0, the front of an expansion into vacuum, U = 2 c0/(gamma - 1).
+    The light side is compressed far beyond 1e6 times its own density
+    (2e6-fold at 1e-6 kg/m^3): the nonlinear decay failed there, and the
+    linearized one put 1e300 kg/m^3 next to the contact, before their
+    compressions were bounded by 1e6 times the denser side's density.
+    """
+    g = preset("tnt-products")
+    c0 = math.sqrt(3.0 * 12e9 / 1600.0)
+    U, P, R = _gamma3_expansion(1600.0, 12e9, rho_vac)
+    stress_tol = 1e-12 * 1600.0 * c0**2  # the contact stress resolves to the dense side's stiffness
+    for solver in ("nonlinear", "exact"):
+        sol = solve(SideState(1600.0), SideState(rho_vac), g, g, solver)
+        assert sol.U == pytest.approx(U, rel=1e-7), solver  # 1e-9 to 1e-4 kg/m^3, 1.4e-8 at 1e-8
+        assert abs(-sol.Sigma - P) < stress_tol, solver
+        assert sol.R_left == pytest.approx(R, rel=1e-4) and sol.R_right == pytest.approx(R, rel=1e-4), solver
+    # the vacuum limit: U falls short of 2 c0/(gamma - 1) by c0 R/rho0, and R -> 0 like rho_vac^(1/3)
+    assert 2 * c0 / (3.0 - 1.0) - U == pytest.approx(c0 * R / 1600.0, rel=1e-9)
+    assert R < 2e3 * rho_vac ** (1 / 3)
+    lin = solve(SideState(1600.0), SideState(rho_vac), g, g, "linearized")  # the acoustic free surface
+    assert lin.U == pytest.approx(12e9 / (1600.0 * c0), rel=1e-6)
+    assert 0 < lin.R_right <= 1e6 * 1600.0 and 0 < lin.R_left < 1600.0

@@ -311,3 +311,57 @@ def test_second_order_deviator_behind_a_slow_overdriven_shock_converges(predicto
     for q in ("u", "sigma", "s"):
         assert errs[2, 1600][q] < 0.6 * errs[2, 400][q], (q, errs)
         assert errs[2, 1600][q] < errs[1, 1600][q], (q, errs)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_products_expanding_into_a_near_vacuum_converge_to_the_exact_expansion(predictor, order):
+    """TNT products at 1600 kg/m^3 next to 1e-6 kg/m^3 of them (the first step failed with the nonlinear
+    predictor: the decay at the interface could not be solved).
+
+    Truth: the exact decay (a fan to a contact 0.12 % short of the vacuum front 2 c0/(gamma - 1)).  The
+    velocity of the near-empty tip is that of a vanishing mass, so the errors are taken in density and
+    momentum; no cell may outrun the front.
+    """
+    g = preset("tnt-products")
+    L, R = SideState(1600.0), SideState(1e-6)
+    exact = solve(L, R, g, g, "exact")
+    front = 2 * math.sqrt(3 * 12e9 / 1600.0) / (3 - 1)
+    t = 1e-4
+    errs = []
+    for n in (200, 400):
+        sim = Simulation1D("planar", [Block(g, -1.0, 1.0, n, [Region(-1, 0, L), Region(0, 1, R)])],
+                           predictor=predictor, order=order)
+        sim.run(t)
+        pr = sim.profile()
+        ex = exact.profile(pr["x"], t)
+        dx = np.diff(sim.rf)
+        assert np.all(pr["rho"] > 0) and np.all(np.abs(pr["u"]) <= front)
+        errs.append([float(np.sum(np.abs(pr["rho"] - ex["rho"]) * dx)),
+                     float(np.sum(np.abs(pr["rho"] * pr["u"] - ex["rho"] * ex["u"]) * dx))])
+    assert errs[1][0] < 0.8 * errs[0][0] and errs[1][1] < 0.8 * errs[0][1], errs
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_compressed_sand_next_to_a_near_void_stays_at_the_exact_contact_velocity(predictor, order):
+    """Sand at 2000 kg/m^3 next to sand at 1e-3 kg/m^3 (separated: no pressure, no shear stiffness).
+
+    Exact: the sand unloads through an elastic and a plastic fan to 44.67 m/s and stays together.
+    Order 2 flung near-empty cells out at 176-205 m/s: its half step took the reloading speed of
+    separated sand for a pressure slope.
+    """
+    sand = preset("sand")
+    L, R = SideState(2000.0), SideState(1e-3)
+    exact = solve(L, R, sand, sand, "exact")
+    assert exact.U == pytest.approx(44.6675, rel=1e-5)
+    errs = []
+    for n in (200, 400):
+        sim = Simulation1D("planar", [Block(sand, -1.0, 1.0, n, [Region(-1, 0, L), Region(0, 1, R)])],
+                           predictor=predictor, order=order)
+        sim.run(1e-3)
+        pr = sim.profile()
+        ex = exact.profile(pr["x"], 1e-3)
+        assert np.max(pr["u"]) < 1.05 * exact.U, (n, np.max(pr["u"]))  # measured: 44.7 (order 1) .. 46.3
+        errs.append(float(np.sum(np.abs(pr["rho"] * pr["u"] - ex["rho"] * ex["u"]) * np.diff(sim.rf))))
+    assert errs[1] < 0.8 * errs[0], errs

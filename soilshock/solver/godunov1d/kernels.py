@@ -49,7 +49,7 @@ from ...riemann.dispatch import decay
 from ...riemann.linearized import acoustic_contact, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
 from ..core.boundaries import BC_TRANSMIT
-from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state
+from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state, separated
 from ..core.plasticity import radial_return_1d
 from ..core.predictor import acoustic_is_taken, decay_solver
 from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
@@ -199,10 +199,17 @@ def muscl_hancock(prm, mats, faces, cells, states):
             g_rho = _minmod((rho - W[i - 1, Q.RHO]) / (rc - rl), (W[i + 1, Q.RHO] - rho) / (rr - rc))
             g_u = _minmod((u - W[i - 1, Q.U]) / (rc - rl), (W[i + 1, Q.U] - u) / (rr - rc))
             g_s = _minmod((sv - W[i - 1, Q.S]) / (rc - rl), (W[i + 1, Q.S] - sv) / (rr - rc))
-        mu = mat[L.SHEAR_MODULUS]
-        c2 = aux[i, AUX_A] ** 2 - 4.0 * mu / (3.0 * rho)
-        if c2 < 0.0:
+        if separated(mat, aux[i, AUX_P], rho, W[i, Q.RHO_STAR]):
+            # come apart: no pressure beyond the cut-off and no shear stiffness, whatever its
+            # density (its cached a is the reloading speed, which is no slope of p here: taken
+            # as one, a near-empty cell next to a void was flung out at 4x the exact speed)
+            mu = 0.0
             c2 = 0.0
+        else:
+            mu = mat[L.SHEAR_MODULUS]
+            c2 = aux[i, AUX_A] ** 2 - 4.0 * mu / (3.0 * rho)
+            if c2 < 0.0:
+                c2 = 0.0
         theta = g_u + (nu * u / rc if nu > 0 else 0.0)
         rho_t = -u * g_rho - rho * theta
         u_t = -u * g_u + (g_s - c2 * g_rho + (nu * (sv - stt[i]) / rc if nu > 0 else 0.0)) / rho
