@@ -633,18 +633,39 @@ class SolverOptions(Section):
     max_steps: int = Field(100_000_000, ge=1, strict=True, description="stop after this many steps")
 
 
+def _one_or_list(v: Any) -> Any:
+    return v if isinstance(v, (list, tuple)) else [v]
+
+
 class BoundarySpec(Section):
     """One end of the domain."""
 
-    kind: Literal["wall", "free", "pressure", "transmitting", "symmetry"] = Field(
-        "transmitting", description="rigid wall, free surface, pressure history, transmitting, or the "
-        "symmetry centre r = 0")
-    times: list[Time] = Field(default_factory=list, description="pressure history: times (increasing)")
+    kind: Literal["wall", "free", "pressure", "transmitting", "symmetry", "velocity"] = Field(
+        "transmitting", description="rigid wall, free surface, pressure history, transmitting, the "
+        "symmetry centre r = 0, or a prescribed normal velocity (a piston, free slip)")
+    times: list[Time] = Field(default_factory=list, description="pressure or velocity history: times "
+                              "(increasing)")
     pressures: list[Pressure] = Field(default_factory=list, description="pressure history: pressures "
                                       "(held constant beyond the ends)")
+    velocities: Annotated[list[Velocity], BeforeValidator(_one_or_list)] = Field(
+        default_factory=list, description="velocity boundary: the normal velocity along +r (+x, +y), one "
+        "value (constant) or a history at times (held beyond the ends)")
 
     @model_validator(mode="after")
     def _check(self):
+        if self.kind == "velocity":
+            n = len(self.velocities)
+            if n == 0 or (n > 1 and len(self.times) != n) or (n == 1 and len(self.times) > 1):
+                _raise([_err(("velocities",), "a velocity boundary needs one velocity (constant), or "
+                             "velocities and times of equal length", list(self.velocities))])
+            if self.pressures:
+                _raise([_err(("pressures",), "pressures are only for kind = 'pressure'", list(self.pressures))])
+            if any(b <= a for a, b in zip(self.times, self.times[1:])):
+                _raise([_err(("times",), "must increase", list(self.times))])
+            return self
+        if self.velocities:
+            _raise([_err(("velocities",), f"velocities are only for kind = 'velocity', not {self.kind!r}",
+                         list(self.velocities))])
         if self.kind == "pressure":
             if len(self.times) < 1 or len(self.times) != len(self.pressures):
                 _raise([_err(("pressures",), "a pressure boundary needs times and pressures of equal, "

@@ -13,6 +13,8 @@ How a boundary kind fills its ghosts:
   beyond the face is interior cell ``k`` inside it, with the normal velocity
   and the shear stress reversed (as the wall's boundary form decays against
   the mirror state, riemann/boundary.py);
+* ``velocity`` -- the mirror image in the frame of the piston: as a wall's,
+  with the normal velocity u -> 2 u_b - u (u_b its velocity);
 * ``free``, ``pressure``, ``transmitting`` -- the edge cell repeated (zero
   gradient): a slope at the edge cell is then zero, and a transmitting
   boundary's inflow carries the edge cell's state.
@@ -38,4 +40,4 @@ NG = 2
 @unmanaged
 def mirrors(kind):
     """Does boundary ``kind`` fill its ghosts with the mirror image of the interior (else: the edge cell)?"""
-    return kind == B.WALL or kind == B.SYMMETRY
+    return kind == B.WALL or kind == B.SYMMETRY or kind == B.VELOCITY

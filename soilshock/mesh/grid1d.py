@@ -24,6 +24,7 @@ import numpy as np
 
 from ..kernel import unmanaged
 from ..materials import Material
+from ..riemann import boundary as B
 from ..riemann import state as Q
 from .geometry1d import GEOMETRIES
 from .ghosts import NG, mirrors
@@ -155,10 +156,11 @@ def interior(a: np.ndarray, extra: int = 0) -> np.ndarray:
 
 
 @unmanaged
-def fill_ghosts(bc_kind, r, mid, W, stt, aux):
+def fill_ghosts(bc_kind, bc_value, r, mid, W, stt, aux):
     """Fill the NG ghost cells beyond each end from the boundary kinds (ghosts.py), and their faces.
 
-    ``bc_kind[0]``, ``bc_kind[1]``: the left and right boundary kinds; ``r``
+    ``bc_kind[0]``, ``bc_kind[1]``: the left and right boundary kinds, and
+    ``bc_value`` their values (the piston velocity of a velocity end); ``r``
     the ghosted face positions (n + 1 + 2 NG), ``mid``, ``W``, ``stt``, ``aux``
     the ghosted cell arrays (n + 2 NG).  Ghost faces are the interior faces
     reflected through the end face.
@@ -179,7 +181,9 @@ def fill_ghosts(bc_kind, r, mid, W, stt, aux):
             for q in range(W.shape[1]):
                 W[dst, q] = W[src, q]
             if mirror:
-                W[dst, Q.U] = -W[src, Q.U]
+                # in the frame of the boundary (at rest but for a piston): u - u_b -> u_b - u
+                ub = bc_value[side] if bc_kind[side] == B.VELOCITY else 0.0
+                W[dst, Q.U] = 2.0 * ub - W[src, Q.U]
                 W[dst, Q.TAU] = -W[src, Q.TAU]
             stt[dst] = stt[src]
             mid[dst] = mid[src]

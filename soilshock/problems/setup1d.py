@@ -15,7 +15,8 @@ DEFAULT_CFL = {"godunov": 0.5, "cross": 1.0}
 
 
 def boundary_from_spec(spec: BoundarySpec) -> Boundary:
-    return Boundary(kind=spec.kind, times=tuple(spec.times), pressures=tuple(spec.pressures))
+    return Boundary(kind=spec.kind, times=tuple(spec.times), pressures=tuple(spec.pressures),
+                    velocities=tuple(spec.velocities))
 
 
 def blocks_from_riemann(case: Case) -> list[Block]:

@@ -10,6 +10,12 @@ left-moving one; ``side = -1``: the medium lies to the right (left boundary).
   boundary carries no shear (T = 0, V from the shear wave).
 * rigid wall (free slip): the decay against the mirror state
   (rho, -u, s, v, -tau), so that U = 0 and T = 0.
+* prescribed normal velocity u_b (a piston, free slip): the wave of the
+  medium's side taken to U = u_b, eqs. (2.10) for the nonlinear decay (f(R) =
+  side (u - u_b) solved for the contact density R), Sigma - sigma = side Z
+  (u_b - u) for the linearized one; T = 0.  A piston that withdraws faster
+  than the medium can follow (beyond its tension limit) leaves it: the face
+  is then a free surface at the tension limit (FLAG_SEPARATED).
 """
 
 from __future__ import annotations
@@ -32,9 +38,10 @@ FREE = 1
 STRESS = 2      # prescribed normal stress (a pressure history: sigma = -p(t))
 TRANSMIT = 3
 SYMMETRY = 4    # r = 0 of a cylinder or sphere, the axis in 2D: a wall
+VELOCITY = 5    # prescribed normal velocity (a piston: constant or a history)
 BOUNDARY_KINDS = {"wall": WALL, "free": FREE, "pressure": STRESS, "transmitting": TRANSMIT,
-                  "symmetry": SYMMETRY}
-from .nonlinear import _max_density, _wave_speeds, density_at_stress, wave_function
+                  "symmetry": SYMMETRY, "velocity": VELOCITY}
+from .nonlinear import _max_density, _wave_speeds, density_at_stress, path_stress, wave_function
 from .shear import shear_impedance
 
 
@@ -68,6 +75,86 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
 
 
 @unmanaged
+def velocity_boundary(kind, q, mat, side, u_b, out):
+    """Decay at a face moving with the prescribed normal velocity u_b (a piston, free slip).
+
+    The wave into the medium takes its velocity to U = u_b: across it
+    U = u - side f(R) (2.10), so the contact density R solves f(R) = side (u -
+    u_b) (f increases with R: a shock for a piston pushing in, a fan for one
+    withdrawing), found by Newton's method safeguarded by bisection; Sigma
+    is the path stress (2.7), (2.10) at R.  Linearized: Sigma = sigma + side
+    Z (u_b - u).  Where that Sigma would exceed the tension limit (the
+    piston withdraws faster than the medium follows), the medium leaves the
+    piston: the stress boundary at the limit (FLAG_SEPARATED, U the medium's).
+    """
+    rho = q[Q.RHO]
+    rs = q[Q.RHO_STAR]
+    p, c2 = pressure_c2(mat, rho, rs)
+    a2 = longitudinal_speed2(mat, rho, c2)
+    sig0 = q[Q.S] - p
+    lim = L.NO_BOUND
+    pc = mat[L.P_CUT]
+    if pc > -L.NO_BOUND:
+        lim = -pc
+    target = side * (q[Q.U] - u_b)  # the velocity drop f the wave must carry
+    if kind == LINEARIZED:
+        z = rho * math.sqrt(a2)
+        sig = sig0 + side * z * (u_b - q[Q.U])
+        if sig > lim:
+            stress_boundary(kind, q, mat, side, lim, out)
+            return
+        R = acoustic_density(rho, a2, sig0, sig, mat[L.RHO_MAX])
+        head = q[Q.U] - side * math.sqrt(a2)
+        tail = head
+    else:
+        if target == 0.0:
+            R = rho
+        else:
+            if target > 0.0:  # compression: R in (rho, rmax)
+                lo = rho
+                hi = _max_density(mat, rho)
+                d = rho * target / math.sqrt(a2)  # the acoustic compression (at least a few ulp)
+                R = rho + (d if d > 1e-14 * rho else 1e-14 * rho)
+                for _ in range(200):  # an upper bracket
+                    if R >= hi or wave_function(mat, rho, q[Q.S], rs, R)[0] >= target:
+                        break
+                    lo = R
+                    R = rho + 2.0 * (R - rho)
+                if R > hi:
+                    R = hi
+            else:  # expansion: R in (1e-12 rho, rho); beyond the tension limit the medium separates
+                lo = 1e-12 * rho
+                hi = rho
+                R_lim = density_at_stress(mat, rho, q[Q.S], rs, lim, rho)[0] if lim < L.NO_BOUND else lo
+                if R_lim > lo:
+                    lo = R_lim
+                if wave_function(mat, rho, q[Q.S], rs, lo)[0] > target:
+                    stress_boundary(kind, q, mat, side, lim if lim < L.NO_BOUND else 0.0, out)
+                    return
+                R = rho * math.exp(target / math.sqrt(a2))
+            scale = abs(q[Q.U]) + abs(u_b) + math.sqrt(a2)
+            for _ in range(200):
+                if not (lo < R < hi):
+                    R = 0.5 * (lo + hi)
+                f, df = wave_function(mat, rho, q[Q.S], rs, R)
+                g = f - target
+                if abs(g) <= 1e-13 * scale:
+                    break
+                if g > 0.0:
+                    hi = R
+                else:
+                    lo = R
+                if hi - lo <= 1e-15 * hi:
+                    break
+                R = R - g / df if df > 0.0 else 0.5 * (lo + hi)
+        sig = path_stress(mat, rho, q[Q.S], rs, R)[0]
+        head, tail = _wave_speeds(mat, q, R, u_b, -side)
+    zs = shear_impedance(mat[L.SHEAR_MODULUS], R)
+    V = q[Q.V] - side * q[Q.TAU] / zs if zs > 0.0 else q[Q.V]
+    Q.store_result(out, u_b, sig, V, 0.0, R, R, u_b, head, tail, head, tail, Q.FLAG_OK, 0)
+
+
+@unmanaged
 def wall_boundary(kind, q, m, mat, side, out):
     """Decay at a rigid free-slip wall, by the mirror state (built in the work vector m)."""
     for k in range(Q.NQ):
@@ -88,8 +175,9 @@ def boundary_decay(kind, bkind, q, work, mat, side, sigma_b, out):
     """Decay at a boundary face of kind ``bkind`` (WALL ... SYMMETRY) for the medium's state q.
 
     ``work`` is a state vector the wall's mirror (or, transmitting, the copy)
-    is built in; sigma_b the prescribed normal stress of a STRESS face.  The
-    1D and 2D schemes both call this.
+    is built in; ``sigma_b`` the prescribed value: the normal stress of a
+    STRESS face, the normal velocity (along +r, +x or +y) of a VELOCITY face.
+    The 1D and 2D schemes both call this.
     """
     if bkind == WALL or bkind == SYMMETRY:
         wall_boundary(kind, q, work, mat, side, out)
@@ -97,6 +185,8 @@ def boundary_decay(kind, bkind, q, work, mat, side, sigma_b, out):
         stress_boundary(kind, q, mat, side, 0.0, out)
     elif bkind == STRESS:
         stress_boundary(kind, q, mat, side, sigma_b, out)
+    elif bkind == VELOCITY:
+        velocity_boundary(kind, q, mat, side, sigma_b, out)
     else:  # transmitting: the acoustic decay with a copy of the state
         for k in range(Q.NQ):
             work[k] = q[k]

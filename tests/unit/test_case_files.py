@@ -580,3 +580,25 @@ def test_fuzzed_cases_are_valid_or_named_errors(d):
         assert state.rho > 0
     resolved = case_to_dict(case)
     assert case_to_dict(load_case(resolved)) == resolved
+
+
+def test_a_velocity_boundary_is_read_as_a_constant_or_a_history_and_bad_ones_name_the_field():
+    from soilshock.io.case import CaseError, load_case
+    from soilshock.problems.setup1d import simulation_from_case
+
+    base = {"title": "piston", "materials": {"m": {"preset": "table1"}},
+            "problem": {"type": "layers", "geometry": "planar", "inner": 0.0, "time": "1 ms",
+                        "layers": [{"material": "m", "outer": 1.0, "cells": 20, "density": 1000.0}]},
+            "solver": {"motion": "redistribute"}}
+    case = load_case({**base, "boundaries": {"left": {"kind": "velocity", "velocities": "50 m/s"}}})
+    sim = simulation_from_case(case)
+    assert sim.left.velocity(0.0) == 50.0 and sim.left.velocity(1.0) == 50.0
+    case = load_case({**base, "boundaries": {"left": {"kind": "velocity", "times": ["0 s", "1 ms"],
+                                                      "velocities": ["0 m/s", "20 m/s"]}}})
+    assert simulation_from_case(case).left.velocity(0.5e-3) == pytest.approx(10.0)
+    with pytest.raises(CaseError, match="boundaries.left.velocities"):
+        load_case({**base, "boundaries": {"left": {"kind": "velocity"}}})
+    with pytest.raises(CaseError, match="only for kind = 'velocity'"):
+        load_case({**base, "boundaries": {"left": {"kind": "wall", "velocities": [1.0]}}})
+    with pytest.raises(CaseError, match="boundaries.left.velocities"):
+        load_case({**base, "boundaries": {"left": {"kind": "velocity", "velocities": ["3 MPa"]}}})

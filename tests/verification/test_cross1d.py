@@ -344,3 +344,58 @@ def test_linear_viscosity_comes_from_the_case_file():
                      ["solver.scheme=cross", "solver.viscosity=2", "solver.linear_viscosity=0.1", "solver.cells=50"])
     sim = simulation_from_case(case)
     assert sim.viscosity == 2.0 and sim.linear_viscosity == 0.1
+
+
+def test_strong_shocks_without_viscosity_are_warned_and_viscosity_resolves_them():
+    """A 10 GPa decay in sand: without viscosity (the paper's setting) the cross scheme's peak stress is
+    2.2 GPa at 400 cells against 0.86 GPa exact, and the run is warned; with c_q = 2, c_l = 0.1 it is
+    within 10 %, unwarned.  Table 1 (initial strain 0.22) is not warned."""
+    import warnings
+
+    from scipy.optimize import brentq
+
+    from soilshock.errors import StrongShockWarning
+    from soilshock.materials import preset
+    from soilshock.riemann import SideState, solve
+    from soilshock.solver import Block, Region
+    from soilshock.solver.cross1d import CrossSimulation1D
+
+    sand = preset("sand")
+    rho = brentq(lambda r: float(sand.loading_pressure(r)) - 10e9, 1761.0, sand.max_density * (1 - 1e-9))
+    L, R = SideState(rho), SideState(1760.0)
+    exact = solve(L, R, sand, sand, "exact")
+    blocks = [Block(sand, -1, 1, 400, [Region(-1, 0, L), Region(0, 1, R)])]
+    with pytest.warns(StrongShockWarning, match="viscosity"):
+        sim = CrossSimulation1D("planar", blocks)
+    sim.run(1e-4)
+    assert -sim.profile()["sigma"].min() > 2.0 * -exact.Sigma  # what the warning is about
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", StrongShockWarning)
+        sim = CrossSimulation1D("planar", blocks, viscosity=2.0, linear_viscosity=0.1)
+        sim.run(1e-4)
+        pr = sim.profile()
+        assert -pr["sigma"][pr["x"] > 0].min() == pytest.approx(-exact.Sigma, rel=0.1)
+        from soilshock.materials import preset as _p
+        t1 = _p("table1")
+        CrossSimulation1D("planar", [Block(t1, -1, 1, 50, [Region(-1, 0, SideState.from_stress(t1, 1360.0, -100e6)),
+                                                          Region(0, 1, SideState(1000.0))])])
+
+
+def test_a_piston_end_node_moves_with_the_piston_and_gives_the_exact_state():
+    from soilshock.materials import preset
+    from soilshock.riemann import SideState, solve
+    from soilshock.solver import Block, Boundary, Region
+    from soilshock.solver.cross1d import CrossSimulation1D
+
+    m = preset("table1")
+    exact = solve(SideState(1000.0, u=100.0), SideState(1000.0), m, m, "exact")
+    sim = CrossSimulation1D("planar", [Block(m, 0.0, 1.0, 400, [Region(0, 1, SideState(1000.0))])],
+                            Boundary("velocity", velocities=(50.0,)), Boundary("transmitting"), viscosity=2.0,
+                            linear_viscosity=0.1)
+    p0 = sim.totals()[1]
+    sim.run(1e-3)
+    assert sim.rf[0] == pytest.approx(0.05, rel=1e-12)
+    pr = sim.profile()
+    sel = (pr["x"] > 0.1) & (pr["x"] < 0.3)
+    assert np.allclose(pr["u"][sel], 50.0, rtol=1e-4) and np.allclose(pr["sigma"][sel], exact.Sigma, rtol=1e-3)
+    assert sim.totals()[1] - p0 == pytest.approx(sim.boundary_impulse.sum(), rel=1e-12)

@@ -365,3 +365,73 @@ def test_compressed_sand_next_to_a_near_void_stays_at_the_exact_contact_velocity
         assert np.max(pr["u"]) < 1.05 * exact.U, (n, np.max(pr["u"]))  # measured: 44.7 (order 1) .. 46.3
         errs.append(float(np.sum(np.abs(pr["rho"] * pr["u"] - ex["rho"] * ex["u"]) * np.diff(sim.rf))))
     assert errs[1] < 0.8 * errs[0], errs
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_a_piston_into_the_table1_medium_gives_the_exact_state_behind_its_waves(predictor, order):
+    """A velocity end at 50 m/s into table1 at rest; mass and momentum balance with its impulse and work.
+
+    Truth: by symmetry the state behind the piston's waves is the contact of the exact decay of two
+    media colliding at 2 u_p (its contact moves at u_p): Sigma = -31.7115 MPa, s = -10 MPa.
+    """
+    up = 50.0
+    exact = solve(SideState(1000.0, u=2 * up), SideState(1000.0), TABLE1, TABLE1, "exact")
+    assert exact.U == pytest.approx(up, rel=1e-12)
+    sim = Simulation1D("planar", [Block(TABLE1, 0.0, 1.0, 400, [Region(0, 1, SideState(1000.0))],
+                                        motion="redistribute")],
+                       Boundary("velocity", velocities=(up,)), Boundary("transmitting"), predictor=predictor,
+                       order=order)
+    m0, p0 = sim.totals()
+    acc = {"impulse": 0.0, "mass": 0.0, "work": 0.0, "t": 0.0}
+
+    def on_step(s):
+        dt = s.t - acc["t"]
+        acc["t"] = s.t
+        acc["impulse"] += -dt * (s.FR[-1, G.FR_MOMENTUM] - s.FR[0, G.FR_MOMENTUM])
+        acc["mass"] += -dt * (s.FR[-1, G.FR_MASS] - s.FR[0, G.FR_MASS])
+        acc["work"] += -dt * s.FR[0, G.FR_SIGMA] * up  # the piston's work on the medium
+
+    sim.run(1e-3, on_step=on_step)
+    assert sim.rf[0] == pytest.approx(up * 1e-3, rel=1e-12)  # the end face moves with the piston
+    pr = sim.profile()
+    sel = (pr["x"] > sim.rf[0] + 0.05) & (pr["x"] < 0.3)  # behind the plastic shock (0.35 m at 1 ms)
+    assert np.allclose(pr["u"][sel], up, rtol=1e-4)
+    assert np.allclose(pr["sigma"][sel], exact.Sigma, rtol=2e-4)
+    assert np.max(np.abs(pr["s"][sel] + 10e6)) < 0.02e6, pr["s"][sel].max()  # order 1 next to the piston: 0.12 %
+    m1, p1 = sim.totals()
+    assert abs(m1 - (m0 + acc["mass"])) <= 1e-12 * m0
+    assert abs(p1 - (p0 + acc["impulse"])) <= 1e-12 * (abs(acc["impulse"]) + m0 * up)
+    # the piston's impulse is -Sigma t on its face; its work, -Sigma u_p t, is what the medium gained
+    assert acc["impulse"] == pytest.approx(-exact.Sigma * 1e-3, rel=2e-3)
+    ke = 0.5 * float(np.sum(sim.cons[:, 0] * sim.W[:, 1] ** 2))
+    assert 0.3 * acc["work"] < ke < 0.7 * acc["work"]  # the rest is strain energy and plastic work
+
+
+def test_a_spherical_cavity_expanding_at_constant_speed_is_the_elastic_solution():
+    """Cavity wall (r = a) moving out at v0 = 1 mm/s into an elastic medium, spherical geometry.
+
+    Truth: linear elasticity (small amplitude: the wall moves by 1e-6 a), the potential
+    phi = f(t - (r - a)/c)/r with the wall condition d phi/dr = v0 at r = a:
+    u(r, t) = v0 (a/r) e^(-c tau/a) + v0 (a/r)^2 (1 - e^(-c tau/a)), tau = t - (r - a)/c.
+    """
+    mat = build_material(MaterialSpec(reference_density=1000.0, eos="linear", bulk_modulus=250e6,
+                                      strength="elastic", shear_modulus=150e6), "elastic")
+    a, v0 = 0.1, 1e-3
+    c = mat.longitudinal_speed(1000.0)
+    t = 0.6 / c
+    errs = []
+    for n in (450, 900):
+        sim = Simulation1D("spherical", [Block(mat, a, 1.0, n, [Region(a, 1.0, SideState(1000.0))],
+                                             motion="redistribute")],
+                           Boundary("velocity", velocities=(v0,)), Boundary("transmitting"), predictor="linearized")
+        sim.run(t)
+        pr = sim.profile()
+        r = pr["x"]
+        tau = t - (r - a) / c
+        exact = np.where(tau > 0, v0 * (a / r) * np.exp(-c * np.maximum(tau, 0) / a)
+                         + v0 * (a / r) ** 2 * (1 - np.exp(-c * np.maximum(tau, 0) / a)), 0.0)
+        sel = r < a + 0.5  # behind the front (0.6 m out at t)
+        errs.append(float(np.sum(np.abs(pr["u"][sel] - exact[sel]) * np.diff(sim.rf)[sel]) / (v0 * 0.5)))
+        assert sim.rf[0] == pytest.approx(a + v0 * t, rel=1e-12)
+    assert errs[1] < 0.03 and errs[1] < 0.75 * errs[0], errs

@@ -19,8 +19,8 @@ import numpy as np
 from ..core.fields import FieldSpec
 
 # columns of the boundary data bc[b, :] (b = 0 left, 1 right)
-BCV_SIGMA_N = 0    # sigma_out at t^n (pressure / free boundaries)
-BCV_SIGMA_N1 = 1   # sigma_out at t^{n+1}
+BCV_SIGMA_N = 0    # sigma_out at t^n (pressure / free boundaries); velocity end: u_b at t^{n+1/2}
+BCV_SIGMA_N1 = 1   # sigma_out at t^{n+1}; velocity end: u_b at t^{n+1}
 BCV_SIGMA0 = 2     # transmitting: far-field stress sigma_0
 BCV_U0 = 3         # transmitting: far-field velocity u_0
 NBCV = 4

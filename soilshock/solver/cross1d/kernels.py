@@ -142,7 +142,7 @@ from ...materials.eos import pressure_c2
 from ...materials.strength import longitudinal_speed2
 from ...mesh.geometry1d import cell_volume
 from ...riemann import state as Q
-from ..core.boundaries import BC_SYMMETRY, BC_TRANSMIT, BC_WALL
+from ..core.boundaries import BC_SYMMETRY, BC_TRANSMIT, BC_VELOCITY, BC_WALL
 from ..core.plasticity import radial_return_1d
 from ..core.status import ERR_AXIS, ERR_DENSITY, ERR_MAX_DENSITY, ERR_NAN, ERR_TANGLED, OK
 from .data import BCV_SIGMA0, BCV_SIGMA_N, BCV_SIGMA_N1, BCV_U0
@@ -198,8 +198,9 @@ def half_kick(h, nu, nodes, cells, ends, col):
     """u += h (F + F_boundary)/m on all nodes; the boundary impulses are summed.
 
     ``col`` selects the boundary stress of this half kick (BCV_SIGMA_N or
-    BCV_SIGMA_N1).  At a wall the node is held (u = 0) and the reaction that
-    holds it is recorded; at a transmitting end the dashpot is implicit in
+    BCV_SIGMA_N1).  At a wall the node is held (u = 0), at a velocity end it
+    moves with the piston (u = u_b, held in the same columns), and the
+    reaction is recorded; at a transmitting end the dashpot is implicit in
     the node velocity, with the impedance Z = rho a of the end cell.
     """
     r = nodes.r
@@ -223,6 +224,10 @@ def half_kick(h, nu, nodes, cells, ends, col):
         if k == BC_WALL or k == BC_SYMMETRY:
             impulse[b] += -(mnode[j] * u[j] + h * F[j])  # reaction bringing the node to rest
             u[j] = 0.0
+        elif k == BC_VELOCITY:  # a piston: the node moves with it (bc[b, col]: u_b at this half kick's end)
+            ub = bc[b, col]
+            impulse[b] += mnode[j] * ub - (mnode[j] * u[j] + h * F[j])
+            u[j] = ub
         elif k == BC_TRANSMIT:
             Z = rho[c] * acell[c]
             s0 = bc[b, BCV_SIGMA0]

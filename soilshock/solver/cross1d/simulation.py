@@ -3,24 +3,57 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...errors import SimulationError
+from ...errors import SimulationError, StrongShockWarning
 from ...materials import material_table
 from ...materials.eos import pressure_c2
 from ...materials.strength import longitudinal_speed2
 from ...mesh.geometry1d import cell_volume
 from ...mesh.grid1d import Block, initial_cell_states, lay_out_blocks
 from ...riemann import state as Q
-from ..core.boundaries import BC_SYMMETRY, BC_WALL, BOUNDARIES, Boundary
+from ..core.boundaries import BC_SYMMETRY, BC_VELOCITY, BC_WALL, BOUNDARIES, Boundary
 from ..core.fields import DeclaredFields
 from ..core.status import NODE_GRID_TEXT, OK
 from ..core.steploop import StepLoop
 from ..godunov1d.simulation import Profile1D, check_run_options
 from . import data as D
 from .kernels import cross_step, internal_forces, stable_dt_kernel
+
+
+#: the strain of an initial jump (|d sigma| / (rho a^2), |d u| / a) above which a run without artificial
+#: viscosity is warned (StrongShockWarning): Table 1, the paper's own test, has 0.22
+STRONG_SHOCK_STRAIN = 0.3
+
+
+def initial_shock_strain(W, p, acell, bc_sigma, bc_u) -> float:
+    """The largest strain of the jumps a run starts with: between neighbouring cells and at the ends.
+
+    A jump of normal stress d sigma or of velocity d u between two states
+    becomes waves of strain about |d sigma| / (rho a^2) or |d u| / a (the
+    softer side's); ``bc_sigma``, ``bc_u``: per end, the normal stress or
+    velocity the boundary imposes (NaN: none), compared with its end cell.
+    """
+    rho = W[:, Q.RHO]
+    sigma = W[:, Q.S] - p
+    stiff = rho * acell**2
+    strain = 0.0
+    if len(rho) > 1:
+        soft = np.minimum(stiff[:-1], stiff[1:])
+        a = np.minimum(acell[:-1], acell[1:])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            js = np.where(soft > 0, np.abs(np.diff(sigma)) / soft, 0.0)
+            ju = np.where(a > 0, np.abs(np.diff(W[:, Q.U])) / a, 0.0)
+        strain = max(float(js.max()), float(ju.max()))
+    for end, c in ((0, 0), (1, len(rho) - 1)):
+        if math.isfinite(bc_sigma[end]) and stiff[c] > 0:
+            strain = max(strain, abs(bc_sigma[end] - sigma[c]) / stiff[c])
+        if math.isfinite(bc_u[end]) and acell[c] > 0:
+            strain = max(strain, abs(bc_u[end] - W[c, Q.U]) / acell[c])
+    return strain
 
 
 @dataclass
@@ -40,7 +73,7 @@ class CrossSimulation1D(Profile1D, DeclaredFields, StepLoop):
         Materials in contact, left to right; every block is Lagrangian here
         (``Block.motion`` is ignored) and the nodes between blocks are shared.
     left, right : Boundary
-        Domain ends: wall, symmetry, free, pressure or transmitting.
+        Domain ends: wall, symmetry, free, pressure, transmitting or velocity (a piston).
     cfl : float
         Courant number relative to the elastic longitudinal speed, in (0, 1]
         (1 as in the paper).
@@ -109,6 +142,8 @@ class CrossSimulation1D(Profile1D, DeclaredFields, StepLoop):
         for b, j in ((0, 0), (1, n)):
             if self.bc_kind[b] in (BC_WALL, BC_SYMMETRY):
                 self.u[j] = 0.0
+            elif self.bc_kind[b] == BC_VELOCITY:
+                self.u[j] = (self.left if b == 0 else self.right).velocity(0.0)
         self.W[:, Q.U] = 0.5 * (self.u[:-1] + self.u[1:])
         # pressure and elastic longitudinal speed of the initial state
         self.p = np.zeros(n)
@@ -127,6 +162,7 @@ class CrossSimulation1D(Profile1D, DeclaredFields, StepLoop):
         self.F = np.zeros(n + 1)
         internal_forces(self.nu, self.rf, self.W[:, Q.S], self.stt, self.p, self.q, self.F)
         self.r_old = self.rf.copy()
+        self._warn_strong_shocks()
         self.boundary_impulse = np.zeros(2)
         self.diag = np.zeros(2, dtype=np.int64)
         self.nodes = D.Nodes(r=self.rf, r_old=self.r_old, u=self.u, F=self.F, mnode=self.mnode)
@@ -136,6 +172,27 @@ class CrossSimulation1D(Profile1D, DeclaredFields, StepLoop):
         self.t = 0.0
         self.step = 0
         self.dt_first: float | None = None
+
+    def _warn_strong_shocks(self) -> None:
+        """StrongShockWarning if the run starts with strong jumps and has no artificial viscosity.
+
+        The paper's setting (no viscosity, Courant 1) stays the default: its
+        leapfrog is non-dissipative, and behind a strong shock the stress
+        overshoots far and does not converge (a 10 GPa decay in sand: peak
+        stress 2.2 GPa at 400 cells and 4.5 GPa at 1600 against 0.86 GPa
+        exact; with c_q = 2, c_l = 0.1: 0.90 and 0.91).  docs/models.md.
+        """
+        bc_sigma = [-b.pressure(0.0) if b.kind in ("pressure", "free") else math.nan for b in (self.left, self.right)]
+        bc_u = [self.left.velocity(0.0) if self.left.kind == "velocity" else math.nan,
+                self.right.velocity(0.0) if self.right.kind == "velocity" else math.nan]
+        self.shock_strain = initial_shock_strain(self.W, self.p, self.acell, bc_sigma, bc_u)
+        if self.viscosity == 0.0 and self.linear_viscosity == 0.0 and self.shock_strain > STRONG_SHOCK_STRAIN:
+            warnings.warn(
+                f"the cross scheme without artificial viscosity (the paper's setting) meets strong shocks here "
+                f"(initial jumps of strain {self.shock_strain:.3g}, above {STRONG_SHOCK_STRAIN}): behind them its "
+                f"stress overshoots and does not converge (a 10 GPa decay in sand peaks at 2.2-4.5 GPa against "
+                f"0.86 GPa exact). Set viscosity = 2 and linear_viscosity = 0.1 (solver.viscosity, "
+                f"solver.linear_viscosity), or use the Godunov scheme", StrongShockWarning, stacklevel=4)
 
     # ----------------------------------------------------------------- running
 
@@ -153,10 +210,13 @@ class CrossSimulation1D(Profile1D, DeclaredFields, StepLoop):
             material's limit, or two nodes cross; the message names the cell,
             the step and the time.
         """
-        self.bc[0, D.BCV_SIGMA_N] = -self.left.pressure(self.t)
-        self.bc[1, D.BCV_SIGMA_N] = -self.right.pressure(self.t)
-        self.bc[0, D.BCV_SIGMA_N1] = -self.left.pressure(self.t + dt)
-        self.bc[1, D.BCV_SIGMA_N1] = -self.right.pressure(self.t + dt)
+        for b, end in enumerate((self.left, self.right)):
+            if end.kind == "velocity":  # the node's velocity at the ends of the two half kicks
+                self.bc[b, D.BCV_SIGMA_N] = end.velocity(self.t + 0.5 * dt)
+                self.bc[b, D.BCV_SIGMA_N1] = end.velocity(self.t + dt)
+            else:
+                self.bc[b, D.BCV_SIGMA_N] = -end.pressure(self.t)
+                self.bc[b, D.BCV_SIGMA_N1] = -end.pressure(self.t + dt)
         prm = D.CrossParams(dt, self.nu, self.viscosity, self.linear_viscosity)
         status = cross_step(prm, self.mats, self.nodes, self.cell_data, self.ends, self.diag)
         self.t += dt

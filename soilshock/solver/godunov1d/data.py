@@ -50,7 +50,7 @@ class StepParams(NamedTuple):
     tol: float           # adaptive predictor's tolerance
     order: int           # 1 or 2
     bc_kind: np.ndarray  # (2,) int64 boundary kinds
-    bc_value: np.ndarray  # (2,) normal stress prescribed at each end [Pa] (pressure: -p(t))
+    bc_value: np.ndarray  # (2,) value of each end: normal stress [Pa] (pressure: -p(t)) or velocity [m/s]
 
 
 class Faces(NamedTuple):

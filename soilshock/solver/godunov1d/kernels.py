@@ -57,7 +57,7 @@ from .data import (DT_NEXT, FR_MASS, FR_MOMENTUM, FR_SIGMA, FR_U, FR_UR)
 
 
 @unmanaged
-def refresh_aux(bc_kind, faces, cells, mats):
+def refresh_aux(bc_kind, bc_value, faces, cells, mats):
     """p and a of every interior cell from its state, then the ghosts (after set-up or a restart)."""
     mid = cells.mid
     W = cells.W
@@ -72,7 +72,7 @@ def refresh_aux(bc_kind, faces, cells, mats):
         p, a2, _ = eos_state(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])
         aux[i, AUX_P] = p
         aux[i, AUX_A] = math.sqrt(a2)
-    fill_ghosts(bc_kind, faces.r, mid, W, cells.stt, aux)
+    fill_ghosts(bc_kind, bc_value, faces.r, mid, W, cells.stt, aux)
 
 
 @unmanaged
@@ -376,7 +376,7 @@ def godunov_step(prm, mats, faces, cells, states, work):
     n = W.shape[0] - 2 * NG
     f0 = NG          # the left end face
     f1 = NG + n      # the right end face
-    fill_ghosts(bc_kind, rf, mid, W, stt, aux)
+    fill_ghosts(bc_kind, prm.bc_value, rf, mid, W, stt, aux)
     if prm.order == 2:
         muscl_hancock(prm, mats, faces, cells, states)
     ql = scratch[0, :Q.NQ]

@@ -115,7 +115,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         self.work = D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(2, dtype=np.int64))
         self.mats = material_table(self.materials)
         self.bc_kind = np.array([BOUNDARIES[self.left.kind], BOUNDARIES[self.right.kind]], dtype=np.int64)
-        self.bc_value = np.zeros(2)
+        self.bc_value = np.array([self.left.kernel_value(0.0), self.right.kernel_value(0.0)])
         self.kind = PREDICTORS[self.predictor]
         # the interior views: what outputs, tests and checkpoints read (the kernels see the ghosts too)
         f, c = self.face_data, self.cell_data
@@ -124,7 +124,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         self.t = 0.0
         self.step = 0
         self.dt_first: float | None = None
-        refresh_aux(self.bc_kind, self.face_data, self.cell_data, self.mats)
+        refresh_aux(self.bc_kind, self.bc_value, self.face_data, self.cell_data, self.mats)
         conservative_from_primitive(self.nu, self.face_data, self.cell_data)
         self._dt_next = None
 
@@ -135,7 +135,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
 
     def refresh(self) -> None:
         """Recompute the cached per-cell p and a (and the ghosts) from W (after changing W by hand)."""
-        refresh_aux(self.bc_kind, self.face_data, self.cell_data, self.mats)
+        refresh_aux(self.bc_kind, self.bc_value, self.face_data, self.cell_data, self.mats)
         self._dt_next = None
 
     # ----------------------------------------------------------------- running
@@ -147,8 +147,8 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
 
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
-        self.bc_value[0] = -self.left.pressure(self.t + 0.5 * dt)
-        self.bc_value[1] = -self.right.pressure(self.t + 0.5 * dt)
+        self.bc_value[0] = self.left.kernel_value(self.t + 0.5 * dt)
+        self.bc_value[1] = self.right.kernel_value(self.t + 0.5 * dt)
         self._dt_next = None
         prm = D.StepParams(dt, self.cfl, self.nu, self.kind, self.adaptive_tolerance, self.order, self.bc_kind,
                            self.bc_value)
