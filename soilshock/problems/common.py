@@ -25,7 +25,8 @@ def boundary_from_spec(spec: "BoundarySpec"):
     """The :class:`soilshock.solver.Boundary` of a ``[boundaries]`` entry."""
     from ..solver import Boundary
 
-    return Boundary(kind=spec.kind, times=tuple(spec.times), pressures=tuple(spec.pressures))
+    return Boundary(kind=spec.kind, times=tuple(spec.times), pressures=tuple(spec.pressures),
+                    velocities=tuple(spec.velocities))
 
 
 def cfl_of(case: "Case") -> float:

@@ -277,3 +277,161 @@ def test_second_order_is_more_accurate_on_table1():
     sim.run(1e-3)
     e2 = l1_errors(sim, EXACT, 1e-3)
     assert e2["u"] < 0.5 * e1["u"] and e2["sigma"] < 0.5 * e1["sigma"], (e1, e2)
+
+
+@pytest.mark.parametrize("predictor", ["nonlinear", "adaptive"])
+def test_second_order_deviator_behind_a_slow_overdriven_shock_converges(predictor):
+    """Two table1 media meeting at 800 m/s: behind each overdriven shock s = -(2/3) Y exactly.
+
+    The left shock moves at 53.5 m/s through the grid.  A reconstruction
+    inside it overshoots and the slowly moving shock sheds that as acoustic
+    noise, which unloads the yielded material behind it elastically and for
+    good (the deviator is path-dependent): the deviator did not converge at
+    order 2 (-9.48 .. -10 MPa at 400 cells, -9.58 .. -10 at 1600, measured
+    before the flattening of strong shocks).
+    """
+    L, R = SideState(1000.0, u=800.0), SideState(1000.0)
+    exact = solve(L, R, TABLE1, TABLE1, "exact")
+    errs = {}
+    for order in (1, 2):
+        for n in (400, 1600):
+            sim = Simulation1D("planar", [Block(TABLE1, -1.0, 1.0, n, [Region(-1, 0, L), Region(0, 1, R)])],
+                               predictor=predictor, order=order)
+            sim.run(1e-3)
+            pr = sim.profile()
+            ex = exact.profile(pr["x"], 1e-3)
+            dx = np.diff(sim.rf)
+            with np.errstate(under="ignore"):  # differences of denormal size ahead of the waves
+                errs[order, n] = {q: float(np.sum(np.abs(pr[q] - ex[q]) * dx)) for q in ("u", "sigma", "s")}
+            plateau = (pr["x"] > 0.1) & (pr["x"] < 0.35)  # between the left shock (0.0535) and the contact (0.4)
+            assert np.allclose(ex["s"][plateau], -10e6, rtol=1e-12)
+            if order == 2:
+                # within 1 % of the yield limit everywhere behind the shock (first order: 0.3 %)
+                assert np.max(np.abs(pr["s"][plateau] + 10e6)) < 0.1e6, (n, pr["s"][plateau].max())
+    for q in ("u", "sigma", "s"):
+        assert errs[2, 1600][q] < 0.6 * errs[2, 400][q], (q, errs)
+        assert errs[2, 1600][q] < errs[1, 1600][q], (q, errs)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_products_expanding_into_a_near_vacuum_converge_to_the_exact_expansion(predictor, order):
+    """TNT products at 1600 kg/m^3 next to 1e-6 kg/m^3 of them (the first step failed with the nonlinear
+    predictor: the decay at the interface could not be solved).
+
+    Truth: the exact decay (a fan to a contact 0.12 % short of the vacuum front 2 c0/(gamma - 1)).  The
+    velocity of the near-empty tip is that of a vanishing mass, so the errors are taken in density and
+    momentum; no cell may outrun the front.
+    """
+    g = preset("tnt-products")
+    L, R = SideState(1600.0), SideState(1e-6)
+    exact = solve(L, R, g, g, "exact")
+    front = 2 * math.sqrt(3 * 12e9 / 1600.0) / (3 - 1)
+    t = 1e-4
+    errs = []
+    for n in (200, 400):
+        sim = Simulation1D("planar", [Block(g, -1.0, 1.0, n, [Region(-1, 0, L), Region(0, 1, R)])],
+                           predictor=predictor, order=order)
+        sim.run(t)
+        pr = sim.profile()
+        ex = exact.profile(pr["x"], t)
+        dx = np.diff(sim.rf)
+        assert np.all(pr["rho"] > 0) and np.all(np.abs(pr["u"]) <= front)
+        errs.append([float(np.sum(np.abs(pr["rho"] - ex["rho"]) * dx)),
+                     float(np.sum(np.abs(pr["rho"] * pr["u"] - ex["rho"] * ex["u"]) * dx))])
+    assert errs[1][0] < 0.8 * errs[0][0] and errs[1][1] < 0.8 * errs[0][1], errs
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_compressed_sand_next_to_a_near_void_stays_at_the_exact_contact_velocity(predictor, order):
+    """Sand at 2000 kg/m^3 next to sand at 1e-3 kg/m^3 (separated: no pressure, no shear stiffness).
+
+    Exact: the sand unloads through an elastic and a plastic fan to 44.67 m/s and stays together.
+    Order 2 flung near-empty cells out at 176-205 m/s: its half step took the reloading speed of
+    separated sand for a pressure slope.
+    """
+    sand = preset("sand")
+    L, R = SideState(2000.0), SideState(1e-3)
+    exact = solve(L, R, sand, sand, "exact")
+    assert exact.U == pytest.approx(44.6675, rel=1e-5)
+    errs = []
+    for n in (200, 400):
+        sim = Simulation1D("planar", [Block(sand, -1.0, 1.0, n, [Region(-1, 0, L), Region(0, 1, R)])],
+                           predictor=predictor, order=order)
+        sim.run(1e-3)
+        pr = sim.profile()
+        ex = exact.profile(pr["x"], 1e-3)
+        assert np.max(pr["u"]) < 1.05 * exact.U, (n, np.max(pr["u"]))  # measured: 44.7 (order 1) .. 46.3
+        errs.append(float(np.sum(np.abs(pr["rho"] * pr["u"] - ex["rho"] * ex["u"]) * np.diff(sim.rf))))
+    assert errs[1] < 0.8 * errs[0], errs
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+def test_a_piston_into_the_table1_medium_gives_the_exact_state_behind_its_waves(predictor, order):
+    """A velocity end at 50 m/s into table1 at rest; mass and momentum balance with its impulse and work.
+
+    Truth: by symmetry the state behind the piston's waves is the contact of the exact decay of two
+    media colliding at 2 u_p (its contact moves at u_p): Sigma = -31.7115 MPa, s = -10 MPa.
+    """
+    up = 50.0
+    exact = solve(SideState(1000.0, u=2 * up), SideState(1000.0), TABLE1, TABLE1, "exact")
+    assert exact.U == pytest.approx(up, rel=1e-12)
+    sim = Simulation1D("planar", [Block(TABLE1, 0.0, 1.0, 400, [Region(0, 1, SideState(1000.0))],
+                                        motion="redistribute")],
+                       Boundary("velocity", velocities=(up,)), Boundary("transmitting"), predictor=predictor,
+                       order=order)
+    m0, p0 = sim.totals()
+    acc = {"impulse": 0.0, "mass": 0.0, "work": 0.0, "t": 0.0}
+
+    def on_step(s):
+        dt = s.t - acc["t"]
+        acc["t"] = s.t
+        acc["impulse"] += -dt * (s.FR[-1, G.FR_MOMENTUM] - s.FR[0, G.FR_MOMENTUM])
+        acc["mass"] += -dt * (s.FR[-1, G.FR_MASS] - s.FR[0, G.FR_MASS])
+        acc["work"] += -dt * s.FR[0, G.FR_SIGMA] * up  # the piston's work on the medium
+
+    sim.run(1e-3, on_step=on_step)
+    assert sim.rf[0] == pytest.approx(up * 1e-3, rel=1e-12)  # the end face moves with the piston
+    pr = sim.profile()
+    sel = (pr["x"] > sim.rf[0] + 0.05) & (pr["x"] < 0.3)  # behind the plastic shock (0.35 m at 1 ms)
+    assert np.allclose(pr["u"][sel], up, rtol=1e-4)
+    assert np.allclose(pr["sigma"][sel], exact.Sigma, rtol=2e-4)
+    assert np.max(np.abs(pr["s"][sel] + 10e6)) < 0.02e6, pr["s"][sel].max()  # order 1 next to the piston: 0.12 %
+    m1, p1 = sim.totals()
+    assert abs(m1 - (m0 + acc["mass"])) <= 1e-12 * m0
+    assert abs(p1 - (p0 + acc["impulse"])) <= 1e-12 * (abs(acc["impulse"]) + m0 * up)
+    # the piston's impulse is -Sigma t on its face; its work, -Sigma u_p t, is what the medium gained
+    assert acc["impulse"] == pytest.approx(-exact.Sigma * 1e-3, rel=2e-3)
+    ke = 0.5 * float(np.sum(sim.cons[:, 0] * sim.W[:, 1] ** 2))
+    assert 0.3 * acc["work"] < ke < 0.7 * acc["work"]  # the rest is strain energy and plastic work
+
+
+def test_a_spherical_cavity_expanding_at_constant_speed_is_the_elastic_solution():
+    """Cavity wall (r = a) moving out at v0 = 1 mm/s into an elastic medium, spherical geometry.
+
+    Truth: linear elasticity (small amplitude: the wall moves by 1e-6 a), the potential
+    phi = f(t - (r - a)/c)/r with the wall condition d phi/dr = v0 at r = a:
+    u(r, t) = v0 (a/r) e^(-c tau/a) + v0 (a/r)^2 (1 - e^(-c tau/a)), tau = t - (r - a)/c.
+    """
+    mat = build_material(MaterialSpec(reference_density=1000.0, eos="linear", bulk_modulus=250e6,
+                                      strength="elastic", shear_modulus=150e6), "elastic")
+    a, v0 = 0.1, 1e-3
+    c = mat.longitudinal_speed(1000.0)
+    t = 0.6 / c
+    errs = []
+    for n in (450, 900):
+        sim = Simulation1D("spherical", [Block(mat, a, 1.0, n, [Region(a, 1.0, SideState(1000.0))],
+                                             motion="redistribute")],
+                           Boundary("velocity", velocities=(v0,)), Boundary("transmitting"), predictor="linearized")
+        sim.run(t)
+        pr = sim.profile()
+        r = pr["x"]
+        tau = t - (r - a) / c
+        exact = np.where(tau > 0, v0 * (a / r) * np.exp(-c * np.maximum(tau, 0) / a)
+                         + v0 * (a / r) ** 2 * (1 - np.exp(-c * np.maximum(tau, 0) / a)), 0.0)
+        sel = r < a + 0.5  # behind the front (0.6 m out at t)
+        errs.append(float(np.sum(np.abs(pr["u"][sel] - exact[sel]) * np.diff(sim.rf)[sel]) / (v0 * 0.5)))
+        assert sim.rf[0] == pytest.approx(a + v0 * t, rel=1e-12)
+    assert errs[1] < 0.03 and errs[1] < 0.75 * errs[0], errs

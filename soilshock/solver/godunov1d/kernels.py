@@ -49,7 +49,7 @@ from ...riemann.dispatch import decay
 from ...riemann.linearized import acoustic_contact, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
 from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
-from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state
+from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state, separated
 from ..core.plasticity import radial_return_1d
 from ..core.predictor import acoustic_is_taken, decay_solver
 from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
@@ -57,7 +57,7 @@ from .data import (DT_NEXT, FR_MASS, FR_MOMENTUM, FR_SIGMA, FR_U, FR_UR)
 
 
 @unmanaged
-def refresh_aux(bc_kind, faces, cells, mats):
+def refresh_aux(bc_kind, bc_value, faces, cells, mats):
     """p and a of every interior cell from its state, then the ghosts (after set-up or a restart)."""
     mid = cells.mid
     W = cells.W
@@ -72,7 +72,7 @@ def refresh_aux(bc_kind, faces, cells, mats):
         p, a2, _ = eos_state(mat, W[i, Q.RHO], W[i, Q.RHO_STAR])
         aux[i, AUX_P] = p
         aux[i, AUX_A] = math.sqrt(a2)
-    fill_ghosts(bc_kind, faces.r, mid, W, cells.stt, aux)
+    fill_ghosts(bc_kind, bc_value, faces.r, mid, W, cells.stt, aux)
 
 
 @unmanaged
@@ -192,6 +192,36 @@ def _minmod(a, b):
     return a if abs(a) < abs(b) else b
 
 
+#: a cell whose neighbours' normal stresses differ by more than this strain (times its rho a^2)
+#: in compression lies in a strong shock: its reconstruction is flat (see _in_strong_shock)
+SHOCK_STRAIN = 0.1
+
+
+@njit(cache=True, inline="always")
+def _in_strong_shock(W, aux, i):
+    """Does cell i lie in a strong compressive shock (its reconstruction then flat, order 1)?
+
+    Compression (u_{i+1} < u_{i-1}) with a jump of the normal stress between
+    the neighbours above SHOCK_STRAIN rho_i a_i^2.  Why: a second-order
+    reconstruction inside a captured shock overshoots, and a shock moving
+    slowly through the grid sheds the overshoot behind it as acoustic noise
+    (its wavelength is the distance the waves run while the shock crosses a
+    cell).  The deviator is path-dependent: material that yielded in the
+    shock and is then unloaded by the noise leaves the yield surface by
+    (4 mu/3) ln(rho_max/rho) for good, an error that does not fall under
+    refinement (two table1 media at 800 m/s: s behind the left shock
+    -9.48 .. -10 MPa at order 2 against -10 exact; docs/verification.md).
+    Inside the shock the first-order face states (the paper's scheme, whose
+    shock profile is nearly monotone) are used, as Colella and Woodward's
+    flattening does; smooth flow and weak waves keep the second order.
+    """
+    if not W[i + 1, Q.U] < W[i - 1, Q.U]:
+        return False
+    jump = (W[i + 1, Q.S] - aux[i + 1, AUX_P]) - (W[i - 1, Q.S] - aux[i - 1, AUX_P])
+    a = aux[i, AUX_A]
+    return abs(jump) > SHOCK_STRAIN * W[i, Q.RHO] * a * a
+
+
 @unmanaged
 def muscl_hancock(prm, mats, faces, cells, states):
     """Second-order face states: limited linear reconstruction and a half-step (Hancock).
@@ -201,7 +231,8 @@ def muscl_hancock(prm, mats, faces, cells, states):
     at a free, loaded or transmitting end, the mirror image at a wall or the
     centre; zero next to another material); each cell's two face values are
     advanced by dt/2 with the primitive form of (1.1), (1.2) in 1D, evaluated
-    with the slopes, and moved with their face (w dt/2).  SL[f] is the
+    with the slopes, and moved with their face (w dt/2).  Inside a strong
+    compressive shock the slopes are zero (:func:`_in_strong_shock`).  SL[f] is the
     right-face state of the cell left of face f, SR[f] the left-face state of
     the cell right of it.  A cell whose face states would leave the
     admissible densities falls back to first order.  The compaction memory,
@@ -234,16 +265,23 @@ def muscl_hancock(prm, mats, faces, cells, states):
         g_rho = 0.0
         g_u = 0.0
         g_s = 0.0
-        if mid[i - 1] == cur and mid[i + 1] == cur:
+        if mid[i - 1] == cur and mid[i + 1] == cur and not _in_strong_shock(W, aux, i):
             rl = 0.5 * (rf[i - 1] + rf[i])
             rr = 0.5 * (rf[i + 1] + rf[i + 2])
             g_rho = _minmod((rho - W[i - 1, Q.RHO]) / (rc - rl), (W[i + 1, Q.RHO] - rho) / (rr - rc))
             g_u = _minmod((u - W[i - 1, Q.U]) / (rc - rl), (W[i + 1, Q.U] - u) / (rr - rc))
             g_s = _minmod((sv - W[i - 1, Q.S]) / (rc - rl), (W[i + 1, Q.S] - sv) / (rr - rc))
-        mu = mat[L.SHEAR_MODULUS]
-        c2 = aux[i, AUX_A] ** 2 - 4.0 * mu / (3.0 * rho)
-        if c2 < 0.0:
+        if separated(mat, aux[i, AUX_P], rho, W[i, Q.RHO_STAR]):
+            # come apart: no pressure beyond the cut-off and no shear stiffness, whatever its
+            # density (its cached a is the reloading speed, which is no slope of p here: taken
+            # as one, a near-empty cell next to a void was flung out at 4x the exact speed)
+            mu = 0.0
             c2 = 0.0
+        else:
+            mu = mat[L.SHEAR_MODULUS]
+            c2 = aux[i, AUX_A] ** 2 - 4.0 * mu / (3.0 * rho)
+            if c2 < 0.0:
+                c2 = 0.0
         theta = g_u + (nu * u / rc if nu > 0 else 0.0)
         rho_t = -u * g_rho - rho * theta
         u_t = -u * g_u + (g_s - c2 * g_rho + (nu * (sv - stt[i]) / rc if nu > 0 else 0.0)) / rho
@@ -420,7 +458,7 @@ def godunov_step(prm, mats, faces, cells, states, work):
     n = W.shape[0] - 2 * NG
     f0 = NG          # the left end face
     f1 = NG + n      # the right end face
-    fill_ghosts(bc_kind, rf, mid, W, stt, aux)
+    fill_ghosts(bc_kind, prm.bc_value, rf, mid, W, stt, aux)
     if prm.order == 2:
         muscl_hancock(prm, mats, faces, cells, states)
     ql = scratch[0, :Q.NQ]
