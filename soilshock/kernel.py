@@ -1,6 +1,9 @@
-"""The numba decorators of soilshock's kernels (one place for their options).
+"""The numba decorators of soilshock's kernels (one place for their options, and for their cache).
 
-``kernel``: an ordinary compiled function (``@njit(cache=True)``).
+``kernel``: an ordinary compiled function (``@njit(cache=True)``);
+``inline_kernel``: one numba inlines into its callers (``inline="always"``).
+Every kernel is cached in :data:`CACHE_DIR`, one folder per state of the
+kernel sources (see :func:`_choose_cache_dir` for why).
 
 ``unmanaged``: a compiled function that allocates no arrays: the equations
 of state, strength and plastic return (they read parameter vectors) and the
@@ -24,14 +27,101 @@ compiled: when that was with reference counting, the 1D nonlinear step ran
 
 from __future__ import annotations
 
-from numba import njit
+import hashlib
+import os
+import shutil
+import tempfile
+from pathlib import Path
 
-kernel = njit(cache=True)
+import numba
+from numba import njit
+from numba.core import config as _numba_config
+
+#: the folders whose sources the compiled kernels are made of
+_KERNEL_SOURCES = ("kernel.py", "materials", "riemann", "mesh", "solver")
+#: cache folders of other sources kept beside the current one (the newest)
+_KEEP_OLD_CACHES = 3
+
+
+def _sources_digest(root: Path | None = None) -> str:
+    """A digest of every kernel source file under ``root`` (the package) and of numba's version."""
+    root = Path(__file__).resolve().parent if root is None else Path(root)
+    h = hashlib.sha1(numba.__version__.encode())
+    for entry in _KERNEL_SOURCES:
+        path = root / entry
+        for f in sorted(path.rglob("*.py")) if path.is_dir() else [path]:
+            h.update(str(f.relative_to(root)).encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _choose_cache_dir() -> str | None:
+    """The folder of the compiled kernels: one per state of the kernel sources.
+
+    numba's own cache checks only the file of the function it compiled: a
+    step kernel cached before an edit of a function it inlines from another
+    file (a decay, an EOS) would go on running the old code.  So the cache of
+    soilshock's kernels lives in a folder named after a digest of all their
+    sources, under ``$NUMBA_CACHE_DIR`` or the user's cache folder
+    (``$XDG_CACHE_HOME`` or ``~/.cache``): any change of a kernel source
+    compiles afresh, once.  Older folders beyond the newest few are removed.
+    None (numba's default) if no folder can be written.
+    """
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "soilshock")
+    for root in (base, os.path.join(tempfile.gettempdir(), f"soilshock-numba-{os.getuid()}")):
+        folder = os.path.join(root, f"kernels-{_sources_digest()}")
+        try:
+            os.makedirs(folder, exist_ok=True)
+            probe = os.path.join(folder, f".probe-{os.getpid()}")
+            with open(probe, "w"):
+                pass
+            os.remove(probe)
+        except OSError:
+            continue
+        _prune(root, folder)
+        return folder
+    return None
+
+
+def _prune(root: str, current: str) -> None:
+    try:
+        old = sorted((p for p in Path(root).glob("kernels-*") if str(p) != current),
+                     key=lambda p: p.stat().st_mtime, reverse=True)
+        for p in old[_KEEP_OLD_CACHES:]:
+            shutil.rmtree(p, ignore_errors=True)
+    except OSError:
+        pass
+
+
+CACHE_DIR = _choose_cache_dir()
+
+
+def _jit(fn, **options):
+    """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
+    setting is changed only while the function is decorated)."""
+    saved = _numba_config.CACHE_DIR
+    if CACHE_DIR is not None:
+        _numba_config.CACHE_DIR = CACHE_DIR
+    try:
+        return njit(cache=True, **options)(fn)
+    finally:
+        _numba_config.CACHE_DIR = saved
+
+
+def kernel(fn):
+    """Compile ``fn`` as an ordinary (reference-counted) kernel."""
+    return _jit(fn)
+
+
+def inline_kernel(fn):
+    """Compile ``fn`` as a kernel that numba inlines into every kernel that calls it."""
+    return _jit(fn, inline="always")
 
 
 def unmanaged(fn):
     """Compile ``fn`` as a kernel without reference counting (see the module docstring)."""
-    return njit(cache=True, _nrt=False)(fn)
+    return _jit(fn, _nrt=False)
 
 
 def unmanaged_inline(fn):
@@ -43,4 +133,4 @@ def unmanaged_inline(fn):
     a call more per evaluation (benchmarks/bench_riemann_kernels.py: 70 -> 108 ns for the
     linearized decay of sand at rest).  Called from Python, such a function compiles as usual.
     """
-    return njit(cache=True, _nrt=False, inline="always")(fn)
+    return _jit(fn, _nrt=False, inline="always")

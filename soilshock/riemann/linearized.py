@@ -18,9 +18,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ..kernel import unmanaged
+from ..kernel import inline_kernel, unmanaged
 
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
@@ -46,7 +44,7 @@ def contact_tension_limit(matl, matr):
     return tension_limit(matl[L.P_CUT], matr[L.P_CUT])
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def acoustic_contact(ul, sigl, zl, ur, sigr, zr, lim):
     """Contact of the acoustic decay: (U, Sigma, U_R, flag) from velocities, stresses, impedances.
 
@@ -76,7 +74,7 @@ def acoustic_contact(ul, sigl, zl, ur, sigr, zr, lim):
     return U, sig, U, Q.FLAG_OK
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def acoustic_density(rho, a2, sig_side, sig, rho_max):
     """Density next to the contact: d rho = -d sigma / a^2 integrated as d ln rho.
 
@@ -100,7 +98,7 @@ def acoustic_density(rho, a2, sig_side, sig, rho_max):
     return R
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur, lim, rmax_l, rmax_r):
     """The acoustic decay from scalars: (U, Sigma, V, T, R_L, R_R, U_R, flag).
 

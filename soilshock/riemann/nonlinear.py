@@ -65,9 +65,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
-
-from ..kernel import unmanaged
+from ..kernel import inline_kernel, unmanaged
 
 from ..materials import layout as L
 from ..materials.eos import pressure_c2, separation_density, unloading_speed2
@@ -89,7 +87,7 @@ REL_TOL = 1e-13
 # reference-count updates (~10 ns, as much as a linear EOS): the small kernels
 # the decay calls per evaluation are inlined, and the others take scalars
 # where they can.
-@njit(cache=True, inline="always")
+@inline_kernel
 def path_stress(mat, rho_k, s_k, rs_k, R):
     """Sigma_k(R) along the elastic wave path (2.10) and a^2(R) there."""
     p, c2 = pressure_c2(mat, R, rs_k)
@@ -153,7 +151,7 @@ def wave_function(mat, rho_k, s_k, rs_k, R):
     return _shock_function(rho_k, s_k - pressure_c2(mat, rho_k, rs_k)[0], R, sig, a2)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _shock_function(rho_k, sig_k, R, sig, a2):
     """The shock branch of :func:`wave_function` (R >= rho_k), given sigma_k and the path values at R."""
     dsig = sig_k - sig
@@ -222,7 +220,7 @@ def density_at_stress(mat, rho_k, s_k, rs_k, target, rmax):
     return R, True
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _max_density(mat, rho_k, rho_other=0.0):
     """Largest density a compression of side k is searched to: below the material's limit density.
 
@@ -256,7 +254,7 @@ _A2X_CLIPPED = -1.0  # the expansion from rho_k is at the tension cut-off from t
 _A2X_UNKNOWN = -2.0  # not computed (the acoustic guess has a shock on this side)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _side(mat, q, p0, c20, expands, rho_other):
     """The side tuple of state ``q``, given p and c^2 there (an EOS call if it expands from rho_k = rho*_k)."""
     rho = q[Q.RHO]
@@ -285,7 +283,7 @@ def _side(mat, q, p0, c20, expands, rho_other):
     return (rho, s, rs, sig0, a20, _max_density(mat, rho, rho_other), a2x)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _same_material(matl, matr):
     """The two parameter vectors are equal (the same material on both sides)."""
     n = matl.shape[0]
@@ -297,7 +295,7 @@ def _same_material(matl, matr):
     return True
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _density_step(R, g, a2, Rq, a2q):
     """Newton step d for Sigma_k(R + d) = Sigma_k(R) - g, with the path's curvature.
 
@@ -317,7 +315,7 @@ def _density_step(R, g, a2, Rq, a2q):
     return d
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _newton_density(mat, side, target, Rp, sp, a2p, Rq, a2q):
     """Newton for Sigma_k(R) = target from a point (Rp, sp, a2p) of the path: (R, Sigma_k(R), a^2(R), ok).
 
@@ -396,13 +394,13 @@ _FAN_SHORT = 5e-4
 _FAN_MEDIUM = 1e-2
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _fan_speed(mat, rs_k, mu43, z):
     """a(z) on the fan (unloading branch of rho*_k, or the loading curve)."""
     return math.sqrt(pressure_c2(mat, z, rs_k)[1] + mu43 / z)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _lobatto(mat, rs_k, mu43, za, aa, ab, h, H):
     """int a dx over [ln za, ln za + h] (h > 0, within a fan of length H) from the end values aa, ab.
 
@@ -471,7 +469,7 @@ def _fan_value(mat, side, R, a2, last):
     return -0.5 * H * ((5.0 / 9.0) * outer + (8.0 / 9.0) * _fan_speed(mat, rs_k, mu43, zm))
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _branch_slope(mat, side, expands):
     """a^2 at rho_k on the branch the path leaves rho_k by (-1: not known)."""
     if not expands:
@@ -484,7 +482,7 @@ def _branch_slope(mat, side, expands):
     return -1.0
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _wave_point(mat, side, R, sig, a2, last):
     """The point (R, Sigma_k(R), a^2(R), f_k(R)) of the wave of a side and df/dR, the path at R given."""
     rho_k = side[0]
@@ -494,7 +492,7 @@ def _wave_point(mat, side, R, sig, a2, last):
     return (R, sig, a2, f), df
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _wave_at(mat, side, target, last):
     """The wave of a side taken to the contact stress ``target``: (point, df/dR, clean).
 
@@ -538,7 +536,7 @@ def _wave_at(mat, side, target, last):
     return point, df, clean
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _mismatch_of(ul, ur, pl, dfl, pr, dfr):
     """F = u2 - u1 + f1 + f2 (2.13) and dF/dSigma from the two wave points (dR/dSigma = -1/a^2)."""
     F = ur - ul + pl[3] + pr[3]
@@ -581,7 +579,7 @@ def _mismatch_left(ul, ur, matl, matr, left, right, twin, RL, sL, a2L, last_l, l
     return F, dF, pl, pr, okr
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _evaluate(ul, ur, matl, matr, left, right, twin, lim, sn, pl, pr, Rq, a2q, a2_step):
     """F near Sigma = sn, from the current left point pl: (Sigma, F, dF, point_l, point_r, clean).
 
@@ -608,7 +606,7 @@ def _evaluate(ul, ur, matl, matr, left, right, twin, lim, sn, pl, pr, Rq, a2q, a
     return sn, F, dF, pl, pr, clean
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _speeds(u, rho, sig0, a20, R, sig, a2, U, side):
     """Front and back speeds of the wave of one side (side -1 left, +1 right), path values given."""
     a0 = math.sqrt(a20)
@@ -629,7 +627,7 @@ def _wave_speeds(mat, q, R, U, side):
     return _speeds(q[Q.U], rho, sig0, a20, R, sig, a2, U, side)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _result(ul, ur, vl, vr, taul, taur, mul, mur, left, right, pl, pr, flag):
     """(U, V, T, U_R, wave speeds) of the decay with wave points ``pl``, ``pr``."""
     RL = pl[0]
@@ -690,7 +688,7 @@ MAX_CONTACT = 6
 ACCEPT = 0.25
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _model_terms(mat, side, R, a2, df, prev, d):
     """Quadratic terms (of Sigma_k, of f_k) of the path's model for the step d from R (inf: no model).
 
@@ -716,7 +714,7 @@ def _model_terms(mat, side, R, a2, df, prev, d):
     return abs((a2 - a2p) * h), abs((df - dfp) * h)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _contact_newton(ul, ur, matl, matr, left, right, twin, lim, sig, a2bl, a2br, ftol):
     """The fast path (see the notes above): (ok, Sigma, point_l, point_r, evaluations).
 
@@ -810,7 +808,7 @@ def _contact_newton(ul, ur, matl, matr, left, right, twin, lim, sig, a2bl, a2br,
     return False, sig, pl, pr, 0
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def linear_waves_suffice(sigl, rl, al, sigr, rr, ar, sig):
     """The contact stress sig is within the inversion tolerance of both sides' stresses (a = longitudinal speed).
 

@@ -12,9 +12,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ..kernel import unmanaged
+from ..kernel import inline_kernel, unmanaged
 
 from ..materials.eos import pressure_c2
 from . import state as Q
@@ -103,7 +101,7 @@ def _pressure(mat, q):
     return pressure_c2(mat, q[Q.RHO], q[Q.RHO_STAR])[0]
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def acoustic_sample(w, U, UR, sig, rl, ul, sl_cell, sl, al, rmax_l, rr, ur, sr_cell, sr, ar, rmax_r):
     """(rho, u, sigma) on the ray x/t = w of an acoustic decay (waves at u1 - a1, u2 + a2).
 

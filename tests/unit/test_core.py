@@ -203,3 +203,29 @@ def test_every_step_kernel_takes_at_most_ten_or_so_parameters():
             if isinstance(node, ast.FunctionDef) and any(
                     "njit" in ast.unparse(d) or "unmanaged" in ast.unparse(d) for d in node.decorator_list):
                 assert len(node.args.args) <= 10, f"{path.name}:{node.name} takes {len(node.args.args)} parameters"
+
+
+# ------------------------------------------------------------------ kernel cache
+def test_the_kernel_cache_follows_every_kernel_source(tmp_path):
+    """numba checks only the file of the function it compiled; soilshock's cache folder is named
+    after all kernel sources, so an edit of a callee in another file (an EOS, a decay) is never
+    served stale code."""
+    import shutil
+
+    from soilshock import kernel
+
+    root = tmp_path / "soilshock"
+    root.mkdir()
+    shutil.copy(PACKAGE / "kernel.py", root / "kernel.py")
+    for d in ("materials", "riemann", "mesh", "solver"):
+        shutil.copytree(PACKAGE / d, root / d, ignore=shutil.ignore_patterns("__pycache__"))
+    before = kernel._sources_digest(root)
+    assert before == kernel._sources_digest(PACKAGE)
+    eos = root / "materials" / "eos" / "linear.py"
+    eos.write_text(eos.read_text() + "\n# an edit\n")
+    assert kernel._sources_digest(root) != before
+    (root / "io").mkdir()   # files outside the kernels do not matter
+    (root / "io" / "x.py").write_text("x = 1\n")
+    eos.write_text(eos.read_text().replace("\n# an edit\n", ""))
+    assert kernel._sources_digest(root) == before
+    assert kernel.CACHE_DIR is None or kernel.CACHE_DIR.endswith(before)

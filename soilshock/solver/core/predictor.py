@@ -10,9 +10,7 @@ uniform flow then cost what the linearized predictor costs.
 
 from __future__ import annotations
 
-from numba import njit
-
-from ...kernel import unmanaged
+from ...kernel import inline_kernel, unmanaged
 from ...riemann import state as Q
 from ...riemann.dispatch import KERNEL_SOLVERS, LINEARIZED, NONLINEAR
 from ...riemann.nonlinear import linear_waves_suffice
@@ -43,7 +41,7 @@ def jump_is_small(left, right, tol):
     return abs(sr - sl) / (rho * a * a) < tol and abs(ur - ul) / a < tol and abs(rsr - rsl) / rho < tol
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def acoustic_is_taken(kind, tol, left, right, sl, sr, sig, flag):
     """Does predictor ``kind`` take the acoustic decay (contact stress sig, flag) at an interior face?
 
@@ -60,7 +58,7 @@ def acoustic_is_taken(kind, tol, left, right, sl, sr, sig, flag):
     return flag == Q.FLAG_OK and linear_waves_suffice(sl, left[0], left[4], sr, right[0], right[4], sig)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def decay_solver(kind):
     """The decay kernel (riemann.dispatch code) of predictor ``kind`` where the acoustic one is not taken."""
     return kind if kind != ADAPTIVE else NONLINEAR

@@ -135,8 +135,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from ...kernel import kernel
 from ...materials import layout as L
 from ...materials.eos import pressure_c2
 from ...materials.strength import longitudinal_speed2
@@ -150,7 +149,7 @@ from .data import BCV_SIGMA0, BCV_SIGMA_N, BCV_SIGMA_N1, BCV_U0
 # --------------------------------------------------------------------------
 # kernels
 # --------------------------------------------------------------------------
-@njit(cache=True)
+@kernel
 def _area(nu, r):
     """Face area per unit angle, A = r^nu."""
     if nu == 0:
@@ -160,7 +159,7 @@ def _area(nu, r):
     return r * r
 
 
-@njit(cache=True)
+@kernel
 def internal_forces(nu, r, srr, stt, p, q, F):
     """Node forces of the cell stresses (compatible form; module docstring).
 
@@ -193,7 +192,7 @@ def internal_forces(nu, r, srr, stt, p, q, F):
             F[i + 1] -= d + sig_tt * _area(nu, r1)
 
 
-@njit(cache=True)
+@kernel
 def half_kick(h, nu, nodes, cells, ends, col):
     """u += h (F + F_boundary)/m on all nodes; the boundary impulses are summed.
 
@@ -245,7 +244,7 @@ def half_kick(h, nu, nodes, cells, ends, col):
             u[j] += h * (F[j] + fb) / mnode[j]
 
 
-@njit(cache=True)
+@kernel
 def cell_update(prm, mats, nodes, cells, diag):
     """Continuity, deviator (1.2), return to Y(p), memory, pressure, viscosity.
 
@@ -333,7 +332,7 @@ def cell_update(prm, mats, nodes, cells, diag):
     return OK
 
 
-@njit(cache=True)
+@kernel
 def cross_step(prm, mats, nodes, cells, ends, diag):
     """Advance nodes and cells by one leapfrog step of length dt (in place).
 
@@ -372,7 +371,7 @@ def cross_step(prm, mats, nodes, cells, ends, diag):
     return OK
 
 
-@njit(cache=True)
+@kernel
 def stable_dt_kernel(cfl, cq, cl, r, u, acell):
     """Wilkins' condition: cfl * min dr / (Q + sqrt(Q^2 + a^2)).
 

@@ -36,9 +36,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ...kernel import unmanaged
+from ...kernel import inline_kernel, unmanaged
 from ...materials import layout as L
 from ...mesh.geometry1d import cell_volume, swept_area
 from ...mesh.ghosts import NG
@@ -154,7 +152,7 @@ def divergence_free_velocity(nu, r_c, r_face, u, du_across, du_away):
     return u + m if d > 0.0 else u - m
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _face_velocities(prm, rf, mid, W, f):
     """(u_l, u_r) at interior face f at first order: each cell's u along the divergence-free flow.
 
@@ -185,7 +183,7 @@ def _face_velocities(prm, rf, mid, W, f):
             divergence_free_velocity(nu, 0.5 * (rf[f] + rf[f + 1]), rf[f], ur, across_r, away_r))
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _minmod(a, b):
     if a * b <= 0.0:
         return 0.0
@@ -197,7 +195,7 @@ def _minmod(a, b):
 SHOCK_STRAIN = 0.1
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _in_strong_shock(W, aux, i):
     """Does cell i lie in a strong compressive shock (its reconstruction then flat, order 1)?
 
@@ -366,13 +364,13 @@ def _general_decay(f, nk, prm, mats, faces, cells, states, ql, qr, out):
     boundary_decay(nk, prm.bc_kind[b], ql, qr, mat, side, prm.bc_value[b], out)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _side(Wc, auxc, i):
     """(rho, u, sigma, rho*, a) of the state Wc[i] with its cached p and a in auxc[i]."""
     return Wc[i, Q.RHO], Wc[i, Q.U], Wc[i, Q.S] - auxc[i, AUX_P], Wc[i, Q.RHO_STAR], auxc[i, AUX_A]
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _face_decay(f, prm, mats, faces, cells, states, ql, qr, out):
     """Decay at face f: (acoustic, U, U_R, Sigma, flag) and the acoustic side scalars.
 

@@ -21,9 +21,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from numba import njit
-
-from ...kernel import unmanaged
+from ...kernel import inline_kernel, unmanaged
 from ...materials import layout as L
 from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume
 from ...riemann import state as Q
@@ -57,7 +55,7 @@ class Face(NamedTuple):
     dsr: float
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _face_frame(W, aux, i, j, nx_, ny_, tx, ty):
     """State of cell (i, j) in a face's frame: (rho, u_n, u_t, s_nn, s_nt, rho*, p, a)."""
     ux = W[i, j, UX]
@@ -71,7 +69,7 @@ def _face_frame(W, aux, i, j, nx_, ny_, tx, ty):
             tn_x * tx + tn_y * ty, W[i, j, RHO_STAR], aux[i, j, AUX_P], aux[i, j, AUX_A])
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _load(q, rho, un, ut, snn, snt, rs):
     q[Q.RHO] = rho
     q[Q.U] = un
@@ -202,7 +200,7 @@ def face_flux(prm, mats, cells, face, rec, scratch):
     return True
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
     """Change of the normal stress from the centre of cell (i, j) to a face at radius y_face.
 
@@ -217,7 +215,7 @@ def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
     return ny_ * ny_ * (W[i, j, STT] - W[i, j, SYY]) / yc * (y_face - yc)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
     """One face by its code: geometry into its record, then the decay and fluxes (none between voids).
 
@@ -245,7 +243,7 @@ def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
                      rec, scratch)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def i_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
     """The i-face (i, j), from node (i, j) to (i, j+1), n towards +i: its half-step geometry, then _face.
 
@@ -264,7 +262,7 @@ def i_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
                  (i - 1, j, i, j), geom, 0.5 * (Y[i, j] + Y[i, j + 1]), scratch)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def j_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
     """The j-face (i, j), from node (i, j) to (i+1, j), n towards +j (see i_face)."""
     X = nodes.X
@@ -280,7 +278,7 @@ def j_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
                  (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w), 0.5 * (Y[i, j] + Y[i + 1, j]), scratch)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def face_geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
     """Half-step normal (left of a -> b turned clockwise), length, mean area, normal speed.
 
