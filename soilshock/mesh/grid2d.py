@@ -152,10 +152,12 @@ def fill_ghost_nodes(X, Y):
 
 
 @unmanaged
-def fill_ghost_cells(bc_kind, mid, W, aux, flips):
+def fill_ghost_cells(bc_kind, bc_value, mid, W, aux, flips):
     """Ghost cells from the sides' kinds (ghosts.py): the mirror image (components ``flips[0]`` negated
-    across the i-sides, ``flips[1]`` across the j-sides) or the edge cell repeated; the j-sides after
-    the i-sides, over the whole width, so that the corners follow both."""
+    across the i-sides, ``flips[1]`` across the j-sides; the first of each is the side's normal
+    velocity, which a driven side mirrors in the frame of its piston, u -> 2 u_b - u) or the edge
+    cell repeated; the j-sides after the i-sides, over the whole width, so that the corners follow
+    both."""
     nx = W.shape[0] - 2 * NG
     ny = W.shape[1] - 2 * NG
     nq = W.shape[2]
@@ -175,6 +177,8 @@ def fill_ghost_cells(bc_kind, mid, W, aux, flips):
                 if mirror:
                     for q in flips[0]:
                         W[dst, j, q] = -W[src, j, q]
+                    if bc_kind[side] == B.VELOCITY:
+                        W[dst, j, flips[0][0]] = 2.0 * bc_value[side] - W[src, j, flips[0][0]]
                 for q in range(na):
                     aux[dst, j, q] = aux[src, j, q]
                 mid[dst, j] = mid[src, j]
@@ -193,6 +197,8 @@ def fill_ghost_cells(bc_kind, mid, W, aux, flips):
                 if mirror:
                     for q in flips[1]:
                         W[i, dst, q] = -W[i, src, q]
+                    if bc_kind[2 + side] == B.VELOCITY:
+                        W[i, dst, flips[1][0]] = 2.0 * bc_value[2 + side] - W[i, src, flips[1][0]]
                 for q in range(na):
                     aux[i, dst, q] = aux[i, src, q]
                 mid[i, dst] = mid[i, src]

@@ -60,23 +60,23 @@ def test_a_plane_problem_in_2d_is_the_1d_scheme_to_round_off(predictor, along):
     assert s1.W[:, 1].max() > 50.0  # the waves did run
 
 
+@pytest.mark.parametrize("face_velocity", ["divergence_free", "cell"])
 @pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
-def test_an_axisymmetric_radial_problem_is_the_1d_cylindrical_scheme_to_round_off(predictor):
+def test_an_axisymmetric_radial_problem_is_the_1d_cylindrical_scheme_to_round_off(predictor, face_velocity):
     """y = r, walls across x: every column of the 2D axisymmetric run equals the 1D cylindrical one.
 
     This holds with the 2D form of the equilibrium reconstruction
     (godunov2d.radial_shift); without it the two differed at first order
-    (2.2 %, 1.2 %, 0.6 % in L1(u) at 100, 200, 400 cells).  The 1D scheme's first-order faces
-    see the cell velocities here (``face_velocity="cell"``): the 2D scheme does not yet extrapolate
-    them along the divergence-free flow (godunov1d.kernels.divergence_free_velocity, issue 15);
-    once it does, this compares the defaults.
+    (2.2 %, 1.2 %, 0.6 % in L1(u) at 100, 200, 400 cells).  And it holds with the faces' velocities
+    along the divergence-free flow (the defaults: core.radial.divergence_free_velocity in 1D,
+    godunov2d.faces.radial_velocity_increment in 2D, issue 15) as with the cell values.
     """
     n = 100
     s1 = Simulation1D("cylindrical", [Block(TABLE1, 0.0, 2.0, n, [Region(0, 0.5, HIGH), Region(0.5, 2, LOW)])],
-                      Boundary("symmetry"), Boundary("wall"), predictor=predictor, face_velocity="cell")
+                      Boundary("symmetry"), Boundary("wall"), predictor=predictor, face_velocity=face_velocity)
     s2 = Simulation2D("axisymmetric", TABLE1, (0.0, 0.04, 2), (0.0, 2.0, n),
                       [Region2D(-1, 1, 0, 0.5, HIGH, "y"), Region2D(-1, 1, 0.5, 2, LOW, "y")],
-                      boundaries={"top": Boundary("wall")}, predictor=predictor)
+                      boundaries={"top": Boundary("wall")}, predictor=predictor, face_velocity=face_velocity)
     while s1.t < 0.4e-3:
         dt = min(s1.stable_dt(), s2.stable_dt())  # the 2D limit: its cells are as small across
         s1.advance(dt)
@@ -392,3 +392,61 @@ def test_a_spherical_wave_on_the_axisymmetric_grid_converges_to_the_1d_spherical
         assert abs(along / across - 1.0) < 0.3, (n, along, across)
     assert errors[1] < 0.8 * errors[0], errors
     assert errors[1] < 0.02 * TABLE1.pressure(1200.0), errors
+
+
+@pytest.mark.parametrize("direction", ["x", "y"])
+def test_a_piston_side_drives_the_exact_state_and_balances_mass_and_momentum(direction):
+    """A velocity side at 50 m/s into table1 at rest, planar, along x (the left side) or y (the bottom).
+
+    Truth: by symmetry the state behind the piston's waves is the contact of the exact decay of two
+    media colliding at 2 u_p, Sigma = -31.7115 MPa; the side's nodes move with the piston; the mass
+    and the momentum along the piston change only by what crosses the far side and by the
+    piston's impulse (-Sigma A per unit time on its faces).
+    """
+    from soilshock.riemann import solve
+
+    up = 50.0
+    exact = solve(SideState(1000.0, u=2 * up), SideState(1000.0), TABLE1, TABLE1, "exact")
+    n, t_end = 400, 1e-3
+    rest = SideState(1000.0)
+    if direction == "x":
+        sim = Simulation2D("planar", TABLE1, (0.0, 1.0, n), (0.0, 0.01, 2), [Region2D(-1, 2, -1, 1, rest)],
+                           boundaries={"left": Boundary("velocity", velocities=(up,)),
+                                       "right": Boundary("transmitting"), "bottom": Boundary("wall"),
+                                       "top": Boundary("wall")}, motion="surfaces")
+        faces, k_u, k_s = (lambda s: s.FI[0], lambda s: s.FI[-1]), G2.UX, G2.SXX
+    else:
+        sim = Simulation2D("planar", TABLE1, (0.0, 0.01, 2), (0.0, 1.0, n), [Region2D(-1, 1, -1, 2, rest, "y")],
+                           boundaries={"bottom": Boundary("velocity", velocities=(up,)),
+                                       "top": Boundary("transmitting"), "left": Boundary("wall"),
+                                       "right": Boundary("wall")}, motion="surfaces")
+        faces, k_u, k_s = (lambda s: s.FJ[:, 0], lambda s: s.FJ[:, -1]), G2.UY, G2.SYY
+    m0, px0, py0 = sim.totals()
+    p0 = px0 if direction == "x" else py0
+    acc = {"mass": 0.0, "impulse": 0.0, "t": 0.0}
+    k_p = G2.F_PX if direction == "x" else G2.F_PY
+
+    def on_step(s):
+        dt = s.t - acc["t"]
+        acc["t"] = s.t
+        lo, hi = faces[0](s), faces[1](s)
+        acc["mass"] += dt * float(np.sum(lo[:, G2.F_MASS]) - np.sum(hi[:, G2.F_MASS]))
+        acc["impulse"] += dt * float(np.sum(lo[:, k_p]) - np.sum(hi[:, k_p]))
+
+    sim.run(t_end, on_step=on_step)
+    X = sim.X if direction == "x" else sim.Y
+    edge = X[0, :] if direction == "x" else X[:, 0]
+    assert np.allclose(edge, up * t_end, rtol=1e-9)   # the side moves with the piston
+    xc, yc = sim.centres()
+    r = xc if direction == "x" else yc
+    sel = (r > up * t_end + 0.05) & (r < 0.3)          # behind the plastic shock (0.35 m at 1 ms)
+    u = sim.W[:, :, k_u][sel]
+    sigma = (sim.W[:, :, k_s] - sim.aux[:, :, G2.AUX_P])[sel]
+    assert np.allclose(u, up, rtol=1e-4), (u.min(), u.max())
+    assert np.allclose(sigma, exact.Sigma, rtol=2e-4), (sigma.min(), sigma.max())
+    m1, px1, py1 = sim.totals()
+    p1 = px1 if direction == "x" else py1
+    assert abs(m1 - (m0 + acc["mass"])) <= 1e-12 * m0
+    assert abs(p1 - (p0 + acc["impulse"])) <= 1e-11 * (abs(acc["impulse"]) + m0 * up)
+    width = 0.01
+    assert acc["impulse"] == pytest.approx(-exact.Sigma * width * t_end, rel=3e-3)

@@ -50,6 +50,7 @@ from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
 from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state, separated
 from ..core.plasticity import radial_return_1d
 from ..core.predictor import acoustic_is_taken, decay_solver
+from ..core.radial import divergence_free_velocity
 from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
 from .data import (DT_NEXT, FR_MASS, FR_MOMENTUM, FR_SIGMA, FR_U, FR_UR)
 
@@ -111,50 +112,12 @@ def equilibrium_shift(nu, r0, r1, s_rr, s_tt, r_face):
     return nu * (s_tt - s_rr) / rc * (r_face - rc)
 
 
-@unmanaged
-def divergence_free_velocity(nu, r_c, r_face, u, du_across, du_away):
-    """The velocity of a cell (centre r_c, velocity u) at its face r_face, along the divergence-free flow.
-
-    A flow that keeps every volume, u = u_c (r_c / r)^nu, has a velocity
-    gradient -nu u / r; with piecewise-constant cells, neighbours then differ
-    by Delta u ~ -nu u Delta r / r.  A first-order decay that saw the raw
-    cell values would read that jump as a collision and put
-    Z_l Z_r / (Z_l + Z_r) |Delta u| of compression into the face stress: the
-    cells are then left less compressed than their faces by about
-    rho a Delta r nu |u| / (2 r), which on the stiff unloading branch of a
-    compacted soil (rho a ~ 1e7 Pa s/m) exceeds the whole pressure and opens
-    the soil next to an expanding cavity (docs/verification.md, section 6).
-    Extrapolating u to the face along the divergence-free flow removes that
-    (exactly for such a flow), as :func:`equilibrium_shift` does for the
-    stress of a body at rest; the jump the decay sees is then that of the
-    volumetric strain rate only.
-
-    The increment u_c ((r_c / r_face)^nu - 1) is limited like a slope
-    (minmod) by the two one-sided differences of u in the face's direction,
-    ``du_across`` (the neighbour across the face minus u) and ``du_away``
-    (u minus the neighbour on the other side): it is taken only where u
-    falls off monotonically as that flow does, never beyond a neighbour's
-    value, and never larger than the divergence-free one.  Near the centre,
-    where the flow is not divergence-free (u grows with r), and at extrema,
-    the face sees the cell value; planar geometry: u.
-    """
-    if nu == 0:
-        return u
-    x = r_c / r_face
-    d = u * (x - 1.0) if nu == 1 else u * (x * x - 1.0)
-    if d * du_across <= 0.0 or d * du_away <= 0.0:
-        return u
-    m = abs(d)
-    if abs(du_across) < m:
-        m = abs(du_across)
-    if abs(du_away) < m:
-        m = abs(du_away)
-    return u + m if d > 0.0 else u - m
-
-
 @inline_kernel
-def _face_velocities(prm, rf, mid, W, f):
+def _face_velocities(prm, rf, mid, W, f, u_back):
     """(u_l, u_r) at interior face f at first order: each cell's u along the divergence-free flow.
+
+    ``u_back`` is the velocity of cell f - 2 at the start of the step: in the
+    sweep that cell has been corrected already (godunov_step).
 
     The one-sided differences that limit the increment (see
     :func:`divergence_free_velocity`) are taken between interior cells of
@@ -174,7 +137,7 @@ def _face_velocities(prm, rf, mid, W, f):
     same = mid[cl] == mid[cr]
     across_l = ur - ul if same else 0.0
     across_r = ul - ur if same else 0.0
-    away_l = ul - W[cl - 1, Q.U] if cl - 1 >= NG and mid[cl - 1] == mid[cl] else across_l
+    away_l = ul - u_back if cl - 1 >= NG and mid[cl - 1] == mid[cl] else across_l
     away_r = ur - W[cr + 1, Q.U] if cr + 1 < NG + n and mid[cr + 1] == mid[cr] else across_r
     if not same:
         across_l = away_l
@@ -322,13 +285,15 @@ def _load_side(Wc, i, ds, q):
 
 
 @unmanaged
-def _general_decay(f, nk, prm, mats, faces, cells, states, ql, qr, out):
+def _general_decay(f, nk, prm, mats, faces, cells, states, vectors, u_back):
     """Decay at face f by the solver nk into out (boundary forms at the end faces).
 
-    ql, qr receive the side states the decay saw (at an end face ql is the
-    medium's state and qr the boundary form's work vector: at a transmitting
-    end, a copy of ql).
+    ``vectors`` = (ql, qr, out): ql, qr receive the side states the decay saw
+    (at an end face ql is the medium's state and qr the boundary form's work
+    vector: at a transmitting end, a copy of ql).  ``u_back``: the velocity of
+    cell f - 2 at the start of the step (_face_velocities).
     """
+    ql, qr, out = vectors
     order = prm.order
     nu = prm.nu
     rf = faces.r
@@ -343,7 +308,7 @@ def _general_decay(f, nk, prm, mats, faces, cells, states, ql, qr, out):
         else:
             _load_side(W, f - 1, equilibrium_shift(nu, rf[f - 1], rf[f], W[f - 1, Q.S], stt[f - 1], rf[f]), ql)
             _load_side(W, f, equilibrium_shift(nu, rf[f], rf[f + 1], W[f, Q.S], stt[f], rf[f]), qr)
-            ql[Q.U], qr[Q.U] = _face_velocities(prm, rf, mid, W, f)
+            ql[Q.U], qr[Q.U] = _face_velocities(prm, rf, mid, W, f, u_back)
         decay(nk, ql, qr, mats[mid[f - 1]], mats[mid[f]], out)
         return
     c = f if b == 0 else f - 1
@@ -359,7 +324,7 @@ def _general_decay(f, nk, prm, mats, faces, cells, states, ql, qr, out):
             # flow, limited by the difference to its interior neighbour (divergence_free_velocity)
             o = c + 1 if b == 0 else c - 1
             if mid[o] == mid[c]:
-                d = W[c, Q.U] - W[o, Q.U]
+                d = W[c, Q.U] - (W[o, Q.U] if b == 0 else u_back)  # (the right end's neighbour: corrected)
                 ql[Q.U] = divergence_free_velocity(nu, 0.5 * (rf[c] + rf[c + 1]), rf[f], W[c, Q.U], d, d)
     boundary_decay(nk, prm.bc_kind[b], ql, qr, mat, side, prm.bc_value[b], out)
 
@@ -371,7 +336,7 @@ def _side(Wc, auxc, i):
 
 
 @inline_kernel
-def _face_decay(f, prm, mats, faces, cells, states, ql, qr, out):
+def _face_decay(f, prm, mats, faces, cells, states, vectors, u_back):
     """Decay at face f: (acoustic, U, U_R, Sigma, flag) and the acoustic side scalars.
 
     Interior faces where the predictor takes the acoustic decay
@@ -380,7 +345,10 @@ def _face_decay(f, prm, mats, faces, cells, states, ql, qr, out):
     the face, a follow, for sampling).  Every other face (the nonlinear
     decay, boundary forms) fills out, ql and qr.  Order 1 reads the cells
     (sigma shifted to the face in equilibrium), order 2 the face states SL, SR.
+    ``vectors`` = (ql, qr, out); ``u_back``: the velocity of cell f - 2 at the
+    start of the step (the sweep has corrected it already).
     """
+    out = vectors[2]
     nu = prm.nu
     rf = faces.r
     mid = cells.mid
@@ -401,13 +369,13 @@ def _face_decay(f, prm, mats, faces, cells, states, ql, qr, out):
             rr, ur, sr_face, rsr, ar = _side(W, aux, cr)
             sl = sl_face + equilibrium_shift(nu, rf[cl], rf[f], W[cl, Q.S], stt[cl], rf[f])
             sr = sr_face + equilibrium_shift(nu, rf[f], rf[f + 1], W[cr, Q.S], stt[cr], rf[f])
-            ul, ur = _face_velocities(prm, rf, mid, W, f)
+            ul, ur = _face_velocities(prm, rf, mid, W, f, u_back)
         U, sig, UR, flag = acoustic_contact(ul, sl, rl * al, ur, sr, rr * ar,
                                             tension_limit(mats[mid[cl], L.P_CUT], mats[mid[cr], L.P_CUT]))
         if acoustic_is_taken(prm.kind, prm.tol, (rl, ul, sl_face, rsl, al), (rr, ur, sr_face, rsr, ar), sl, sr,
                              sig, flag):
             return True, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar
-    _general_decay(f, decay_solver(prm.kind), prm, mats, faces, cells, states, ql, qr, out)
+    _general_decay(f, decay_solver(prm.kind), prm, mats, faces, cells, states, vectors, u_back)
     return (False, out[Q.OUT_U], out[Q.OUT_UR], out[Q.OUT_SIGMA], int(out[Q.OUT_FLAG]),
             rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar)
 
@@ -469,7 +437,8 @@ def godunov_step(prm, mats, faces, cells, states, work):
     # computes them again, by the same function, with the same result)
     for f in range(f0, f1 + 1):
         if anchor[f] == 1 and fmode[f] == LAGRANGE:
-            U, UR = _face_decay(f, prm, mats, faces, cells, states, ql, qr, out)[1:3]
+            # (before the sweep: every cell holds the state at the start of the step)
+            U, UR = _face_decay(f, prm, mats, faces, cells, states, (ql, qr, out), W[f - 2, Q.U])[1:3]
             wf[f] = 0.5 * (U + UR)
     for f in range(f0, f1 + 1):
         if fmode[f] == FIXED:
@@ -492,12 +461,16 @@ def godunov_step(prm, mats, faces, cells, states, work):
     cur = -1
     mat = mats[0]
     dt_next = 1e300
+    # the velocity of cell f - 2 at the start of the step: the first-order face velocities of a
+    # radial flow limit by it (_face_velocities), and the sweep corrects that cell before face f
+    u_back = W[f0 - 2, Q.U]
     for f in range(f0, f1 + 1):
         cl = f - 1
         cr = f
+        u_left = W[cl, Q.U]  # (cell f - 1 before its corrector below: the next face's u_back)
         # ---- predictor: the decay at face f
         acoustic, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar = _face_decay(
-            f, prm, mats, faces, cells, states, ql, qr, out)
+            f, prm, mats, faces, cells, states, (ql, qr, out), u_back)
         if flag == Q.FLAG_FAILED or not math.isfinite(sig):
             diag[0] = ERR_DECAY
             diag[1] = f
@@ -606,6 +579,7 @@ def godunov_step(prm, mats, faces, cells, states, work):
             cons[i, 3] = M1 * s_tt
             cons[i, 4] = M1 * rs
             rf[i] = r_new_l
+        u_back = u_left
         fm_l = fm
         fp_l = fp
         A_l = A

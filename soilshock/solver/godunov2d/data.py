@@ -65,7 +65,8 @@ class StepParams(NamedTuple):
     tol: float             # adaptive predictor's tolerance
     js: int                # ghosted node row of the slide line's lower block top (-1: none)
     bc_kind: np.ndarray    # (4,) int64 kinds of the sides LEFT, RIGHT, BOTTOM, TOP
-    bc_value: np.ndarray   # (4,) normal stress prescribed on each side [Pa]
+    bc_value: np.ndarray   # (4,) value of each side: normal stress [Pa] (pressure: -p(t)) or velocity [m/s]
+    divergence_free: int = 1  # axisymmetric: the faces see u_y along the divergence-free radial flow; 0: the cell u
 
 
 class Nodes(NamedTuple):

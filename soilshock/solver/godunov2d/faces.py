@@ -23,15 +23,17 @@ from typing import NamedTuple
 
 from ...kernel import inline_kernel, unmanaged
 from ...materials import layout as L
+from ...mesh.ghosts import NG
 from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume
 from ...riemann import state as Q
 from ...riemann.boundary import boundary_decay
 from ...riemann.dispatch import decay
 from ...riemann.linearized import acoustic, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
-from ..core.boundaries import BC_TRANSMIT
+from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
 from ..core.cellstate import AUX_A, AUX_P
 from ..core.predictor import acoustic_is_taken, decay_solver
+from ..core.radial import divergence_free_velocity
 from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
                    F_URX, F_URY, RHO, RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
 
@@ -53,13 +55,15 @@ class Face(NamedTuple):
     w: float         # normal speed of the face over the step [m/s]
     dsl: float       # shift of the sides' normal stresses to the face (radial_shift) [Pa]
     dsr: float
+    dul: float       # increment of the sides' radial velocity u_y at the face (radial_velocity_increment)
+    dur: float
 
 
 @inline_kernel
-def _face_frame(W, aux, i, j, nx_, ny_, tx, ty):
-    """State of cell (i, j) in a face's frame: (rho, u_n, u_t, s_nn, s_nt, rho*, p, a)."""
+def _face_frame(W, aux, i, j, nx_, ny_, tx, ty, duy):
+    """State of cell (i, j) in a face's frame, its u_y increased by duy: (rho, u_n, u_t, s_nn, s_nt, rho*, p, a)."""
     ux = W[i, j, UX]
-    uy = W[i, j, UY]
+    uy = W[i, j, UY] + duy
     sxx = W[i, j, SXX]
     syy = W[i, j, SYY]
     sxy = W[i, j, SXY]
@@ -117,8 +121,8 @@ def face_flux(prm, mats, cells, face, rec, scratch):
             jl = jr
     tx = -ny_
     ty = nx_
-    rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, il, jl, nx_, ny_, tx, ty)
-    rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, ir, jr, nx_, ny_, tx, ty)
+    rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, il, jl, nx_, ny_, tx, ty, face.dul)
+    rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, ir, jr, nx_, ny_, tx, ty, face.dur)
     ml = mid[il, jl]
     mr = mid[ir, jr]
     sigl_cell = snl - pl
@@ -216,6 +220,42 @@ def radial_shift(nu, X, Y, W, i, j, ny_, y_face):
 
 
 @inline_kernel
+def radial_velocity_increment(Y, cells, cell, across, away, y_face):
+    """The limited increment of a cell's u_y at its face at radius y_face, along the divergence-free flow.
+
+    The 2D form of godunov1d.kernels.divergence_free_velocity (nu = 1, y the
+    radius): u_y (y_c / y_face - 1), y_c the cell's centre as radial_shift
+    takes it, limited by minmod with the one-sided differences of u_y to the
+    cell ``across`` the face and from the cell ``away`` on the other side,
+    each taken only if it is an interior cell of the same material (where one
+    is missing the other stands for both; with neither: no increment).
+    Without it the decay reads the velocity jump of a radial flow between
+    piecewise-constant cells as a collision and leaves the cells less
+    compressed than their faces (docs/models.md 13.2a; the soil beside an
+    expanding cavity comes apart).  ``cell``, ``across``, ``away``: (i, j).
+    """
+    mid = cells.mid
+    W = cells.W
+    i, j = cell
+    m = mid[i, j]
+    if m < 0:
+        return 0.0
+    nx = W.shape[0] - 2 * NG
+    ny = W.shape[1] - 2 * NG
+    oi, oj = across
+    ai, aj = away
+    has_across = NG <= oi < NG + nx and NG <= oj < NG + ny and mid[oi, oj] == m
+    has_away = NG <= ai < NG + nx and NG <= aj < NG + ny and mid[ai, aj] == m
+    if not (has_across or has_away):
+        return 0.0
+    u = W[i, j, UY]
+    d_across = W[oi, oj, UY] - u if has_across else u - W[ai, aj, UY]
+    d_away = u - W[ai, aj, UY] if has_away else d_across
+    yc = 0.25 * (Y[i, j] + Y[i + 1, j] + Y[i + 1, j + 1] + Y[i, j + 1])
+    return divergence_free_velocity(1, yc, y_face, u, d_across, d_away) - u
+
+
+@inline_kernel
 def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
     """One face by its code: geometry into its record, then the decay and fluxes (none between voids).
 
@@ -239,8 +279,17 @@ def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
     W = cells.W
     dsl = radial_shift(nu, nodes.X, nodes.Y, W, il, jl, ny_, y_face) if code < 0 or side > 0 else 0.0
     dsr = radial_shift(nu, nodes.X, nodes.Y, W, ir, jr, ny_, y_face) if code < 0 or side < 0 else 0.0
-    return face_flux(prm, mats, cells, Face(code, side, bvalue, il, jl, ir, jr, nx_, ny_, ln, area, w, dsl, dsr),
-                     rec, scratch)
+    dul = 0.0
+    dur = 0.0
+    if nu == 1 and prm.divergence_free != 0 and (code < 0 or code == BC_FREE or code == BC_STRESS):
+        # interior faces, contacts and free or loaded surfaces (not walls, the axis, transmitting or
+        # velocity sides): each side's u_y along the divergence-free radial flow
+        if code < 0 or side > 0:
+            dul = radial_velocity_increment(nodes.Y, cells, (il, jl), (ir, jr), (2 * il - ir, 2 * jl - jr), y_face)
+        if code < 0 or side < 0:
+            dur = radial_velocity_increment(nodes.Y, cells, (ir, jr), (il, jl), (2 * ir - il, 2 * jr - jl), y_face)
+    return face_flux(prm, mats, cells, Face(code, side, bvalue, il, jl, ir, jr, nx_, ny_, ln, area, w, dsl, dsr,
+                                            dul, dur), rec, scratch)
 
 
 @inline_kernel

@@ -42,7 +42,7 @@ from .slideline import slide_line
 def fill_ghosts(prm, nodes, cells, work):
     """The ghost layers of the nodes and the cells from the sides' kinds (mesh/grid2d.py)."""
     fill_ghost_nodes(nodes.X, nodes.Y)
-    fill_ghost_cells(prm.bc_kind, cells.mid, cells.W, cells.aux, work.flips)
+    fill_ghost_cells(prm.bc_kind, prm.bc_value, cells.mid, cells.W, cells.aux, work.flips)
 
 
 @unmanaged

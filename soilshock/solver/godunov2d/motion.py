@@ -12,7 +12,7 @@ from __future__ import annotations
 from ...kernel import unmanaged
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import BOTTOM, FACE_INTERFACE, FACE_SLIDE, LEFT, RIGHT, TOP
-from ..core.boundaries import BC_FREE, BC_STRESS
+from ..core.boundaries import BC_FREE, BC_STRESS, BC_VELOCITY
 from .data import F_ULX, F_ULY, F_URX, F_URY
 from .faces import i_face, j_face
 from .slideline import slide_line
@@ -20,7 +20,13 @@ from .slideline import slide_line
 
 @unmanaged
 def _lagrangian(code):
-    return code == FACE_INTERFACE or code == BC_FREE or code == BC_STRESS
+    return code == FACE_INTERFACE or code == BC_FREE or code == BC_STRESS or code == BC_VELOCITY
+
+
+@unmanaged
+def _moves_through(kind):
+    """Do the nodes of a side of this kind move along its normal (a free, loaded or driven side)?"""
+    return kind == BC_FREE or kind == BC_STRESS or kind == BC_VELOCITY
 
 
 @unmanaged
@@ -34,7 +40,8 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, work):
     or transmitting side is zero.  Every other node is redistributed: its x
     velocity interpolated along its grid row between the nearest nodes that
     are Lagrangian or on the left/right side, its y velocity along its column
-    likewise.  A slide line (prm.js >= 0): the nodes of both its rows are
+    likewise.  A driven side (``velocity``) is a material surface whose contact moves with the
+    piston.  A slide line (prm.js >= 0): the nodes of both its rows are
     redistributed along their rows (unless another Lagrangian face holds
     them); the lower row's move normally with their faces' contact
     velocities, the upper row's with the lower row's polyline (the simulation
@@ -121,14 +128,14 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, work):
                 cnty[i, js] = 1.0
     # no motion through the fixed sides
     for j in range(j0, j0 + ny + 1):
-        if bc_kind[LEFT] != BC_FREE and bc_kind[LEFT] != BC_STRESS:
+        if not _moves_through(bc_kind[LEFT]):
             VX[i0, j] = 0.0
-        if bc_kind[RIGHT] != BC_FREE and bc_kind[RIGHT] != BC_STRESS:
+        if not _moves_through(bc_kind[RIGHT]):
             VX[i0 + nx, j] = 0.0
     for i in range(i0, i0 + nx + 1):
-        if bc_kind[BOTTOM] != BC_FREE and bc_kind[BOTTOM] != BC_STRESS:
+        if not _moves_through(bc_kind[BOTTOM]):
             VY[i, j0] = 0.0
-        if bc_kind[TOP] != BC_FREE and bc_kind[TOP] != BC_STRESS:
+        if not _moves_through(bc_kind[TOP]):
             VY[i, j0 + ny] = 0.0
     if js >= 0:
         # the upper row slides: its x velocity is redistributed along it, its y velocity follows

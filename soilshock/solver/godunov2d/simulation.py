@@ -36,6 +36,9 @@ from . import data as D
 from .kernels import conservative_from_primitive, godunov2d_step, refresh_aux, stable_dt
 from .motion import surface_node_velocities
 
+#: first-order face velocities (StepParams.divergence_free), as Simulation1D's
+FACE_VELOCITIES = {"cell": 0, "divergence_free": 1}
+
 GEOMETRIES_2D = {"planar": 0, "axisymmetric": 1}
 
 
@@ -96,6 +99,9 @@ class Simulation2D(DeclaredFields, StepLoop):
     node_velocity: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None
     nodes: tuple[np.ndarray, np.ndarray] | None = None   # given node positions instead of a rectangle
     motion: str = "euler"                                # "euler" | "surfaces" (ignored with node_velocity)
+    face_velocity: str = "divergence_free"   # axisymmetric, first order: the faces see each side's u_y along
+                                             # the divergence-free radial flow (faces.radial_velocity_increment;
+                                             # "cell": the cell values, the scheme before issue 15)
     slide_y: float | None = None   # a slide line along the node row at this y (slideline.py; with
                                    # motion "surfaces" or a node_velocity, whose two rows may then differ)
 
@@ -113,6 +119,8 @@ class Simulation2D(DeclaredFields, StepLoop):
             if side not in SIDES:
                 raise ValueError(f"boundaries: side must be one of {', '.join(SIDES)}, got {side!r}")
             check_boundary(b, f"boundaries.{side}")
+        if self.face_velocity not in FACE_VELOCITIES:
+            raise ValueError(f"face_velocity must be one of {', '.join(FACE_VELOCITIES)}, got {self.face_velocity!r}")
         if self.motion not in ("euler", "surfaces"):
             raise ValueError(f"motion must be 'euler' or 'surfaces', got {self.motion!r}")
         self.nu = GEOMETRIES_2D[self.geometry]
@@ -190,7 +198,7 @@ class Simulation2D(DeclaredFields, StepLoop):
         self.bc_value = np.zeros(4)
         CI, SI, VI, CJ, SJ, VJ = face_codes(self.mid, self.bc_kind)
         if self.motion == "euler" and self.node_velocity is None:
-            lagrangian = [FACE_INTERFACE, BOUNDARIES["free"], BOUNDARIES["pressure"]]
+            lagrangian = [FACE_INTERFACE, BOUNDARIES["free"], BOUNDARIES["pressure"], BOUNDARIES["velocity"]]
             for name, C in (("i", CI), ("j", CJ)):
                 hit = np.argwhere(np.isin(C, lagrangian))
                 if len(hit):
@@ -229,7 +237,8 @@ class Simulation2D(DeclaredFields, StepLoop):
 
     def _params(self, dt: float) -> D.StepParams:
         js = self.slide_j + NG if self.slide_j >= 0 else -1
-        return D.StepParams(dt, self.nu, self.kind, self.adaptive_tolerance, js, self.bc_kind, self.bc_value)
+        return D.StepParams(dt, self.nu, self.kind, self.adaptive_tolerance, js, self.bc_kind, self.bc_value,
+                            FACE_VELOCITIES[self.face_velocity])
 
     def from_primitive(self) -> None:
         """Recompute the conserved sums, the cached p and a and the ghosts from W (set by hand)."""
@@ -254,7 +263,7 @@ class Simulation2D(DeclaredFields, StepLoop):
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
         for k, b in enumerate(self._sides):
-            self.bc_value[k] = -b.pressure(self.t + 0.5 * dt)
+            self.bc_value[k] = b.kernel_value(self.t + 0.5 * dt)
         if self.slide_j >= 0:  # the upper row of the slide line back onto the lower one (drift of O(dt^2))
             js = self.slide_j
             self.Y[:, js + 1] = np.interp(self.X[:, js + 1], self.X[:, js], self.Y[:, js])

@@ -30,7 +30,7 @@ from ..core.boundaries import BC_FREE
 from ..core.predictor import decay_solver
 from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
                    F_URX, F_URY)
-from .faces import Face, _face_frame, _load, face_flux, radial_shift
+from .faces import Face, _face_frame, _load, face_flux, radial_shift, radial_velocity_increment
 
 
 @unmanaged
@@ -79,6 +79,14 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
         ya = 0.5 * (Y[b, js + 1] + Y[b + 1, js + 1])
         area = fb * FJ[b, js + 1, F_AREA]
         ln = fb * FJ[b, js + 1, F_LEN]
+    # each side's u_y along the divergence-free radial flow (faces.radial_velocity_increment)
+    dul = 0.0
+    dur = 0.0
+    if nu == 1 and prm.divergence_free != 0:
+        if ma >= 0:
+            dul = radial_velocity_increment(Y, cells, (a, js - 1), (b, js + 1), (a, js - 2), ya)
+        if mb >= 0:
+            dur = radial_velocity_increment(Y, cells, (b, js + 1), (a, js - 1), (b, js + 2), ya)
     if ma >= 0 and ma == mb:
         # the same material: an interior face of the flow, moving with the lower face's nodes
         w = 0.0
@@ -90,7 +98,7 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
         frec[F_NX] = nx_
         frec[F_NY] = ny_
         if not face_flux(prm, mats, cells, Face(FACE_FLOW, 0, 0.0, a, js - 1, b, js + 1, nx_, ny_, ln, area, w,
-                                                dsl, dsr), frec, scratch):
+                                                dsl, dsr, dul, dur), frec, scratch):
             return False
         fm = frec[F_MASS]
         for fi, fj, wgt, lo in ((a, js, fa, True), (b, js + 1, fb, False)):
@@ -105,10 +113,10 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
             FJ[fi, fj, F_TAU] += wgt * frec[F_TAU]
         return True
     if ma >= 0:
-        rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, a, js - 1, nx_, ny_, tx, ty)
+        rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, a, js - 1, nx_, ny_, tx, ty, dul)
         _load(ql, rl, unl, utl, snl + radial_shift(nu, X, Y, W, a, js - 1, ny_, ya), stl, rsl)
     if mb >= 0:
-        rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, b, js + 1, nx_, ny_, tx, ty)
+        rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, b, js + 1, nx_, ny_, tx, ty, dur)
         _load(qr, rr, unr, utr, snr + radial_shift(nu, X, Y, W, b, js + 1, ny_, ya), str_, rsr)
     if ma >= 0 and mb >= 0:
         decay(nk, ql, qr, mats[ma], mats[mb], out)
