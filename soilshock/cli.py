@@ -162,9 +162,19 @@ def _simulate(args, fn, **kw) -> int:
     return 0
 
 
+def _threads(args) -> None:
+    """--threads N: the threads of every simulation of this command (results do not depend on it)."""
+    if getattr(args, "threads", None) is None:
+        return
+    from .solver.core.threads import set_override
+
+    set_override(_positive_int("--threads", args.threads))
+
+
 def cmd_run(args) -> int:
     from .runner import run_case
 
+    _threads(args)
     case = _load_run_case(args.case, args.set)
     stop = _positive_int("--stop-after", args.stop_after)
     return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=logs.progress_wanted(args.quiet),
@@ -174,6 +184,7 @@ def cmd_run(args) -> int:
 def cmd_restart(args) -> int:
     from .runner import restart
 
+    _threads(args)
     stop = _positive_int("--stop-after", args.stop_after)
     return _simulate(args, restart, out_dir=Path(args.output), progress=logs.progress_wanted(args.quiet),
                      stop_after_steps=stop)
@@ -384,6 +395,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="no progress bar, no summary: print nothing but errors")
     r.add_argument("--stop-after", metavar="N", help="stop after N steps and write a checkpoint "
                    "(continue with `soilshock restart`)")
+    r.add_argument("--threads", metavar="N", help="threads of a 2D run's face passes and corrector (default: "
+                   "solver.threads, else every core); the results are the same for any number")
     add_set(r)
     r.set_defaults(func=cmd_run)
 
@@ -391,6 +404,7 @@ def build_parser() -> argparse.ArgumentParser:
     rs.add_argument("output", metavar="OUT", help="output folder of the run (or its results.h5)")
     rs.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     rs.add_argument("--stop-after", metavar="N", help="stop after N more steps and write a checkpoint")
+    rs.add_argument("--threads", metavar="N", help="threads of a 2D run (as for run)")
     rs.set_defaults(func=cmd_restart)
 
     e = sub.add_parser("export", help="write a snapshot as columns x,rho,u,p,s,sigma (SI)")

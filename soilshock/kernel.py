@@ -124,6 +124,16 @@ def unmanaged(fn):
     return _jit(fn, _nrt=False)
 
 
+def unmanaged_parallel(fn):
+    """``unmanaged``, with numba's ``prange`` loops run on threads (``parallel=True``).
+
+    For the loops of a step whose iterations are independent (the 2D face
+    passes and corrector over the grid's columns): the result is the same for
+    any number of threads, which ``numba.set_num_threads`` sets.
+    """
+    return _jit(fn, _nrt=False, parallel=True)
+
+
 def unmanaged_inline(fn):
     """``unmanaged``, and inlined by numba (at its IR level) into every kernel that calls it.
 

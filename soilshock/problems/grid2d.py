@@ -219,7 +219,8 @@ def build(case: "Case") -> "Simulation2D":
     (x0, x1), (y0, y1), (nx, ny) = prob.x, prob.y, prob.cells
     return Simulation2D(prob.geometry, first, (x0, x1, nx), (y0, y1, ny), regions, boundaries=sides,
                         predictor=case.solver.predictor, cfl=cfl_of(case),
-                        adaptive_tolerance=case.solver.adaptive_tolerance, motion=prob.motion, slide_y=prob.slide_y)
+                        adaptive_tolerance=case.solver.adaptive_tolerance, motion=prob.motion, slide_y=prob.slide_y,
+                        threads=case.solver.threads)
 
 
 class GridTotals:

@@ -69,6 +69,7 @@ class RodImpact:
                          # about 10 % of the bar wave comes back from it: docs/verification.md, section 8)
     rod_material: Material | None = None    # None: the preset "steel"
     sand_material: Material | None = None   # None: the preset "sand"
+    threads: int | None = None   # threads of the 2D passes (None: every core; the results do not depend on it)
 
     @property
     def section_distance(self) -> float:
@@ -117,7 +118,7 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                                     "top": Boundary("transmitting")},
                         predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
                         motion="surfaces",
-                        slide_y=ny_rod * h if case.slide else None)
+                        slide_y=ny_rod * h if case.slide else None, threads=case.threads)
 
 
 def contact_force(sim: "Simulation2D") -> float:
@@ -186,7 +187,7 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      sand_depth=prob.soil_depth, sand_radius=prob.soil_radius, cell=prob.cell,
                      predictor=case.solver.predictor, cfl=0.5 if case.solver.cfl is None else case.solver.cfl,
                      adaptive_tolerance=case.solver.adaptive_tolerance,
-                     section=prob.section, slide=prob.slide_line, rear=prob.rear,
+                     section=prob.section, slide=prob.slide_line, rear=prob.rear, threads=case.solver.threads,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 

@@ -163,3 +163,18 @@ def test_a_1d_gauge_takes_no_y():
 
     with pytest.raises(CaseError, match=r"output\.gauges\[0\]\.y.*only for 2D"):
         default_case(["output.gauges=[{name = 'a', position = '0.1 m', y = '0.2 m'}]"])
+
+
+def test_threads_come_from_the_case_or_the_command_line_and_bad_ones_name_the_field(tmp_path, capsys):
+    from soilshock.cli import main
+    from soilshock.io.case import CaseError, load_case
+    from soilshock.problems.registry import simulation_from_case
+
+    plate = ROOT / "examples" / "plate" / "plate_on_sand.toml"
+    assert simulation_from_case(load_case(plate, ["solver.threads=1"])).threads == 1
+    with pytest.raises(CaseError, match="solver.threads"):
+        load_case(plate, ["solver.threads=0"])
+    quick = ["--set", "problem.cells=[31,40]", "--set", 'problem.time="2 us"', "--set", "output.times=[]"]
+    assert main(["run", str(plate), "--out", str(tmp_path / "a"), "--quiet", "--threads", "1"] + quick) == 0
+    assert main(["run", str(plate), "--out", str(tmp_path / "b"), "--quiet", "--threads", "0"] + quick) == 2
+    assert "--threads must be at least 1" in capsys.readouterr().err

@@ -9,6 +9,7 @@ symmetry of the axes) on skewed and moving grids.
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,6 +19,8 @@ from soilshock.riemann import SideState
 from soilshock.solver import godunov2d as G2
 from soilshock.solver import Block, Boundary, Region, Simulation1D
 from soilshock.solver import Region2D, Simulation2D
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 TABLE1 = preset("table1")
 HIGH = SideState.from_stress(TABLE1, 1360.0, -100e6)
@@ -450,3 +453,24 @@ def test_a_piston_side_drives_the_exact_state_and_balances_mass_and_momentum(dir
     assert abs(p1 - (p0 + acc["impulse"])) <= 1e-11 * (abs(acc["impulse"]) + m0 * up)
     width = 0.01
     assert acc["impulse"] == pytest.approx(-exact.Sigma * width * t_end, rel=3e-3)
+
+
+def test_the_parallel_passes_give_the_same_result_bit_for_bit_for_any_number_of_threads():
+    """The face passes and the corrector run over the columns on numba's threads: a plate striking sand
+    (contacts, free surfaces, the slide line, moving nodes) on one thread and on two is the same run."""
+    from soilshock.io.case import load_case
+    from soilshock.problems.registry import simulation_from_case
+    from soilshock.solver.core.threads import max_threads
+
+    case = load_case(EXAMPLES / "plate" / "plate_on_sand.toml", ["problem.cells=[31,40]"])
+    runs = []
+    for threads in (1, max(2, max_threads())):
+        sim = simulation_from_case(case)
+        sim.threads = threads
+        sim.run(1.0, max_steps=60)
+        runs.append(sim)
+    a, b = runs
+    assert a.step == b.step == 60 and a.t == b.t
+    for name in ("W", "cons", "X", "Y", "FI", "FJ"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert np.abs(a.W[:, :, G2.UX]).max() > 1.0  # the plate did move the sand

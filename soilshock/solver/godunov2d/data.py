@@ -102,6 +102,10 @@ class Work(NamedTuple):
     cnt: np.ndarray      # node anchors along rows (node motion)
     cnty: np.ndarray     # ... along columns
     flips: np.ndarray    # (2, 2) int64: the W components a mirror ghost negates across i-sides, j-sides
+    rows: np.ndarray     # (nx + 1 + 2 NG,) int64: each column's status (the parallel passes)
+    rows_j: np.ndarray   # (nx + 1 + 2 NG,) int64: each column's first failing j (-1: none)
+    rows_scratch: np.ndarray  # (nx + 1 + 2 NG, 4, NOUT): each column's decay work vectors
+    rows_dt: np.ndarray  # (nx + 2 NG,) each column's CFL step
 
 
 #: the velocity and shear components a wall's or the axis's mirror image reverses (mesh/ghosts.py)

@@ -25,7 +25,9 @@ from __future__ import annotations
 
 import math
 
-from ...kernel import unmanaged
+from numba import prange
+
+from ...kernel import unmanaged, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import fill_ghost_cells, fill_ghost_nodes, polygon_volume
@@ -46,12 +48,8 @@ def fill_ghosts(prm, nodes, cells, work):
 
 
 @unmanaged
-def stable_dt(cfl, nu, nodes, cells):
-    """CFL step: cfl * 2 A / sum over the faces of L (|u.n - w| + a), per cell (planar cell area A).
-
-    For a rectangle dx * dy this is cfl / ((|u_x| + a)/dx + (|u_y| + a)/dy)
-    when u is along an axis: the limit of the unsplit first-order scheme.
-    """
+def _column_dt(cfl, nu, nodes, cells, i):
+    """The CFL step of the cells (i, j) of one grid column (see :func:`stable_dt`)."""
     X = nodes.X
     Y = nodes.Y
     VX = nodes.VX
@@ -59,48 +57,67 @@ def stable_dt(cfl, nu, nodes, cells):
     mid = cells.mid
     W = cells.W
     aux = cells.aux
-    nx = W.shape[0] - 2 * NG
     ny = W.shape[1] - 2 * NG
     dt = 1e300
+    for j in range(NG, NG + ny):
+        if mid[i, j] < 0:
+            continue
+        ux = W[i, j, UX]
+        uy = W[i, j, UY]
+        a = aux[i, j, AUX_A]
+        xs = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
+        ys = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
+        vx = (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1])
+        vy = (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1])
+        s = 0.0
+        for k in range(4):
+            k1 = (k + 1) % 4
+            ex = xs[k1] - xs[k]
+            ey = ys[k1] - ys[k]
+            ln = math.sqrt(ex * ex + ey * ey)
+            if ln > 0.0:
+                nxk = ey / ln
+                nyk = -ex / ln
+                wn = 0.5 * ((vx[k] + vx[k1]) * nxk + (vy[k] + vy[k1]) * nyk)
+                s += ln * (abs(ux * nxk + uy * nyk - wn) + a)
+        A = polygon_volume(0, xs[0], ys[0], xs[1], ys[1], xs[2], ys[2], xs[3], ys[3])
+        d = cfl * 2.0 * A / s if s > 0.0 else 1e300
+        if d < dt:
+            dt = d
+    return dt
+
+
+@unmanaged_parallel
+def stable_dt(cfl, nu, nodes, cells, work):
+    """CFL step: cfl * 2 A / sum over the faces of L (|u.n - w| + a), per cell (planar cell area A).
+
+    For a rectangle dx * dy this is cfl / ((|u_x| + a)/dx + (|u_y| + a)/dy)
+    when u is along an axis: the limit of the unsplit first-order scheme.
+    The columns in parallel (work.rows_dt), then their minimum (exact, so
+    the same for any number of threads).
+    """
+    nx = cells.W.shape[0] - 2 * NG
+    dts = work.rows_dt
+    for i in prange(NG, NG + nx):
+        dts[i] = _column_dt(cfl, nu, nodes, cells, i)
+    dt = 1e300
     for i in range(NG, NG + nx):
-        for j in range(NG, NG + ny):
-            if mid[i, j] < 0:
-                continue
-            ux = W[i, j, UX]
-            uy = W[i, j, UY]
-            a = aux[i, j, AUX_A]
-            xs = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
-            ys = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
-            vx = (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1])
-            vy = (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1])
-            s = 0.0
-            for k in range(4):
-                k1 = (k + 1) % 4
-                ex = xs[k1] - xs[k]
-                ey = ys[k1] - ys[k]
-                ln = math.sqrt(ex * ex + ey * ey)
-                if ln > 0.0:
-                    nxk = ey / ln
-                    nyk = -ex / ln
-                    wn = 0.5 * ((vx[k] + vx[k1]) * nxk + (vy[k] + vy[k1]) * nyk)
-                    s += ln * (abs(ux * nxk + uy * nyk - wn) + a)
-            A = polygon_volume(0, xs[0], ys[0], xs[1], ys[1], xs[2], ys[2], xs[3], ys[3])
-            d = cfl * 2.0 * A / s if s > 0.0 else 1e300
-            if d < dt:
-                dt = d
+        if dts[i] < dt:
+            dt = dts[i]
     return dt
 
 
 @unmanaged
-def godunov2d_step(prm, mats, nodes, cells, faces, work):
-    """Advance the 2D state by one step of length prm.dt (arrays updated in place).
+def _correct_row(prm, mats, nodes, cells, faces, i):
+    """The corrector of the cells (i, j) of one grid column: (status, the failing j, or -1).
 
-    Nodes move by dt (VX, VY); the cells' W, cons, aux are updated (mid < 0:
-    void, not updated); faces.FI and faces.FJ receive the faces' records;
-    prm.js >= 0: a slide line between node rows js and js + 1 (slideline.py;
-    -1: none).  Returns the status code (core.status, also in work.diag[0])
-    and the offending cell or face as diag[1], diag[2] (interior indices; a
-    j-face's i is offset by nx + 1).
+    Conservative update of mass and momentum with the hoop source -sigma_thth
+    A_xy (axisymmetric: (1.1), balanced by the face areas); donor-cell
+    transport of M s_ij and M rho*; the deviator rate (1.2) with the Jaumann
+    rotation, the velocity gradients from the contact velocities by Green's
+    theorem; return to Y(p); compaction memory rho* = max(rho*, rho).  Reads
+    only the face records and the column's own cells: the columns are
+    independent (and corrected in parallel).
     """
     dt = prm.dt
     nu = prm.nu
@@ -114,181 +131,231 @@ def godunov2d_step(prm, mats, nodes, cells, faces, work):
     aux = cells.aux
     FI = faces.FI
     FJ = faces.FJ
-    diag = work.diag
-    scratch = work.scratch
-    nx = W.shape[0] - 2 * NG
     ny = W.shape[1] - 2 * NG
+    cur = -1
+    mat = mats[0]
+    for j in range(NG, NG + ny):
+        if mid[i, j] < 0:  # void
+            continue
+        if mid[i, j] != cur:
+            cur = mid[i, j]
+            mat = mats[cur]
+        h = 0.5 * dt
+        xs0 = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
+        ys0 = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
+        vxs = (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1])
+        vys = (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1])
+        xh0 = xs0[0] + h * vxs[0]
+        xh1 = xs0[1] + h * vxs[1]
+        xh2 = xs0[2] + h * vxs[2]
+        xh3 = xs0[3] + h * vxs[3]
+        yh0 = ys0[0] + h * vys[0]
+        yh1 = ys0[1] + h * vys[1]
+        yh2 = ys0[2] + h * vys[2]
+        yh3 = ys0[3] + h * vys[3]
+        A_h = polygon_volume(0, xh0, yh0, xh1, yh1, xh2, yh2, xh3, yh3)
+        V0 = polygon_volume(nu, xs0[0], ys0[0], xs0[1], ys0[1], xs0[2], ys0[2], xs0[3], ys0[3])
+        V1 = polygon_volume(nu, xs0[0] + dt * vxs[0], ys0[0] + dt * vys[0], xs0[1] + dt * vxs[1],
+                            ys0[1] + dt * vys[1], xs0[2] + dt * vxs[2], ys0[2] + dt * vys[2],
+                            xs0[3] + dt * vxs[3], ys0[3] + dt * vys[3])
+        # the four faces: (record array, index, sign of its normal out of this cell, this cell above/right)
+        M0 = cons[i, j, 0]
+        dM = 0.0
+        dPx = 0.0
+        dPy = 0.0
+        dS0 = 0.0
+        dS1 = 0.0
+        dS2 = 0.0
+        dS3 = 0.0
+        dR = 0.0
+        gxx = 0.0
+        gxy = 0.0
+        gyx = 0.0
+        gyy = 0.0
+        div = 0.0
+        u_mean_x = 0.0
+        u_mean_y = 0.0
+        for k in range(4):
+            if k == 0:
+                Fa, fi, fj, sgn = FI, i, j, -1.0
+            elif k == 1:
+                Fa, fi, fj, sgn = FI, i + 1, j, 1.0
+            elif k == 2:
+                Fa, fi, fj, sgn = FJ, i, j, -1.0
+            else:
+                Fa, fi, fj, sgn = FJ, i, j + 1, 1.0
+            fm = Fa[fi, fj, F_MASS]
+            dM -= sgn * fm
+            dPx -= sgn * Fa[fi, fj, F_PX]
+            dPy -= sgn * Fa[fi, fj, F_PY]
+            dS0 -= sgn * fm * Fa[fi, fj, F_DONOR + 0]
+            dS1 -= sgn * fm * Fa[fi, fj, F_DONOR + 1]
+            dS2 -= sgn * fm * Fa[fi, fj, F_DONOR + 2]
+            dS3 -= sgn * fm * Fa[fi, fj, F_DONOR + 3]
+            dR -= sgn * fm * Fa[fi, fj, F_DONOR + 4]
+            if sgn > 0.0:  # this cell is below/left of the face
+                ufx = Fa[fi, fj, F_ULX]
+                ufy = Fa[fi, fj, F_ULY]
+            else:
+                ufx = Fa[fi, fj, F_URX]
+                ufy = Fa[fi, fj, F_URY]
+            onx = sgn * Fa[fi, fj, F_NX]
+            ony = sgn * Fa[fi, fj, F_NY]
+            ln = Fa[fi, fj, F_LEN]
+            gxx += ufx * onx * ln
+            gxy += ufx * ony * ln
+            gyx += ufy * onx * ln
+            gyy += ufy * ony * ln
+            div += (ufx * onx + ufy * ony) * Fa[fi, fj, F_AREA]
+            u_mean_x += 0.25 * ufx
+            u_mean_y += 0.25 * ufy
+        p_old = aux[i, j, AUX_P]
+        M1 = M0 + dt * dM
+        Px = cons[i, j, 1] + dt * dPx
+        Py = cons[i, j, 2] + dt * dPy
+        if nu == 1:  # hoop source of (1.1), balanced by the face areas
+            Py -= dt * (W[i, j, STT] - p_old) * A_h
+        exx = gxx / A_h
+        eyy = gyy / A_h
+        exy = 0.5 * (gxy + gyx) / A_h
+        wxy = 0.5 * (gxy - gyx) / A_h   # spin: Jaumann rotation of the deviator
+        theta = div / (0.5 * (V0 + V1)) if nu == 1 else exx + eyy   # the mean volume, as in 1D
+        ett = theta - exx - eyy if nu == 1 else 0.0
+        sxx = W[i, j, SXX]
+        syy = W[i, j, SYY]
+        sxy = W[i, j, SXY]
+        mu2 = 2.0 * mat[L.SHEAR_MODULUS]
+        dtM0 = dt * M0
+        MSxx = cons[i, j, 3] + dt * dS0 + dtM0 * (mu2 * (exx - theta / 3.0) + 2.0 * wxy * sxy)
+        MSyy = cons[i, j, 4] + dt * dS1 + dtM0 * (mu2 * (eyy - theta / 3.0) - 2.0 * wxy * sxy)
+        MSxy = cons[i, j, 5] + dt * dS2 + dtM0 * (mu2 * exy + wxy * (syy - sxx))
+        MStt = cons[i, j, 6] + dt * dS3 + dtM0 * mu2 * (ett - theta / 3.0)
+        MR = cons[i, j, 7] + dt * dR
+        if not (V1 > 0.0):
+            return ERR_TANGLED, j
+        st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, V1, MR)
+        if st != OK:
+            return st, j
+        if sep:  # fractured: no shear strength
+            nsxx = nsyy = nstt = nsxy = 0.0
+        else:
+            nsxx, nsyy, nstt, nsxy, _ = radial_return(mat, p, MSxx * inv_M, MSyy * inv_M, MStt * inv_M,
+                                                     MSxy * inv_M)
+        ux = Px * inv_M
+        uy = Py * inv_M
+        if rho < VOID_FRACTION * mat[L.RHO0]:  # a nearly empty cell: see godunov1d
+            ux = u_mean_x
+            uy = u_mean_y
+            Px = M1 * ux
+            Py = M1 * uy
+        if not (math.isfinite(ux) and math.isfinite(uy) and math.isfinite(nsxx) and math.isfinite(nsyy)
+                and math.isfinite(nsxy) and math.isfinite(p)):
+            return ERR_NAN, j
+        W[i, j, RHO] = rho
+        W[i, j, UX] = ux
+        W[i, j, UY] = uy
+        W[i, j, SXX] = nsxx
+        W[i, j, SYY] = nsyy
+        W[i, j, SXY] = nsxy
+        W[i, j, STT] = nstt
+        W[i, j, RHO_STAR] = rs
+        aux[i, j, AUX_P] = p
+        aux[i, j, AUX_A] = math.sqrt(a2)
+        cons[i, j, 0] = M1
+        cons[i, j, 1] = Px
+        cons[i, j, 2] = Py
+        cons[i, j, 3] = M1 * nsxx
+        cons[i, j, 4] = M1 * nsyy
+        cons[i, j, 5] = M1 * nsxy
+        cons[i, j, 6] = M1 * nstt
+        cons[i, j, 7] = M1 * rs
+    return OK, -1
+
+
+@unmanaged
+def _i_face_column(prm, mats, nodes, cells, faces, i, scratch):
+    """The i-faces (i, j) of one grid line, j = 0 .. ny - 1: the first failing j, or -1."""
+    ny = cells.W.shape[1] - 2 * NG
+    for j in range(NG, NG + ny):
+        if not i_face(prm, mats, nodes, cells, faces, i, j, True, scratch):
+            return j
+    return -1
+
+
+@unmanaged
+def _j_face_column(prm, mats, nodes, cells, faces, i, scratch):
+    """The j-faces (i, j) of one grid column, j = 0 .. ny: the first failing j, or -1."""
+    ny = cells.W.shape[1] - 2 * NG
+    for j in range(NG, NG + ny + 1):
+        if not j_face(prm, mats, nodes, cells, faces, i, j, True, scratch):
+            return j
+    return -1
+
+
+@unmanaged_parallel
+def godunov2d_step(prm, mats, nodes, cells, faces, work):
+    """Advance the 2D state by one step of length prm.dt (arrays updated in place).
+
+    Nodes move by dt (VX, VY); the cells' W, cons, aux are updated (mid < 0:
+    void, not updated); faces.FI and faces.FJ receive the faces' records;
+    prm.js >= 0: a slide line between node rows js and js + 1 (slideline.py;
+    -1: none).  Returns the status code (core.status, also in work.diag[0])
+    and the offending cell or face as diag[1], diag[2] (interior indices; a
+    j-face's i is offset by nx + 1).
+
+    The face passes and the corrector run over the grid's columns i in
+    parallel (numba's prange; the threads as set by numba.set_num_threads):
+    each column's faces write only their own records, with the column's own
+    work vectors (work.rows_scratch[i]), and each column's cells read only
+    the face records, so the result is the same bit for bit for any number
+    of threads.  A failure is the one of the lowest column (as in a serial
+    sweep); the columns are all done before it is reported.
+    """
+    dt = prm.dt
+    X = nodes.X
+    Y = nodes.Y
+    VX = nodes.VX
+    VY = nodes.VY
+    diag = work.diag
+    rows = work.rows
+    jfail = work.rows_j
+    rs = work.rows_scratch
+    nx = cells.W.shape[0] - 2 * NG
+    ny = cells.W.shape[1] - 2 * NG
     fill_ghosts(prm, nodes, cells, work)
     # i-faces: from node (i, j) to (i, j+1); n points to +i
+    for i in prange(NG, NG + nx + 1):
+        jfail[i] = _i_face_column(prm, mats, nodes, cells, faces, i, rs[i])
     for i in range(NG, NG + nx + 1):
-        for j in range(NG, NG + ny):
-            if not i_face(prm, mats, nodes, cells, faces, i, j, True, scratch):
-                diag[0] = ERR_DECAY
-                diag[1] = i - NG
-                diag[2] = j - NG
-                return ERR_DECAY
+        if jfail[i] >= 0:
+            diag[0] = ERR_DECAY
+            diag[1] = i - NG
+            diag[2] = jfail[i] - NG
+            return ERR_DECAY
     # j-faces: from node (i, j) to (i+1, j); n points to +j
+    for i in prange(NG, NG + nx):
+        jfail[i] = _j_face_column(prm, mats, nodes, cells, faces, i, rs[i])
     for i in range(NG, NG + nx):
-        for j in range(NG, NG + ny + 1):
-            if not j_face(prm, mats, nodes, cells, faces, i, j, True, scratch):
-                diag[0] = ERR_DECAY
-                diag[1] = nx + 1 + i - NG
-                diag[2] = j - NG
-                return ERR_DECAY
+        if jfail[i] >= 0:
+            diag[0] = ERR_DECAY
+            diag[1] = nx + 1 + i - NG
+            diag[2] = jfail[i] - NG
+            return ERR_DECAY
     if prm.js >= 0 and not slide_line(prm, mats, nodes, cells, faces, work, True):
         diag[0] = ERR_DECAY
         diag[1] = nx + 1
         diag[2] = prm.js - NG
         return ERR_DECAY
     # corrector
-    cur = -1
-    mat = mats[0]
+    for i in prange(NG, NG + nx):
+        rows[i], jfail[i] = _correct_row(prm, mats, nodes, cells, faces, i)
     for i in range(NG, NG + nx):
-        for j in range(NG, NG + ny):
-            if mid[i, j] < 0:  # void
-                continue
-            if mid[i, j] != cur:
-                cur = mid[i, j]
-                mat = mats[cur]
-            h = 0.5 * dt
-            xs0 = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
-            ys0 = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
-            vxs = (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1])
-            vys = (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1])
-            xh0 = xs0[0] + h * vxs[0]
-            xh1 = xs0[1] + h * vxs[1]
-            xh2 = xs0[2] + h * vxs[2]
-            xh3 = xs0[3] + h * vxs[3]
-            yh0 = ys0[0] + h * vys[0]
-            yh1 = ys0[1] + h * vys[1]
-            yh2 = ys0[2] + h * vys[2]
-            yh3 = ys0[3] + h * vys[3]
-            A_h = polygon_volume(0, xh0, yh0, xh1, yh1, xh2, yh2, xh3, yh3)
-            V0 = polygon_volume(nu, xs0[0], ys0[0], xs0[1], ys0[1], xs0[2], ys0[2], xs0[3], ys0[3])
-            V1 = polygon_volume(nu, xs0[0] + dt * vxs[0], ys0[0] + dt * vys[0], xs0[1] + dt * vxs[1],
-                                ys0[1] + dt * vys[1], xs0[2] + dt * vxs[2], ys0[2] + dt * vys[2],
-                                xs0[3] + dt * vxs[3], ys0[3] + dt * vys[3])
-            # the four faces: (record array, index, sign of its normal out of this cell, this cell above/right)
-            M0 = cons[i, j, 0]
-            dM = 0.0
-            dPx = 0.0
-            dPy = 0.0
-            dS0 = 0.0
-            dS1 = 0.0
-            dS2 = 0.0
-            dS3 = 0.0
-            dR = 0.0
-            gxx = 0.0
-            gxy = 0.0
-            gyx = 0.0
-            gyy = 0.0
-            div = 0.0
-            u_mean_x = 0.0
-            u_mean_y = 0.0
-            for k in range(4):
-                if k == 0:
-                    Fa, fi, fj, sgn = FI, i, j, -1.0
-                elif k == 1:
-                    Fa, fi, fj, sgn = FI, i + 1, j, 1.0
-                elif k == 2:
-                    Fa, fi, fj, sgn = FJ, i, j, -1.0
-                else:
-                    Fa, fi, fj, sgn = FJ, i, j + 1, 1.0
-                fm = Fa[fi, fj, F_MASS]
-                dM -= sgn * fm
-                dPx -= sgn * Fa[fi, fj, F_PX]
-                dPy -= sgn * Fa[fi, fj, F_PY]
-                dS0 -= sgn * fm * Fa[fi, fj, F_DONOR + 0]
-                dS1 -= sgn * fm * Fa[fi, fj, F_DONOR + 1]
-                dS2 -= sgn * fm * Fa[fi, fj, F_DONOR + 2]
-                dS3 -= sgn * fm * Fa[fi, fj, F_DONOR + 3]
-                dR -= sgn * fm * Fa[fi, fj, F_DONOR + 4]
-                if sgn > 0.0:  # this cell is below/left of the face
-                    ufx = Fa[fi, fj, F_ULX]
-                    ufy = Fa[fi, fj, F_ULY]
-                else:
-                    ufx = Fa[fi, fj, F_URX]
-                    ufy = Fa[fi, fj, F_URY]
-                onx = sgn * Fa[fi, fj, F_NX]
-                ony = sgn * Fa[fi, fj, F_NY]
-                ln = Fa[fi, fj, F_LEN]
-                gxx += ufx * onx * ln
-                gxy += ufx * ony * ln
-                gyx += ufy * onx * ln
-                gyy += ufy * ony * ln
-                div += (ufx * onx + ufy * ony) * Fa[fi, fj, F_AREA]
-                u_mean_x += 0.25 * ufx
-                u_mean_y += 0.25 * ufy
-            p_old = aux[i, j, AUX_P]
-            M1 = M0 + dt * dM
-            Px = cons[i, j, 1] + dt * dPx
-            Py = cons[i, j, 2] + dt * dPy
-            if nu == 1:  # hoop source of (1.1), balanced by the face areas
-                Py -= dt * (W[i, j, STT] - p_old) * A_h
-            exx = gxx / A_h
-            eyy = gyy / A_h
-            exy = 0.5 * (gxy + gyx) / A_h
-            wxy = 0.5 * (gxy - gyx) / A_h   # spin: Jaumann rotation of the deviator
-            theta = div / (0.5 * (V0 + V1)) if nu == 1 else exx + eyy   # the mean volume, as in 1D
-            ett = theta - exx - eyy if nu == 1 else 0.0
-            sxx = W[i, j, SXX]
-            syy = W[i, j, SYY]
-            sxy = W[i, j, SXY]
-            mu2 = 2.0 * mat[L.SHEAR_MODULUS]
-            dtM0 = dt * M0
-            MSxx = cons[i, j, 3] + dt * dS0 + dtM0 * (mu2 * (exx - theta / 3.0) + 2.0 * wxy * sxy)
-            MSyy = cons[i, j, 4] + dt * dS1 + dtM0 * (mu2 * (eyy - theta / 3.0) - 2.0 * wxy * sxy)
-            MSxy = cons[i, j, 5] + dt * dS2 + dtM0 * (mu2 * exy + wxy * (syy - sxx))
-            MStt = cons[i, j, 6] + dt * dS3 + dtM0 * mu2 * (ett - theta / 3.0)
-            MR = cons[i, j, 7] + dt * dR
-            if not (V1 > 0.0):
-                diag[0] = ERR_TANGLED
-                diag[1] = i - NG
-                diag[2] = j - NG
-                return ERR_TANGLED
-            st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, V1, MR)
-            if st != OK:
-                diag[0] = st
-                diag[1] = i - NG
-                diag[2] = j - NG
-                return st
-            if sep:  # fractured: no shear strength
-                nsxx = nsyy = nstt = nsxy = 0.0
-            else:
-                nsxx, nsyy, nstt, nsxy, _ = radial_return(mat, p, MSxx * inv_M, MSyy * inv_M, MStt * inv_M,
-                                                         MSxy * inv_M)
-            ux = Px * inv_M
-            uy = Py * inv_M
-            if rho < VOID_FRACTION * mat[L.RHO0]:  # a nearly empty cell: see godunov1d
-                ux = u_mean_x
-                uy = u_mean_y
-                Px = M1 * ux
-                Py = M1 * uy
-            if not (math.isfinite(ux) and math.isfinite(uy) and math.isfinite(nsxx) and math.isfinite(nsyy)
-                    and math.isfinite(nsxy) and math.isfinite(p)):
-                diag[0] = ERR_NAN
-                diag[1] = i - NG
-                diag[2] = j - NG
-                return ERR_NAN
-            W[i, j, RHO] = rho
-            W[i, j, UX] = ux
-            W[i, j, UY] = uy
-            W[i, j, SXX] = nsxx
-            W[i, j, SYY] = nsyy
-            W[i, j, SXY] = nsxy
-            W[i, j, STT] = nstt
-            W[i, j, RHO_STAR] = rs
-            aux[i, j, AUX_P] = p
-            aux[i, j, AUX_A] = math.sqrt(a2)
-            cons[i, j, 0] = M1
-            cons[i, j, 1] = Px
-            cons[i, j, 2] = Py
-            cons[i, j, 3] = M1 * nsxx
-            cons[i, j, 4] = M1 * nsyy
-            cons[i, j, 5] = M1 * nsxy
-            cons[i, j, 6] = M1 * nstt
-            cons[i, j, 7] = M1 * rs
-    for i in range(NG, NG + nx + 1):
+        if rows[i] != OK:
+            diag[0] = rows[i]
+            diag[1] = i - NG
+            diag[2] = jfail[i] - NG
+            return rows[i]
+    for i in prange(NG, NG + nx + 1):
         for j in range(NG, NG + ny + 1):
             X[i, j] += dt * VX[i, j]
             Y[i, j] += dt * VY[i, j]

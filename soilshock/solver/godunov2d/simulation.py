@@ -32,6 +32,7 @@ from ..core.fields import DeclaredFields
 from ..core.predictor import PREDICTORS
 from ..core.status import FACE_CODES, status_message
 from ..core.steploop import StepLoop
+from ..core.threads import use_threads
 from . import data as D
 from .kernels import conservative_from_primitive, godunov2d_step, refresh_aux, stable_dt
 from .motion import surface_node_velocities
@@ -99,6 +100,8 @@ class Simulation2D(DeclaredFields, StepLoop):
     node_velocity: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None
     nodes: tuple[np.ndarray, np.ndarray] | None = None   # given node positions instead of a rectangle
     motion: str = "euler"                                # "euler" | "surfaces" (ignored with node_velocity)
+    threads: int | None = None   # threads of the face passes and the corrector (None: all cores); the
+                                 # results are the same bit for bit for any number
     face_velocity: str = "divergence_free"   # axisymmetric, first order: the faces see each side's u_y along
                                              # the divergence-free radial flow (faces.radial_velocity_increment;
                                              # "cell": the cell values, the scheme before issue 15)
@@ -119,6 +122,8 @@ class Simulation2D(DeclaredFields, StepLoop):
             if side not in SIDES:
                 raise ValueError(f"boundaries: side must be one of {', '.join(SIDES)}, got {side!r}")
             check_boundary(b, f"boundaries.{side}")
+        if self.threads is not None and not (isinstance(self.threads, int) and self.threads >= 1):
+            raise ValueError(f"threads must be a whole number >= 1 (None: every core), got {self.threads!r}")
         if self.face_velocity not in FACE_VELOCITIES:
             raise ValueError(f"face_velocity must be one of {', '.join(FACE_VELOCITIES)}, got {self.face_velocity!r}")
         if self.motion not in ("euler", "surfaces"):
@@ -224,7 +229,11 @@ class Simulation2D(DeclaredFields, StepLoop):
         self.work = D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(3, dtype=np.int64),
                            cover=np.zeros((3, nx + 2 * NG)), frec=np.zeros((1, 1, D.NF)),
                            cnt=np.zeros_like(self.nodes_data.X), cnty=np.zeros_like(self.nodes_data.X),
-                           flips=np.array(D.MIRROR_FLIPS, dtype=np.int64))
+                           flips=np.array(D.MIRROR_FLIPS, dtype=np.int64),
+                           rows=np.zeros(nx + 1 + 2 * NG, dtype=np.int64),
+                           rows_j=np.full(nx + 1 + 2 * NG, -1, dtype=np.int64),
+                           rows_scratch=np.zeros((nx + 1 + 2 * NG, 4, Q.NOUT)),
+                           rows_dt=np.zeros(nx + 2 * NG))
         self.X, self.Y, self.VX, self.VY = (interior(a) for a in self.nodes_data)
         self.mid, self.W, self.cons, self.aux = (interior(a) for a in self.cell_data)
         self.CI, self.SI, self.VI, self.FI, self.CJ, self.SJ, self.VJ, self.FJ = (interior(a) for a in self.faces)
@@ -234,6 +243,10 @@ class Simulation2D(DeclaredFields, StepLoop):
         self.dt_first: float | None = None
         conservative_from_primitive(self.nu, self.nodes_data, self.cell_data)
         self.refresh()
+
+    def _use_threads(self) -> None:
+        """The threads of the parallel passes (core/threads.py: --threads, ``threads``, or all cores)."""
+        use_threads(self.threads)
 
     def _params(self, dt: float) -> D.StepParams:
         js = self.slide_j + NG if self.slide_j >= 0 else -1
@@ -258,7 +271,8 @@ class Simulation2D(DeclaredFields, StepLoop):
         return self.shape[0] * self.shape[1]
 
     def stable_dt(self) -> float:
-        return stable_dt(self.cfl, self.nu, self.nodes_data, self.cell_data)
+        self._use_threads()
+        return stable_dt(self.cfl, self.nu, self.nodes_data, self.cell_data, self.work)
 
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
@@ -273,6 +287,7 @@ class Simulation2D(DeclaredFields, StepLoop):
                                            self.faces, self.work):
                 raise SimulationError(f"a surface decay failed at step {self.step + 1}, t = {self.t:.6g} s",
                                       step=self.step + 1, time=self.t, index=-1)
+        self._use_threads()
         status = godunov2d_step(self._params(dt), self.mats, self.nodes_data, self.cell_data, self.faces,
                                 self.work)
         self.t += dt
