@@ -128,8 +128,13 @@ def unmanaged_parallel(fn):
     """``unmanaged``, with numba's ``prange`` loops run on threads (``parallel=True``).
 
     For the loops of a step whose iterations are independent (the 2D face
-    passes and corrector over the grid's columns): the result is the same for
-    any number of threads, which ``numba.set_num_threads`` sets.
+    passes and corrector over the grid's columns, the 1D sweep's chunks): the
+    result is the same for any number of threads, which
+    ``numba.set_num_threads`` sets.  A ``prange`` body must write through
+    local arrays or call a (non-inlined) function that writes: numba 0.68's
+    parallel loops lose the writes made through a NamedTuple's fields in
+    their own body (``c.a[i] = x`` in the loop does nothing), so the bodies
+    here are calls.
     """
     return _jit(fn, _nrt=False, parallel=True)
 

@@ -435,3 +435,29 @@ def test_a_spherical_cavity_expanding_at_constant_speed_is_the_elastic_solution(
         errs.append(float(np.sum(np.abs(pr["u"][sel] - exact[sel]) * np.diff(sim.rf)[sel]) / (v0 * 0.5)))
         assert sim.rf[0] == pytest.approx(a + v0 * t, rel=1e-12)
     assert errs[1] < 0.03 and errs[1] < 0.75 * errs[0], errs
+
+
+@pytest.mark.parametrize("geometry, predictor, order, left", [
+    ("planar", "nonlinear", 1, "transmitting"), ("spherical", "linearized", 2, "symmetry"),
+    ("cylindrical", "adaptive", 1, "wall")])
+def test_the_sweep_in_chunks_on_threads_is_the_serial_sweep_bit_for_bit(monkeypatch, geometry, predictor, order,
+                                                                         left):
+    """Large 1D grids sweep in chunks on several threads (godunov_step_chunks): the same run as one sweep."""
+    from soilshock.solver.core.threads import max_threads
+    from soilshock.solver.godunov1d import simulation as S
+
+    monkeypatch.setattr(S, "CELLS_PER_THREAD", 50)   # chunks of 200 cells for the test
+    sand = preset("sand")
+    a, b = SideState(2000.0, u=50.0), SideState(1760.0)
+    runs = []
+    for threads in (1, 2):
+        sim = Simulation1D(geometry, [Block(sand, 0.0, 1.0, 400, [Region(0, 0.5, a), Region(0.5, 1, b)],
+                                            motion="redistribute")], Boundary(left), Boundary("free"),
+                           predictor=predictor, order=order, threads=threads)
+        assert (sim._chunks() is not None) == (threads == 2 and max_threads() >= 2)
+        sim.run(1.0, max_steps=80)
+        runs.append(sim)
+    one, two = runs
+    assert np.array_equal(one.W, two.W) and np.array_equal(one.rf, two.rf) and np.array_equal(one.FR, two.FR)
+    assert one.stable_dt() == two.stable_dt()
+    assert np.abs(one.W[:, 1] - 50.0).max() > 1.0   # the waves did run

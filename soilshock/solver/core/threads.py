@@ -36,11 +36,17 @@ def max_threads() -> int:
     return int(numba.config.NUMBA_NUM_THREADS)
 
 
-def use_threads(own: int | None) -> None:
-    """Set numba's threads for the next parallel pass: the override, ``own``, or all it may use."""
+def threads_for(own: int | None) -> int:
+    """The threads a simulation uses: the override, ``own``, or all numba may use (at most that)."""
+    n = _override if _override is not None else own
+    return max_threads() if n is None else min(int(n), max_threads())
+
+
+def use_threads(own: int | None) -> int:
+    """Set numba's threads for the next parallel pass (:func:`threads_for`); returns the number."""
     import numba
 
-    n = _override if _override is not None else own
-    n = max_threads() if n is None else min(int(n), max_threads())
+    n = threads_for(own)
     if numba.get_num_threads() != n:
         numba.set_num_threads(n)
+    return n

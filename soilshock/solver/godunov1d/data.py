@@ -86,6 +86,20 @@ class FaceStates(NamedTuple):
     AR: np.ndarray
 
 
+class Chunks(NamedTuple):
+    """The chunks of faces of a sweep on several threads (kernels.godunov_step_chunks)."""
+
+    bounds: np.ndarray    # (nch + 1,) int64: each chunk's first face (ghosted), then the right end face
+    scratch: np.ndarray   # (nch, 4, NOUT): each chunk's decay work vectors
+    start: np.ndarray     # (nch, 12): the decay at each chunk's first face (kernels._face_step)
+    first: np.ndarray     # (nch, 11): the new state of each chunk's first cell (kernels._cell_step)
+    u_before: np.ndarray  # (nch,): the velocity of the cell before each chunk's first face
+    fail: np.ndarray      # (nch,) int64: sweep position of the chunk's first failure
+    code: np.ndarray      # (nch,) int64: its status
+    dt: np.ndarray        # (nch,): the chunk's stable step
+    rlast: np.ndarray     # (nch,): the new position of the chunk's last face
+
+
 class Work(NamedTuple):
     scratch: np.ndarray  # (4, NOUT): ql, qr, out, sampled face values (+ DT_NEXT)
     diag: np.ndarray     # (2,) int64: status, offending ghosted index

@@ -36,7 +36,9 @@ from __future__ import annotations
 
 import math
 
-from ...kernel import inline_kernel, unmanaged
+from numba import prange
+
+from ...kernel import inline_kernel, unmanaged, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.geometry1d import cell_volume, swept_area
 from ...mesh.ghosts import NG
@@ -380,6 +382,192 @@ def _face_decay(f, prm, mats, faces, cells, states, vectors, u_back):
             rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar)
 
 
+@inline_kernel
+def _face_step(f, prm, mats, faces, cells, states, vectors, u_back):
+    """The decay at face f, its motion and its fluxes; writes the face's velocity and record.
+
+    Returns (ok, U, U_R, F_m, F_p, A, s_d, t_d, rho*_d, r_old, r_new, w): the
+    contact velocities, the mass and momentum fluxes through the swept area A,
+    the donor's s_rr, s_tt and rho*, the face's old and new positions and its
+    velocity -- what the correctors of its two cells need.  ``u_back``: the
+    velocity of cell f - 2 at the start of the step (_face_velocities).
+    """
+    dt = prm.dt
+    nu = prm.nu
+    bc_kind = prm.bc_kind
+    rf = faces.r
+    wf = faces.w
+    fmode = faces.motion
+    FR = faces.record
+    mid = cells.mid
+    W = cells.W
+    stt = cells.stt
+    ql, qr, out, res = vectors
+    cl = f - 1
+    cr = f
+    # ---- predictor: the decay at face f
+    acoustic, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar = _face_decay(
+        f, prm, mats, faces, cells, states, (ql, qr, out), u_back)
+    if flag == Q.FLAG_FAILED or not math.isfinite(sig):
+        return False, U, UR, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    # ---- motion and fluxes
+    w = 0.5 * (U + UR) if fmode[f] == LAGRANGE else wf[f]
+    wf[f] = w
+    r_old = rf[f]
+    r_new = r_old + dt * w
+    A = swept_area(nu, r_old, r_new)
+    b = faces.bc[f]
+    if fmode[f] == LAGRANGE or (b != INTERIOR and bc_kind[b] != BC_TRANSMIT):
+        # a material surface: no mass crosses it, only the stress acts
+        fm = 0.0
+        fp = -A * sig
+        s_d = 0.0
+        t_d = 0.0
+        rs_d = 0.0
+    else:
+        if acoustic:
+            rho_f, u_f, sig_f = acoustic_sample(w, U, UR, sig, rl, ul, sl_face, sl, al,
+                                                 mats[mid[cl], L.RHO_MAX], rr, ur, sr_face, sr, ar,
+                                                 mats[mid[cr], L.RHO_MAX])
+        else:
+            sample_decay(ql, qr, mats[mid[cl]], mats[mid[cr]], out, w, res)
+            rho_f = res[FACE_RHO]
+            u_f = res[FACE_U]
+            sig_f = res[FACE_SIGMA]
+        fm = A * rho_f * (u_f - w)
+        fp = fm * u_f - A * sig_f
+        # the donor cell; beyond a transmitting end, its ghost (the edge cell repeated)
+        d = cl if fm > 0.0 else cr
+        s_d = W[d, Q.S]
+        t_d = stt[d]
+        rs_d = W[d, Q.RHO_STAR]
+    FR[f, FR_U] = U
+    FR[f, FR_UR] = UR
+    FR[f, FR_SIGMA] = sig
+    FR[f, FR_MASS] = fm
+    FR[f, FR_MOMENTUM] = fp
+    return True, U, UR, fm, fp, A, s_d, t_d, rs_d, r_old, r_new, w
+
+
+@inline_kernel
+def _cell_step(i, prm, mat, cells, left, right):
+    """The corrector of cell i between its faces ``left`` and ``right`` (the tuples of _face_step).
+
+    Mass and momentum with the hoop source -sigma_thth (A_r - A_l) (1.1,
+    erratum 4); donor-cell transport of M s_rr, M s_tt, M rho*; the deviator
+    rate (1.2) from the contact velocities the cell sees (U_R of its left face,
+    U of its right one); return to Y(p); compaction memory rho* >= rho.
+    Returns (status, the stable step of the new state, and the new cell:
+    rho, u, s_rr, rho*, s_tt, p, a, M, P); writes nothing (:func:`_store_cell`).
+    """
+    dt = prm.dt
+    cfl = prm.cfl
+    nu = prm.nu
+    W = cells.W
+    stt = cells.stt
+    cons = cells.cons
+    aux = cells.aux
+    _, U_l, _, fm_l, fp_l, A_l, s_l, t_l, rs_l, r_old_l, r_new_l, w_l = left
+    _, U, _, fm, fp, A, s_d, t_d, rs_d, r_old, r_new, w = right
+    # (the cell sees the right contact velocity of its left face, U_R)
+    U_l = left[2]
+    if not r_new > r_new_l:
+        return ERR_TANGLED, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    v_old = cell_volume(nu, r_old_l, r_old)
+    v_new = cell_volume(nu, r_new_l, r_new)
+    M0 = cons[i, 0]
+    M1 = M0 - dt * (fm - fm_l)
+    P1 = cons[i, 1] - dt * (fp - fp_l) - dt * (stt[i] - aux[i, AUX_P]) * (A - A_l)
+    vh = 0.5 * (v_old + v_new)
+    drh = 0.5 * ((r_new - r_new_l) + (r_old - r_old_l))
+    theta = (A * U - A_l * U_l) / vh
+    err = (U - U_l) / drh
+    ett = (theta - err) / nu if nu > 0 else 0.0
+    mu2dt = 2.0 * mat[L.SHEAR_MODULUS] * dt * M0
+    MS = cons[i, 2] - dt * (fm * s_d - fm_l * s_l) + mu2dt * (err - theta / 3.0)
+    MT = cons[i, 3] - dt * (fm * t_d - fm_l * t_l) + mu2dt * (ett - theta / 3.0)
+    MR = cons[i, 4] - dt * (fm * rs_d - fm_l * rs_l)
+    st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, v_new, MR)
+    if st != OK:
+        return st, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    if sep:  # fractured: no shear strength, no shear stiffness
+        srr = 0.0
+        s_tt = 0.0
+    else:
+        srr, s_tt, _ = radial_return_1d(mat, nu, p, MS * inv_M, MT * inv_M)
+    u = P1 * inv_M
+    if rho < VOID_FRACTION * mat[L.RHO0]:
+        # a nearly empty cell (a void opening in an Euler grid): its velocity is the
+        # ratio of two vanishing numbers; give it the mean of its faces' (the momentum
+        # so changed is of the order of its vanishing mass)
+        u = 0.5 * (U_l + U)
+        P1 = M1 * u
+    if not (math.isfinite(u) and math.isfinite(srr) and math.isfinite(s_tt) and math.isfinite(p)):
+        return ERR_NAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    a = math.sqrt(a2)
+    # the stable step of the new state, as stable_dt computes it
+    v = max(abs(u - w_l), abs(u - w))
+    d = cfl * (r_new - r_new_l) / (v + a) if v + a > 0.0 else 1e300
+    return OK, d, rho, u, srr, rs, s_tt, p, a, M1, P1
+
+
+@inline_kernel
+def _store_cell(i, cells, new):
+    """Write the new state of cell i (the tail of :func:`_cell_step`'s result)."""
+    _, _, rho, u, srr, rs, s_tt, p, a, M1, P1 = new
+    W = cells.W
+    cons = cells.cons
+    W[i, Q.RHO] = rho
+    W[i, Q.U] = u
+    W[i, Q.S] = srr
+    W[i, Q.RHO_STAR] = rs
+    cells.stt[i] = s_tt
+    cells.aux[i, AUX_P] = p
+    cells.aux[i, AUX_A] = a
+    cons[i, 0] = M1
+    cons[i, 1] = P1
+    cons[i, 2] = M1 * srr
+    cons[i, 3] = M1 * s_tt
+    cons[i, 4] = M1 * rs
+
+
+@inline_kernel
+def _prepare_step(prm, mats, faces, cells, states, work):
+    """What comes before the sweep: the ghosts, the second-order face states, the face velocities
+    of the faces that do not follow their own contact (fixed ones, and redistributed ones, which
+    move in proportion between their block's end faces: the combined Lagrange-Euler grid; the ends'
+    decays come first, and the sweep computes them again, by the same function, with the same
+    result)."""
+    rf = faces.r
+    wf = faces.w
+    fmode = faces.motion
+    flo = faces.lo
+    fhi = faces.hi
+    anchor = faces.anchor
+    W = cells.W
+    scratch = work.scratch
+    n = W.shape[0] - 2 * NG
+    f0 = NG
+    f1 = NG + n
+    fill_ghosts(prm.bc_kind, prm.bc_value, rf, cells.mid, W, cells.stt, cells.aux)
+    if prm.order == 2:
+        muscl_hancock(prm, mats, faces, cells, states)
+    vectors = (scratch[0, :Q.NQ], scratch[1, :Q.NQ], scratch[2])
+    for f in range(f0, f1 + 1):
+        if anchor[f] == 1 and fmode[f] == LAGRANGE:
+            # (before the sweep: every cell holds the state at the start of the step)
+            U, UR = _face_decay(f, prm, mats, faces, cells, states, vectors, W[f - 2, Q.U])[1:3]
+            wf[f] = 0.5 * (U + UR)
+    for f in range(f0, f1 + 1):
+        if fmode[f] == FIXED:
+            wf[f] = 0.0
+        elif fmode[f] == REDISTRIBUTE:
+            a = flo[f]
+            b = fhi[f]
+            x = (rf[f] - rf[a]) / (rf[b] - rf[a])
+            wf[f] = wf[a] + x * (wf[b] - wf[a])
+
+
 @unmanaged
 def godunov_step(prm, mats, faces, cells, states, work):
     """Advance the state by one step of length prm.dt (arrays updated in place).
@@ -396,68 +584,24 @@ def godunov_step(prm, mats, faces, cells, states, work):
     the decay at face f, its motion and fluxes, then the corrector of cell
     f - 1, whose two faces are then known.  Cell f - 1 is written only after
     face f has read it, and face positions one face behind, so every decay
-    sees the old state.
+    sees the old state.  (:func:`godunov_step_chunks` is the same sweep in
+    chunks on several threads.)
 
     Compiled without reference counting (kernel.py): array views made in the
     loop (a material's row) would otherwise cost atomic operations per cell,
     which were most of the time of a step.
     """
-    dt = prm.dt
-    cfl = prm.cfl
-    nu = prm.nu
-    bc_kind = prm.bc_kind
     rf = faces.r
-    wf = faces.w
-    fmode = faces.motion
-    flo = faces.lo
-    fhi = faces.hi
-    anchor = faces.anchor
-    fbc = faces.bc
-    FR = faces.record
     mid = cells.mid
     W = cells.W
-    stt = cells.stt
-    cons = cells.cons
-    aux = cells.aux
     scratch = work.scratch
     diag = work.diag
     n = W.shape[0] - 2 * NG
     f0 = NG          # the left end face
     f1 = NG + n      # the right end face
-    fill_ghosts(bc_kind, prm.bc_value, rf, mid, W, stt, aux)
-    if prm.order == 2:
-        muscl_hancock(prm, mats, faces, cells, states)
-    ql = scratch[0, :Q.NQ]
-    qr = scratch[1, :Q.NQ]
-    out = scratch[2]
-    res = scratch[3, :NFACE]
-    # faces that do not follow their own contact: fixed ones, and redistributed
-    # ones, which move in proportion between their block's end faces (the
-    # combined Lagrange-Euler grid); the ends' decays come first (the sweep
-    # computes them again, by the same function, with the same result)
-    for f in range(f0, f1 + 1):
-        if anchor[f] == 1 and fmode[f] == LAGRANGE:
-            # (before the sweep: every cell holds the state at the start of the step)
-            U, UR = _face_decay(f, prm, mats, faces, cells, states, (ql, qr, out), W[f - 2, Q.U])[1:3]
-            wf[f] = 0.5 * (U + UR)
-    for f in range(f0, f1 + 1):
-        if fmode[f] == FIXED:
-            wf[f] = 0.0
-        elif fmode[f] == REDISTRIBUTE:
-            a = flo[f]
-            b = fhi[f]
-            x = (rf[f] - rf[a]) / (rf[b] - rf[a])
-            wf[f] = wf[a] + x * (wf[b] - wf[a])
-    # the left face of the cell being corrected, carried through the sweep
-    fm_l = 0.0
-    fp_l = 0.0
-    A_l = 0.0
-    U_l = 0.0
-    s_l = 0.0
-    t_l = 0.0
-    rs_l = 0.0
-    r_old_l = 0.0
-    r_new_l = 0.0
+    _prepare_step(prm, mats, faces, cells, states, work)
+    vectors = (scratch[0, :Q.NQ], scratch[1, :Q.NQ], scratch[2], scratch[3, :NFACE])
+    left = (True, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     cur = -1
     mat = mats[0]
     dt_next = 1e300
@@ -465,131 +609,182 @@ def godunov_step(prm, mats, faces, cells, states, work):
     # radial flow limit by it (_face_velocities), and the sweep corrects that cell before face f
     u_back = W[f0 - 2, Q.U]
     for f in range(f0, f1 + 1):
-        cl = f - 1
-        cr = f
-        u_left = W[cl, Q.U]  # (cell f - 1 before its corrector below: the next face's u_back)
-        # ---- predictor: the decay at face f
-        acoustic, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar = _face_decay(
-            f, prm, mats, faces, cells, states, (ql, qr, out), u_back)
-        if flag == Q.FLAG_FAILED or not math.isfinite(sig):
+        u_left = W[f - 1, Q.U]  # (cell f - 1 before its corrector below: the next face's u_back)
+        right = _face_step(f, prm, mats, faces, cells, states, vectors, u_back)
+        if not right[0]:
             diag[0] = ERR_DECAY
             diag[1] = f
             return ERR_DECAY
-        # ---- motion and fluxes
-        w = 0.5 * (U + UR) if fmode[f] == LAGRANGE else wf[f]
-        wf[f] = w
-        r_old = rf[f]
-        r_new = r_old + dt * w
-        A = swept_area(nu, r_old, r_new)
-        b = fbc[f]
-        if fmode[f] == LAGRANGE or (b != INTERIOR and bc_kind[b] != BC_TRANSMIT):
-            # a material surface: no mass crosses it, only the stress acts
-            fm = 0.0
-            fp = -A * sig
-            s_d = 0.0
-            t_d = 0.0
-            rs_d = 0.0
-        else:
-            if acoustic:
-                rho_f, u_f, sig_f = acoustic_sample(w, U, UR, sig, rl, ul, sl_face, sl, al,
-                                                     mats[mid[cl], L.RHO_MAX], rr, ur, sr_face, sr, ar,
-                                                     mats[mid[cr], L.RHO_MAX])
-            else:
-                sample_decay(ql, qr, mats[mid[cl]], mats[mid[cr]], out, w, res)
-                rho_f = res[FACE_RHO]
-                u_f = res[FACE_U]
-                sig_f = res[FACE_SIGMA]
-            fm = A * rho_f * (u_f - w)
-            fp = fm * u_f - A * sig_f
-            # the donor cell; beyond a transmitting end, its ghost (the edge cell repeated)
-            d = cl if fm > 0.0 else cr
-            s_d = W[d, Q.S]
-            t_d = stt[d]
-            rs_d = W[d, Q.RHO_STAR]
-        FR[f, FR_U] = U
-        FR[f, FR_UR] = UR
-        FR[f, FR_SIGMA] = sig
-        FR[f, FR_MASS] = fm
-        FR[f, FR_MOMENTUM] = fp
-        # ---- corrector of cell i = f - 1 between faces moved (r_old_l, r_old) -> (r_new_l, r_new):
-        # mass and momentum with the hoop source -sigma_thth (A_r - A_l) (1.1, erratum 4);
-        # donor-cell transport of M s_rr, M s_tt, M rho*; the deviator rate (1.2) from the
-        # contact velocities the cell sees (U_R of its left face, U of its right one);
-        # return to Y(p); compaction memory rho* >= rho
         if f > f0:
             i = f - 1
-            if not r_new > r_new_l:
-                diag[0] = ERR_TANGLED
-                diag[1] = i
-                return ERR_TANGLED
             if mid[i] != cur:
                 cur = mid[i]
                 mat = mats[cur]
-            v_old = cell_volume(nu, r_old_l, r_old)
-            v_new = cell_volume(nu, r_new_l, r_new)
-            M0 = cons[i, 0]
-            M1 = M0 - dt * (fm - fm_l)
-            P1 = cons[i, 1] - dt * (fp - fp_l) - dt * (stt[i] - aux[i, AUX_P]) * (A - A_l)
-            vh = 0.5 * (v_old + v_new)
-            drh = 0.5 * ((r_new - r_new_l) + (r_old - r_old_l))
-            theta = (A * U - A_l * U_l) / vh
-            err = (U - U_l) / drh
-            ett = (theta - err) / nu if nu > 0 else 0.0
-            mu2dt = 2.0 * mat[L.SHEAR_MODULUS] * dt * M0
-            MS = cons[i, 2] - dt * (fm * s_d - fm_l * s_l) + mu2dt * (err - theta / 3.0)
-            MT = cons[i, 3] - dt * (fm * t_d - fm_l * t_l) + mu2dt * (ett - theta / 3.0)
-            MR = cons[i, 4] - dt * (fm * rs_d - fm_l * rs_l)
-            st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, v_new, MR)
-            if st != OK:
-                diag[0] = st
+            new = _cell_step(i, prm, mat, cells, left, right)
+            if new[0] != OK:
+                diag[0] = new[0]
                 diag[1] = i
-                return st
-            if sep:  # fractured: no shear strength, no shear stiffness
-                srr = 0.0
-                s_tt = 0.0
-            else:
-                srr, s_tt, _ = radial_return_1d(mat, nu, p, MS * inv_M, MT * inv_M)
-            u = P1 * inv_M
-            if rho < VOID_FRACTION * mat[L.RHO0]:
-                # a nearly empty cell (a void opening in an Euler grid): its velocity is the
-                # ratio of two vanishing numbers; give it the mean of its faces' (the momentum
-                # so changed is of the order of its vanishing mass)
-                u = 0.5 * (U_l + U)
-                P1 = M1 * u
-            if not (math.isfinite(u) and math.isfinite(srr) and math.isfinite(s_tt) and math.isfinite(p)):
-                diag[0] = ERR_NAN
-                diag[1] = i
-                return ERR_NAN
-            W[i, Q.RHO] = rho
-            W[i, Q.U] = u
-            W[i, Q.S] = srr
-            W[i, Q.RHO_STAR] = rs
-            stt[i] = s_tt
-            a = math.sqrt(a2)
-            aux[i, AUX_P] = p
-            aux[i, AUX_A] = a
-            # the stable step of the new state, as stable_dt computes it
-            v = max(abs(u - wf[i]), abs(u - w))
-            d = cfl * (r_new - r_new_l) / (v + a) if v + a > 0.0 else 1e300
-            if d < dt_next:
-                dt_next = d
-            cons[i, 0] = M1
-            cons[i, 1] = P1
-            cons[i, 2] = M1 * srr
-            cons[i, 3] = M1 * s_tt
-            cons[i, 4] = M1 * rs
-            rf[i] = r_new_l
+                return new[0]
+            _store_cell(i, cells, new)
+            if new[1] < dt_next:
+                dt_next = new[1]
+            rf[i] = left[10]
         u_back = u_left
-        fm_l = fm
-        fp_l = fp
-        A_l = A
-        U_l = UR
-        s_l = s_d
-        t_l = t_d
-        rs_l = rs_d
-        r_old_l = r_old
-        r_new_l = r_new
-    rf[f1] = r_new_l
+        left = right
+    rf[f1] = left[10]
+    scratch[DT_NEXT] = dt_next
+    diag[0] = OK
+    return OK
+
+
+#: where the chunked sweep records a failure: the sweep position of face f's decay is 2 f, of cell i's
+#: corrector 2 i + 3 (after the decay at its right face), so the first failure of a serial sweep is the
+#: smallest position
+NO_FAILURE = 1 << 62
+
+
+@unmanaged
+def _sweep_chunk(prm, mats, faces, cells, states, chunks, k):
+    """Chunk k of :func:`godunov_step_chunks`: its faces' decays and its cells' correctors."""
+    rf = faces.r
+    mid = cells.mid
+    W = cells.W
+    bounds = chunks.bounds
+    nch = bounds.shape[0] - 1
+    cs = chunks.scratch
+    start = chunks.start
+    first = chunks.first
+    fail = chunks.fail
+    code = chunks.code
+    dtc = chunks.dt
+    rlast = chunks.rlast
+    lo = bounds[k]
+    hi = bounds[k + 1]
+    vectors = (cs[k, 0, :Q.NQ], cs[k, 1, :Q.NQ], cs[k, 2], cs[k, 3, :NFACE])
+    fail[k] = NO_FAILURE
+    code[k] = OK
+    dt_next = 1e300
+    left = (start[k, 0] != 0.0, start[k, 1], start[k, 2], start[k, 3], start[k, 4], start[k, 5],
+            start[k, 6], start[k, 7], start[k, 8], start[k, 9], start[k, 10], start[k, 11])
+    u_back = chunks.u_before[k]
+    if not left[0]:
+        fail[k] = 2 * lo
+        code[k] = ERR_DECAY
+    cur = -1
+    mat = mats[0]
+    f = lo + 1
+    while f <= hi and code[k] == OK:
+        u_left = W[f - 1, Q.U]
+        if f == hi and k < nch - 1:
+            right = (start[k + 1, 0] != 0.0, start[k + 1, 1], start[k + 1, 2], start[k + 1, 3],
+                     start[k + 1, 4], start[k + 1, 5], start[k + 1, 6], start[k + 1, 7], start[k + 1, 8],
+                     start[k + 1, 9], start[k + 1, 10], start[k + 1, 11])
+        else:
+            right = _face_step(f, prm, mats, faces, cells, states, vectors, u_back)
+        if not right[0]:
+            fail[k] = 2 * f
+            code[k] = ERR_DECAY
+            break
+        i = f - 1
+        if mid[i] != cur:
+            cur = mid[i]
+            mat = mats[cur]
+        new = _cell_step(i, prm, mat, cells, left, right)
+        if new[0] != OK:
+            fail[k] = 2 * i + 3
+            code[k] = new[0]
+            break
+        if new[1] < dt_next:
+            dt_next = new[1]
+        if i == lo and k > 0:   # written after every chunk is done (the previous one reads it)
+            _, first[k, 1], first[k, 2], first[k, 3], first[k, 4], first[k, 5], first[k, 6], first[k, 7], \
+                first[k, 8], first[k, 9], first[k, 10] = new
+        else:
+            _store_cell(i, cells, new)
+            rf[i] = left[10]
+        u_back = u_left
+        left = right
+        f += 1
+    dtc[k] = dt_next
+    rlast[k] = left[10]
+
+
+@unmanaged_parallel
+def godunov_step_chunks(prm, mats, faces, cells, states, work, chunks):
+    """:func:`godunov_step` with the sweep in chunks of faces on several threads (the same result, bit for bit).
+
+    ``chunks`` (data.Chunks) holds the chunks' first faces ``bounds`` (the
+    last entry the right end face) and their work arrays.  Before the
+    parallel sweeps, the decay at each chunk's first face is taken (from the
+    state at the start of the step, as the serial sweep sees it) and the
+    velocity of the cell before it kept; then each chunk sweeps its faces
+    and corrects its cells, taking its last face's decay from the next
+    chunk's (the first chunk's first face too, with the others); the new state of each
+    later chunk's first cell (and its left face's
+    position) is written after all chunks are done, since the previous
+    chunk's last decays read them as they were.  Every face and cell is the
+    same computation as in the serial sweep; a failure is the one the serial
+    sweep meets first (the smallest sweep position, :data:`NO_FAILURE`).
+    """
+    rf = faces.r
+    mid = cells.mid
+    W = cells.W
+    scratch = work.scratch
+    diag = work.diag
+    bounds = chunks.bounds
+    nch = bounds.shape[0] - 1
+    cs = chunks.scratch
+    start = chunks.start        # (nch, 12): the decay at each chunk's first face
+    first = chunks.first        # (nch, 11): the new state of each chunk's first cell
+    fail = chunks.fail          # (nch,): the sweep position of the chunk's first failure
+    code = chunks.code          # (nch,): its status
+    dtc = chunks.dt             # (nch,): the chunk's stable step
+    rlast = chunks.rlast        # (nch,): the new position of the chunk's last face
+    u_before = chunks.u_before  # (nch,): the velocity of the cell before each chunk's first face
+    _prepare_step(prm, mats, faces, cells, states, work)
+    for k in range(nch):
+        lo = bounds[k]
+        u_before[k] = W[lo - 1, Q.U]
+        vectors = (cs[k, 0, :Q.NQ], cs[k, 1, :Q.NQ], cs[k, 2], cs[k, 3, :NFACE])
+        ok, U, UR, fm, fp, A, s_d, t_d, rs_d, r_old, r_new, w = _face_step(lo, prm, mats, faces, cells, states,
+                                                                           vectors, W[lo - 2, Q.U])
+        start[k, 0] = 1.0 if ok else 0.0
+        start[k, 1] = U
+        start[k, 2] = UR
+        start[k, 3] = fm
+        start[k, 4] = fp
+        start[k, 5] = A
+        start[k, 6] = s_d
+        start[k, 7] = t_d
+        start[k, 8] = rs_d
+        start[k, 9] = r_old
+        start[k, 10] = r_new
+        start[k, 11] = w
+    for k in prange(nch):
+        # (a call, not the body itself: numba's parallel loops lose the writes made through a
+        # container's fields in their own body, but not those of a function they call)
+        _sweep_chunk(prm, mats, faces, cells, states, chunks, k)
+    # the first failure in sweep order
+    best = NO_FAILURE
+    status = OK
+    for k in range(nch):
+        if fail[k] < best:
+            best = fail[k]
+            status = code[k]
+    if status != OK:
+        diag[0] = status
+        diag[1] = best // 2 if status == ERR_DECAY else (best - 3) // 2
+        return status
+    dt_next = 1e300
+    for k in range(nch):
+        if k > 0:
+            lo = bounds[k]
+            _store_cell(lo, cells, (OK, first[k, 1], first[k, 2], first[k, 3], first[k, 4], first[k, 5],
+                                    first[k, 6], first[k, 7], first[k, 8], first[k, 9], first[k, 10]))
+            rf[lo] = start[k, 10]
+        if dtc[k] < dt_next:
+            dt_next = dtc[k]
+    rf[bounds[nch]] = rlast[nch - 1]
     scratch[DT_NEXT] = dt_next
     diag[0] = OK
     return OK

@@ -26,7 +26,12 @@ from ..core.predictor import PREDICTORS
 from ..core.status import FACE_CODES, OK, status_message
 from ..core.steploop import StepLoop
 from . import data as D
-from .kernels import conservative_from_primitive, godunov_step, refresh_aux, stable_dt
+from ..core.threads import threads_for, use_threads
+from .kernels import conservative_from_primitive, godunov_step, godunov_step_chunks, refresh_aux, stable_dt
+
+#: the fewest cells per thread for which the chunked sweep on several threads pays (below it one
+#: sweep on one core is faster: the chunks' start decays and their fork and join cost about this much)
+CELLS_PER_THREAD = 20_000
 
 
 #: first-order face velocities (StepParams.divergence_free)
@@ -85,6 +90,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
     cfl: float = 0.5
     adaptive_tolerance: float = 0.01
     order: int = 1
+    threads: int | None = None   # threads of the sweep on large grids (None: every core; same result for any)
     #: first-order face velocities: "divergence_free" (each cell's u extrapolated to its faces along
     #: u r^nu = const, limited; kernels.divergence_free_velocity) or "cell" (the cell values, as the
     #: scheme was before: it leaves compacted soil beside an expanding cavity unloaded, verification.md 6)
@@ -137,6 +143,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         refresh_aux(self.bc_kind, self.bc_value, self.face_data, self.cell_data, self.mats)
         conservative_from_primitive(self.nu, self.face_data, self.cell_data)
         self._dt_next = None
+        self._chunk_data = None
 
     def from_primitive(self) -> None:
         """Recompute the conserved sums, the cached p and a and the ghosts from W and stt (set by hand)."""
@@ -147,6 +154,25 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         """Recompute the cached per-cell p and a (and the ghosts) from W (after changing W by hand)."""
         refresh_aux(self.bc_kind, self.bc_value, self.face_data, self.cell_data, self.mats)
         self._dt_next = None
+
+    def _chunks(self):
+        """The chunks of the sweep on several threads, or None for one sweep on one core.
+
+        Several threads where the grid is large enough to pay (CELLS_PER_THREAD
+        cells per thread); the result is the same bit for bit either way.
+        """
+        n = self.cells
+        threads = threads_for(self.threads)
+        nch = min(threads, n // CELLS_PER_THREAD)
+        if nch < 2:
+            return None
+        if self._chunk_data is None or self._chunk_data.bounds.shape[0] != nch + 1:
+            bounds = np.array([NG + (k * n) // nch for k in range(nch)] + [NG + n], dtype=np.int64)
+            self._chunk_data = D.Chunks(bounds=bounds, scratch=np.zeros((nch, 4, Q.NOUT)),
+                                        start=np.zeros((nch, 12)), first=np.zeros((nch, 11)),
+                                        u_before=np.zeros(nch), fail=np.zeros(nch, dtype=np.int64),
+                                        code=np.zeros(nch, dtype=np.int64), dt=np.zeros(nch), rlast=np.zeros(nch))
+        return self._chunk_data
 
     # ----------------------------------------------------------------- running
     def stable_dt(self) -> float:
@@ -162,7 +188,13 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         self._dt_next = None
         prm = D.StepParams(dt, self.cfl, self.nu, self.kind, self.adaptive_tolerance, self.order, self.bc_kind,
                            self.bc_value, FACE_VELOCITIES[self.face_velocity])
-        status = godunov_step(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
+        chunks = self._chunks()
+        if chunks is None:
+            status = godunov_step(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
+        else:
+            use_threads(self.threads)
+            status = godunov_step_chunks(prm, self.mats, self.face_data, self.cell_data, self.states, self.work,
+                                         chunks)
         self.t += dt
         self.step += 1
         if status == OK:
