@@ -28,14 +28,19 @@ def state_bytes(sim) -> int:
     return sim.memory_bytes()
 
 
-def run(n: int, predictor: str, updates: float = 4e6, whole: bool = False) -> tuple[float, float]:
-    """(cell-updates/s, bytes/cell): a fixed number of updates, or (whole) the run from 0 to 1 ms."""
+def run(n: int, predictor: str, updates: float = 4e6, whole: bool = False,
+        threads: int | None = None) -> tuple[float, float]:
+    """(cell-updates/s, bytes/cell): a fixed number of updates, or (whole) the run from 0 to 1 ms.
+
+    ``threads``: the sweep's threads (None: every core; a grid below 20000 cells a thread sweeps on one).
+    """
     m = preset("table1")
     left, right = SideState.from_stress(m, 1360.0, -100e6), SideState(1000.0)
 
     def make():
+        kw = {} if threads is None else {"threads": threads}
         return Simulation1D("planar", [Block(m, -1.0, 1.0, n, [Region(-1, 0, left), Region(0, 1, right)])],
-                            predictor=predictor)
+                            predictor=predictor, **kw)
     sim = make()
     sim.run(1e-3, max_steps=2)  # compile / warm up
     if whole:
@@ -53,6 +58,7 @@ def main() -> None:
     ap.add_argument("--sizes", default="1000,10000,100000,1000000")
     ap.add_argument("--predictors", default="linearized,adaptive,nonlinear")
     ap.add_argument("--updates", type=float, default=4e6, help="cell-updates per measurement")
+    ap.add_argument("--threads", type=int, default=None, help="threads of the sweep (default: every core)")
     ap.add_argument("--whole", action="store_true",
                     help="time the whole run from 0 to 1 ms instead (every stage of the flow, for every size)")
     args = ap.parse_args()
@@ -61,7 +67,7 @@ def main() -> None:
     base = {}
     for pred in args.predictors.split(","):
         for n in sizes:
-            rate, mem = run(n, pred, args.updates, args.whole)
+            rate, mem = run(n, pred, args.updates, args.whole, args.threads)
             base.setdefault(n, {})[pred] = rate
             print(f"{pred:10s} {n:9d} {rate:15.3e} {mem:11.0f}")
     for n in sizes:
