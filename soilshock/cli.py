@@ -509,6 +509,11 @@ def main(argv: list[str] | None = None) -> int:
         # input that passed validation but cannot be solved, or a file that cannot be written
         print(f"soilshock {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
+    finally:
+        # --threads holds for this command only (main may be called again in the same process)
+        from .solver.core.threads import set_override
+
+        set_override(None)
 
 
 if __name__ == "__main__":

@@ -176,5 +176,8 @@ def test_threads_come_from_the_case_or_the_command_line_and_bad_ones_name_the_fi
         load_case(plate, ["solver.threads=0"])
     quick = ["--set", "problem.cells=[31,40]", "--set", 'problem.time="2 us"', "--set", "output.times=[]"]
     assert main(["run", str(plate), "--out", str(tmp_path / "a"), "--quiet", "--threads", "1"] + quick) == 0
+    from soilshock.solver.core import threads as T
+
+    assert T._override is None, "--threads must not outlive its command (main runs again in the same process)"
     assert main(["run", str(plate), "--out", str(tmp_path / "b"), "--quiet", "--threads", "0"] + quick) == 2
     assert "--threads must be at least 1" in capsys.readouterr().err
