@@ -58,22 +58,23 @@ def to_si(value: Any, dimension: str) -> float:
     if not isinstance(value, str):
         raise UnitError(f"expected a number or a quantity string such as {example}, "
                         f"got {type(value).__name__} {value!r}")
-    text = value.strip()
-    try:
-        plain = float(text)
-    except ValueError:
-        pass
-    else:
-        if not math.isfinite(plain):
-            raise UnitError(f"{value!r} is not a finite number")
+    text = value.strip().replace("\u2212", "-")  # the typographic minus sign is a minus
+    number, unit = _split_quantity(value, text, example)
+    plain = float(number.replace("_", ""))
+    _check_representable(value, number, plain)
+    if not unit:
         return plain
     _check_powers(value, text)
     ureg = _registry()
     try:
+        parsed_unit = ureg.parse_units(unit)
         q = ureg.Quantity(text)
     except Exception as exc:  # pint raises several error types for bad strings
         raise UnitError(f"cannot read {value!r} as a quantity ({exc.__class__.__name__}); "
                         f"write a number and a unit, e.g. {example}") from None
+    if not isinstance(q, ureg.Quantity) or q.magnitude != plain or q.units != parsed_unit:
+        # pint read the text otherwise than as "number unit": refuse rather than guess
+        raise UnitError(f"cannot read {value!r} exactly as a number and a unit; write e.g. {example}")
     si = SI_UNITS[dimension]
     target = ureg.Unit(si) if si else ureg.dimensionless
     if q.dimensionality != target.dimensionality:
@@ -86,7 +87,46 @@ def to_si(value: Any, dimension: str) -> float:
     if not math.isfinite(mag):
         raise UnitError(f"{value!r} is not a finite quantity")
     # pint's factors carry round-off ("1 g/cm^3" -> 999.9999999999999): keep 15 digits
-    return float(f"{mag:.15g}")
+    mag = float(f"{mag:.15g}")
+    _check_representable(value, number, mag, converted=True)
+    return mag
+
+
+#: a number as written: digits (groups joined by '_'), an optional fraction and exponent; ASCII only
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:_[0-9]+)*(?:\.(?:[0-9]+(?:_[0-9]+)*)?)?|\.[0-9]+(?:_[0-9]+)*)"
+                     r"(?:[eE][+-]?[0-9]+)?")
+#: the smallest normal float: a non-zero quantity below it is not read exactly
+TINY = 2.2250738585072014e-308
+
+
+def _split_quantity(value: str, text: str, example: str) -> tuple[str, str]:
+    """``"1.5e3 m/s"`` -> ``("1.5e3", "m/s")``: one number, then (optionally) a unit; anything else refused.
+
+    Refused, because a unit parser would read them as something else: a decimal comma
+    (``"1,5 m/s"`` is not 15 m/s), digits split by spaces (``"1 000 m/s"`` is not 0), arithmetic
+    (``"2*3 m/s"``), a unit without its number (``"MPa"``).
+    """
+    m = _NUMBER.match(text)
+    if m is None or not re.search(r"[0-9]", m.group(0)):
+        raise UnitError(f"cannot read {value!r}: a quantity is a number (ASCII digits, '.' as the decimal "
+                        f"point), optionally followed by a unit, e.g. {example}")
+    number, rest = m.group(0), text[m.end():]
+    unit = rest.strip()
+    if unit and (unit[0] in "0123456789.,_+-*/^(" or unit[0] in "eE" and rest[:1] != " " and
+                 re.match(r"[eE][+-]?[0-9]", unit)):
+        raise UnitError(f"cannot read {value!r} exactly: after the number {number!r} comes {unit!r}; write "
+                        f"one number with '.' as the decimal point and no spaces, commas or arithmetic in it, "
+                        f"then the unit, e.g. {example}")
+    return number, unit
+
+
+def _check_representable(value: Any, number: str, x: float, converted: bool = False) -> None:
+    """Refuse a non-zero quantity that a float cannot hold (``1e-400`` would be read as 0)."""
+    nonzero = re.search(r"[1-9]", number.split("e")[0].split("E")[0]) is not None
+    if nonzero and abs(x) < TINY:
+        what = "in SI units " if converted else ""
+        raise UnitError(f"{value!r} is {what}too small to be represented (below {TINY:.3g}; it would be read "
+                        f"as {x!r}): write 0 or a larger value")
 
 
 _POWER = re.compile(r"(\^|\*\*)\s*\(?\s*([-+]?[0-9.eE+-]*)")

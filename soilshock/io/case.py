@@ -51,6 +51,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from ..materials.model import Material, MaterialSpec, build_material
 from ..materials.presets import PRESETS, preset_names
 from ..materials.spec import spec_dict as _spec_dict
+from .. import units
 from ..problems import registry
 from .gauges import gauge_name_problem
 from .sections import (NO_VALUE, YIELD_RTOL, Density, Length, MaterialInput, MaterialRef, Pressure, Section,
@@ -425,7 +426,11 @@ def read_case_dict(source: str | os.PathLike | Mapping) -> tuple[dict, str | Non
     newline or an ``=`` that is not the name of an existing file).
     """
     if isinstance(source, Mapping):
-        return copy.deepcopy(dict(source)), None
+        try:
+            return copy.deepcopy(dict(source)), None
+        except RecursionError:
+            raise CaseError([Issue("", f"the case's tables and arrays are nested too deeply (at most {MAX_DEPTH} "
+                                   "levels)")]) from None
     if isinstance(source, (bytes, bytearray)):
         source = source.decode("utf-8", errors="replace")
     if isinstance(source, str) and ("\n" in source or ("=" in source and not os.path.isfile(source))):
@@ -442,13 +447,72 @@ def read_case_dict(source: str | os.PathLike | Mapping) -> tuple[dict, str | Non
     return _parse_toml(text, str(path)), str(path)
 
 
+class _InexactFloat(float):
+    """A TOML float that a float cannot hold (``1e-400`` would be 0): kept with its text, refused by
+    :func:`raw_issues` naming its key."""
+
+    text: str = ""
+
+
+def _parse_float(text: str) -> float:
+    """TOML floats as tomllib reads them, but one that underflows is marked (``_InexactFloat``)."""
+    x = float(text)
+    mantissa = text.replace("_", "").lower().split("e")[0]
+    if x != 0.0 and abs(x) >= units.TINY or not any(c in "123456789" for c in mantissa):
+        return x
+    out = _InexactFloat(x)
+    out.text = text
+    return out
+
+
+def toml_loads(text: str) -> dict:
+    """``tomllib.loads`` with floats that underflow marked (:func:`raw_issues` refuses them)."""
+    return tomllib.loads(text, parse_float=_parse_float)
+
+
 def _parse_toml(text: str, name: str | None) -> dict:
+    text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark (some editors write one)
     try:
-        return tomllib.loads(text)
+        return toml_loads(text)
     except tomllib.TOMLDecodeError as exc:
         m = re.search(r"\(at line (\d+), column (\d+)\)", str(exc))
         where = f"{name}:{m.group(1)}:{m.group(2)}: " if (m and name) else ""
         raise CaseError([Issue("", f"{where}TOML syntax error: {exc}")], name) from None
+    except RecursionError:
+        raise CaseError([Issue("", f"{name + ': ' if name else ''}arrays or inline tables are nested too deeply "
+                               f"to read (a case nests at most {MAX_DEPTH} levels)")], name) from None
+
+
+#: how deep the tables and arrays of a case may nest (a real case nests 5 levels)
+MAX_DEPTH = 32
+
+
+def raw_issues(raw: Any) -> list[Issue]:
+    """What no field may hold, found in the raw dict before validation: nesting deeper than MAX_DEPTH,
+    NUL characters in a key or a string (HDF5 attributes cannot hold them), floats that underflow."""
+    issues: list[Issue] = []
+    stack: list[tuple[tuple, Any]] = [((), raw)]
+    while stack and len(issues) < 20:
+        loc, node = stack.pop()
+        if len(loc) > MAX_DEPTH:
+            issues.append(Issue(format_path(loc[:MAX_DEPTH]), f"tables and arrays nested more than {MAX_DEPTH} "
+                                "levels deep"))
+            continue
+        if isinstance(node, Mapping):
+            for k, v in node.items():
+                if isinstance(k, str) and "\x00" in k:
+                    issues.append(Issue(format_path(loc), "a key holds a NUL character (\\u0000)", k))
+                    continue
+                stack.append((loc + (k,), v))
+        elif isinstance(node, (list, tuple)):
+            stack += [(loc + (i,), v) for i, v in enumerate(node)]
+        elif isinstance(node, str) and "\x00" in node:
+            issues.append(Issue(format_path(loc) or "(case)", "must not hold a NUL character (\\u0000)", node))
+        elif isinstance(node, _InexactFloat):
+            issues.append(Issue(format_path(loc) or "(case)", f"{node.text} is too small to be represented (below "
+                                f"{units.TINY:.3g}; it would be read as {float(node)!r}): write 0 or a larger "
+                                "value", node.text))
+    return issues
 
 
 def _parse_override(text: str) -> tuple[tuple[str, ...], Any]:
@@ -456,7 +520,9 @@ def _parse_override(text: str) -> tuple[tuple[str, ...], Any]:
     if not sep or not key.strip():
         raise CaseError([Issue("", f"--set {text!r}: expected key.path=value")])
     try:
-        doc = tomllib.loads(f"{key.strip()} = 0")
+        doc = toml_loads(f"{key.strip()} = 0")
+    except RecursionError:
+        raise CaseError([Issue("", f"--set: the key path is nested too deeply (at most {MAX_DEPTH} levels)")]) from None
     except tomllib.TOMLDecodeError:
         raise CaseError([Issue("", f"--set {text!r}: {key.strip()!r} is not a key path like problem.time")]) from None
     path = []
@@ -466,10 +532,13 @@ def _parse_override(text: str) -> tuple[tuple[str, ...], Any]:
         path.append(k)
     value = value.strip()
     try:
-        parsed = tomllib.loads(f"v = {value}")
+        parsed = toml_loads(f"v = {value}")
         parsed = parsed["v"] if list(parsed) == ["v"] else value
     except tomllib.TOMLDecodeError:
         parsed = value
+    except RecursionError:
+        raise CaseError([Issue(format_path(path), f"--set: the value's arrays or inline tables are nested too "
+                               f"deeply (at most {MAX_DEPTH} levels)")]) from None
     return tuple(path), parsed
 
 
@@ -515,6 +584,9 @@ def validate_case(raw: Mapping, source: str | None = None,
                   overridden: Iterable[tuple[tuple[str, ...], str]] = ()) -> Case:
     """Validate a raw dict into a :class:`Case`; :class:`CaseError` lists every problem."""
     raw = dict(raw)
+    found = raw_issues(raw)
+    if found:
+        raise CaseError(found, source)
     try:
         return Case.model_validate(raw)
     except ValidationError as exc:

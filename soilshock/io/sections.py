@@ -242,7 +242,11 @@ def check_state(st: StateSpec, mat: Material, loc: tuple) -> list[InitErrorDetai
         return [_err(loc + ("density",), f"material {mat.name!r} gives p = {p!r}, Y = {y!r} here", st.density)]
     s = st.stress + p if st.stress is not None else (st.deviator or 0.0)
     tau = st.shear_stress
-    intensity = math.sqrt((1.5 * s) ** 2 + 3.0 * tau ** 2)  # sqrt(3/2 S:S), S_yy = S_zz = -s/2, S_xy = tau
+    # sqrt(3/2 S:S), S_yy = S_zz = -s/2, S_xy = tau (hypot: no overflow for extreme materials)
+    intensity = math.hypot(1.5 * s, math.sqrt(3.0) * tau)
+    if not (math.isfinite(s) and math.isfinite(intensity)):
+        return [_err(loc + ("density",), f"material {mat.name!r} gives p = {p!r} here: the deviator s = {s!r} "
+                     "cannot be evaluated (are its moduli within reason?)", st.density)]
     tol = YIELD_RTOL * max(y, abs(p), abs(s), abs(tau)) + 1e-6
     if intensity <= y + tol:
         return []
