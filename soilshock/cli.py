@@ -21,6 +21,9 @@ from .io.history import history_files
 EXIT_FAILED = 1       # the simulation went bad (SimulationError)
 EXIT_INPUT = 2        # bad input
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143  # SIGTERM (128 + 15), as a scheduler or `timeout` expects
+#: the most sample points of `soilshock riemann --points` (riemann.points allows as many)
+MAX_POINTS = 10_000_000
 
 
 class InputError(Exception):
@@ -67,16 +70,35 @@ def parse_points(text: str) -> np.ndarray:
         n = int(parts[2])
     except ValueError:
         raise InputError(f"--points: N must be a whole number, got {parts[2]!r}") from None
-    if n < 2:
-        raise InputError(f"--points: N must be at least 2, got {n}")
+    if not 2 <= n <= MAX_POINTS:
+        raise InputError(f"--points: N must be 2 .. {MAX_POINTS} (as riemann.points), got {n}")
     if not b > a:
         raise InputError(f"--points: B must be greater than A, got {a:g} and {b:g}")
     return np.linspace(a, b, n)
 
 
+def _cost_note(case) -> str | None:
+    from .problems.common import cost_note
+
+    try:
+        return cost_note(case)
+    except Exception:  # an estimate never stops a command
+        return None
+
+
+def _announce_cost(case) -> None:
+    """A run estimated to be enormous says so on stderr before it starts."""
+    note = _cost_note(case)
+    if note:
+        logs.log.warning("%s", note)
+
+
 def cmd_validate(args) -> int:
     case = _load(args.case, args.set)
     print(f"{args.case}: valid ({case.title})")
+    note = _cost_note(case)
+    if note:
+        print(f"  note: {note}")
     return 0
 
 
@@ -85,6 +107,12 @@ def cmd_riemann(args) -> int:
     from .riemann import SOLVERS
 
     case = _load(args.case, args.set)
+    from .io.sections import StateSpec
+
+    if not all(isinstance(getattr(case.problem, side, None), StateSpec) for side in ("left", "right")):
+        raise InputError(f"problem.type: `soilshock riemann` solves the decay of two states (problem.type = "
+                         f"'riemann', with [problem.left] and [problem.right]); this case's is "
+                         f"{case.problem.type!r}: run it with `soilshock run`")
     solver = args.solver or (case.riemann.solver if case.riemann is not None else "exact")
     if solver not in SOLVERS:
         raise InputError(f"--solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
@@ -128,12 +156,30 @@ def _simulate(args, fn, **kw) -> int:
     from .io.case import CaseError
     from .io.checkpoint import CheckpointError
     from .io.hdf5 import RESULTS_NAME, snapshot_index
+    from .io.space import DiskFullError
+    from .runner import FolderInUse, Interrupted
     from .solver import SimulationError
 
     out = Path(kw["out_dir"])
     try:
         res = fn(**kw)
         logs.note_result(res)
+    except DiskFullError as exc:
+        logs.note_failure(exc)
+        print(f"soilshock {args.command}: {exc}", file=sys.stderr)
+        _say_what_stays(out)
+        return EXIT_FAILED
+    except FolderInUse as exc:
+        raise InputError(str(exc)) from None
+    except Interrupted as exc:
+        logs.note_failure(exc)
+        how = "interrupted (Ctrl-C)" if exc.signal_name == "SIGINT" else f"stopped by {exc.signal_name}"
+        if exc.checkpoint is not None:
+            tail = f"a checkpoint at the end of the last step: continue with `soilshock restart {out}`"
+        else:
+            tail = "no checkpoint of this moment (stopped during a step)"
+        print(f"\nsoilshock {args.command}: {how}; output so far is in {out}; {tail}", file=sys.stderr)
+        return EXIT_TERMINATED if exc.signal_name == "SIGTERM" else EXIT_INTERRUPTED
     except SimulationError as exc:
         logs.note_failure(exc)
         print(f"soilshock {args.command}: simulation failed: {exc}", file=sys.stderr)
@@ -162,11 +208,21 @@ def _simulate(args, fn, **kw) -> int:
     return 0
 
 
+def _say_what_stays(out: Path) -> None:
+    from .runner.folder import RunFolder
+
+    folder = out.parent if out.suffix == ".h5" else out
+    files = [p.name for p in RunFolder(folder).files() if p.name != "run.log"]
+    if files:
+        print(f"  output written so far stays readable: {', '.join(files)} in {folder}", file=sys.stderr)
+
+
 def cmd_run(args) -> int:
     from .runner import run_case
 
     case = _load_run_case(args.case, args.set)
     stop = _positive_int("--stop-after", args.stop_after)
+    _announce_cost(case)
     return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=logs.progress_wanted(args.quiet),
                      stop_after_steps=stop)
 
@@ -207,6 +263,23 @@ def _export_netcdf(args) -> None:
               "xarray.open_datatree)")
 
 
+def _unreadable(fn):
+    """A command on a run's files: a damaged file (a run killed on a full disk) is one message, exit 2."""
+    import functools
+
+    @functools.wraps(fn)
+    def wrapped(args) -> int:
+        try:
+            return fn(args)
+        except InputError:
+            raise
+        except (OSError, KeyError, RuntimeError, ValueError, IndexError) as exc:
+            raise InputError(f"cannot read the run in {args.output} ({type(exc).__name__}: {exc}): a file of it "
+                             "is damaged or incomplete") from None
+    return wrapped
+
+
+@_unreadable
 def cmd_export(args) -> int:
     from .io.hdf5 import nearest_snapshot
     from .io.profiles import write_profile_csv
@@ -261,6 +334,7 @@ def _plot_2d(args, folder: Path) -> int:
     return 0
 
 
+@_unreadable
 def cmd_plot(args) -> int:
     from .io.gauges import gauge_histories
     from .io.hdf5 import nearest_snapshot, read_meta, read_snapshot, snapshot_index
@@ -484,10 +558,16 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(_join_values(logs.hoist_log_level(argv)))
+    old_term = _terminate_as_interrupt()
     try:
         logs.configure(args.log_level)
         with logs.for_command(args, argv):
             return logs.note_exit(args.func(args))
+    except KeyboardInterrupt as exc:  # before or after a run's steps (during them the run handles it)
+        name = getattr(exc, "signal_name", "SIGINT")
+        print(f"\nsoilshock {args.command}: {'interrupted (Ctrl-C)' if name == 'SIGINT' else 'stopped by ' + name}",
+              file=sys.stderr)
+        return EXIT_TERMINATED if name == "SIGTERM" else EXIT_INTERRUPTED
     except InputError as exc:
         print(f"soilshock {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -495,6 +575,31 @@ def main(argv: list[str] | None = None) -> int:
         # input that passed validation but cannot be solved, or a file that cannot be written
         print(f"soilshock {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT
+    finally:
+        if old_term is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, old_term)
+
+
+def _terminate_as_interrupt():
+    """SIGTERM raises an interrupt, as Ctrl-C does (a run's steps stop at the end of the step instead:
+    runner.controller); returns the handler it replaced (None if it could not)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "SIGTERM"):
+        return None
+
+    def on_term(signum, frame):
+        from .runner import Interrupted
+
+        raise Interrupted(signum, at_step_end=False)
+
+    try:
+        return signal.signal(signal.SIGTERM, on_term)
+    except (ValueError, OSError):
+        return None
 
 
 if __name__ == "__main__":

@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 __all__ = ["LOGGER_NAME", "LOG_NAME", "LEVELS", "configure", "hoist_log_level", "progress_wanted", "run_log",
-           "RunLog", "note_result", "note_failure", "note_exit", "for_command"]
+           "RunLog", "note_result", "note_failure", "note_exit", "for_command", "claim_folder", "CompileWatch"]
 
 LOGGER_NAME = "soilshock"
 LOG_NAME = "run.log"
@@ -103,6 +103,70 @@ def progress_wanted(quiet: bool) -> bool:
         return False
 
 
+class CompileWatch:
+    """Seconds spent compiling numba kernels while it is entered (numba's ``numba:compile`` events, nested
+    compilations counted once; a kernel loaded from the cache is no compilation), and a callback when a
+    compilation begins -- the progress bar says "compiling the kernels (first run only)" then.
+
+    >>> with CompileWatch(on_start=lambda: print("compiling")) as w:  # doctest: +SKIP
+    ...     sim.run(1e-3)
+    >>> w.total()  # doctest: +SKIP
+    """
+
+    def __init__(self, on_start=None):
+        self.on_start = on_start
+        self._depth = 0
+        self._t0 = 0.0
+        self._done = 0.0
+        self._stack = None
+
+    @property
+    def compiling(self) -> bool:
+        return self._depth > 0
+
+    def total(self) -> float:
+        """Seconds of compilation so far (one going on included)."""
+        return self._done + (time.perf_counter() - self._t0 if self._depth else 0.0)
+
+    def notify(self, event) -> None:  # numba's Listener protocol
+        if event.is_start:
+            if self._depth == 0:
+                self._t0 = time.perf_counter()
+                if self.on_start is not None:
+                    try:
+                        self.on_start()
+                    except Exception:  # a message must never stop a compilation
+                        pass
+            self._depth += 1
+        elif event.is_end and self._depth:
+            self._depth -= 1
+            if self._depth == 0:
+                self._done += time.perf_counter() - self._t0
+
+    def __enter__(self) -> "CompileWatch":
+        try:
+            from numba.core import event
+        except ImportError:  # numba without the event API: no compile time
+            return self
+        watch = self
+
+        class _Listener(event.Listener):  # numba checks the type of what it registers
+            def on_start(self, ev):
+                watch.notify(ev)
+
+            def on_end(self, ev):
+                watch.notify(ev)
+
+        self._stack = contextlib.ExitStack()
+        self._stack.enter_context(event.install_listener("numba:compile", _Listener()))
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._stack is not None:
+            self._stack.close()
+            self._stack = None
+
+
 def _compile_listener():
     """A numba listener of the time spent compiling (nested compilations counted once), or None."""
     try:
@@ -121,6 +185,7 @@ class RunLog:
         self.t0 = time.perf_counter()
         self.listener = None
         self.logged_case = False
+        self.handler = None   # the _DeferredFileHandler of run.log
 
     @property
     def compile_time(self) -> float:
@@ -182,15 +247,17 @@ def run_log(out_dir: str | Path, *, command: str = "run", case=None, argv: list[
     out = Path(out_dir)
     if out.suffix == ".h5":
         out = out.parent
-    out.mkdir(parents=True, exist_ok=True)
     path = out / LOG_NAME
-    handler = logging.FileHandler(path, mode="a" if command == "restart" else "w", encoding="utf-8")
+    # nothing is written into the folder before the run controller claims it (claim_folder): a run
+    # refused before it starts leaves the log of the run there as it was
+    handler = _DeferredFileHandler(path, mode="a" if command == "restart" else "w")
     handler.setLevel(logging.DEBUG if _state["level"] <= logging.DEBUG else logging.INFO)
     handler.setFormatter(logging.Formatter(_FORMAT))
     old_level = log.level
     log.addHandler(handler)
     log.setLevel(min(handler.level, _state["level"], log.level or logging.WARNING))
     rl = RunLog(path)
+    rl.handler = handler
     _state["active"].append(rl)
     listener, installed = _compile_listener()
     rl.listener = listener
@@ -217,8 +284,63 @@ def run_log(out_dir: str | Path, *, command: str = "run", case=None, argv: list[
     finally:
         _state["active"].remove(rl)
         log.removeHandler(handler)
-        handler.close()
+        handler.close()  # (a run refused before it claimed its folder wrote nothing there)
         log.setLevel(old_level)
+
+
+class _DeferredFileHandler(logging.Handler):
+    """A file handler that keeps its records in memory until :meth:`open` (the folder claimed by the run),
+    then writes them and every later one; a write that fails (a full disk) is dropped without a word."""
+
+    def __init__(self, path: Path, mode: str):
+        super().__init__()
+        self.path, self.mode = Path(path), mode
+        self.buffer: list[logging.LogRecord] = []
+        self.file: logging.FileHandler | None = None
+
+    @property
+    def opened(self) -> bool:
+        return self.file is not None
+
+    def setFormatter(self, fmt) -> None:  # noqa: N802 - logging's name
+        super().setFormatter(fmt)
+        if self.file is not None:
+            self.file.setFormatter(fmt)
+
+    def open(self) -> None:
+        if self.file is not None:
+            return
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.file = logging.FileHandler(self.path, mode=self.mode, encoding="utf-8")
+        except OSError:
+            return
+        self.file.setFormatter(self.formatter)
+        self.file.setLevel(self.level)
+        self.file.handleError = lambda record: None  # type: ignore[method-assign]  # a full disk: no traceback
+        for record in self.buffer:
+            self.file.handle(record)
+        self.buffer = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        if self.file is not None:
+            self.file.handle(record)
+        elif len(self.buffer) < 10_000:
+            self.buffer.append(record)
+
+    def close(self) -> None:
+        if self.file is not None:
+            self.file.close()
+        super().close()
+
+
+def claim_folder(out_dir: str | Path) -> None:
+    """The run controller has claimed ``out_dir`` (locked it, started its outputs): the run.log that is
+    open for it starts writing."""
+    out = Path(out_dir).resolve()
+    for rl in _state["active"]:
+        if rl.path.parent.resolve() == out:
+            rl.handler.open()
 
 
 def note_result(res) -> None:

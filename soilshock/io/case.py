@@ -150,9 +150,11 @@ class SolverOptions(Section):
     cells: int = Field(400, ge=2, le=100_000_000, strict=True, description="number of cells of the domain")
     cfl: float | None = Field(None, gt=0, le=1, description="Courant number (default 0.5 for godunov, "
                               "1 for cross, as in the paper)")
-    motion: Literal["euler", "lagrange", "redistribute"] = Field(
-        "euler", description="motion of the faces inside a block: fixed, with the material, or spread "
-        "evenly between the Lagrangian block ends (the paper's combined approach)")
+    motion: Literal["auto", "euler", "lagrange", "redistribute"] = Field(
+        "auto", description="motion of the faces inside a block: fixed, with the material, or spread "
+        "evenly between the Lagrangian block ends (the paper's combined approach); auto: 'redistribute' where "
+        "a block has a Lagrangian end (an interface between materials, a free, pressure or velocity end), "
+        "else 'euler' (the resolved case records the choice)")
     order: Literal[1, 2] = Field(1, description="order in space and time: 1 (the paper) or 2 (MUSCL-Hancock)")
     viscosity: float = Field(0.0, ge=0, description="cross scheme: quadratic artificial viscosity "
                              "coefficient c_q (0: none, as in the paper)")
@@ -300,23 +302,52 @@ class Case(Section):
             except Exception as exc:
                 errors.append(_err(("materials", name), f"invalid material: {exc}", NO_VALUE, "material_invalid"))
         ptype = registry.problem_type(self.problem.type)
-        ptype.check(self, errors)
-        errors += self._run_errors(ptype.dimension)
+        if self.solver.motion == "auto" and ptype.motion is not None and not errors:
+            try:
+                chosen = ptype.motion(self)
+            except Exception:  # a material or state its check reports
+                chosen = None
+            if chosen is not None:  # the resolved case records the choice
+                object.__setattr__(self, "solver", self.solver.model_copy(update={"motion": chosen}))
+        size = None
+        if ptype.size is not None and not errors:
+            from ..problems.size import size_errors
+
+            try:
+                size = ptype.size(self)
+            except Exception:  # a material or state its check reports
+                size = None
+            if size is not None:
+                errors += size_errors(size)
+        if not errors:  # (a run too large for memory is not laid out to be checked)
+            ptype.check(self, errors)
+        errors += self._run_errors(ptype)
         if errors:
             _raise(errors)
         return self
 
-    def _run_errors(self, dimension: int) -> list[InitErrorDetails]:
+    def _run_errors(self, ptype) -> list[InitErrorDetails]:
         """What every run refuses, whatever its problem type: gauges and sides that do not fit its
-        dimension, snapshot times outside the run."""
+        dimension, gauges outside the grid, snapshot times outside the run, an end time too short."""
         errors = []
-        two_d = dimension == 2
+        two_d = ptype.dimension == 2
+        try:
+            extent = ptype.domain(self) if ptype.domain is not None else None
+        except Exception:  # the problem's own checks report what is wrong
+            extent = None
         for k, g in enumerate(self.output.gauges):
             if two_d and g.y is None:
                 errors.append(_err(("output", "gauges", k, "y"), "a 2D gauge needs its y (position is its x)",
                                    NO_VALUE))
             elif not two_d and g.y is not None:
                 errors.append(_err(("output", "gauges", k, "y"), "only for 2D problems", g.y))
+            elif extent is not None:
+                for key, value, (lo, hi) in zip(("position", "y"), (g.position, g.y), extent):
+                    tol = 1e-12 * max(abs(lo), abs(hi), 1e-300)
+                    if not lo - tol <= value <= hi + tol:
+                        axis = ("its x" if two_d else "its position") if key == "position" else "its y"
+                        errors.append(_err(("output", "gauges", k, key), f"outside the grid: {axis} must lie "
+                                           f"in [{lo:.6g}, {hi:.6g}] m (a gauge there would read NaN)", value))
         if not two_d:
             default_ends = BoundaryOptions()
             for key in ("bottom", "top"):

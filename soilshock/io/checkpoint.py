@@ -14,7 +14,16 @@ A checkpoint is one HDF5 file, ``checkpoint.h5`` in the output folder::
                     Format version 1 (every array attribute of the simulation object) loads
                     when its arrays carry the declared names and shapes.
     /bookkeeping    JSON: the outputs' state (snapshots done, tracer positions, bytes of
-                    the gauges CSV at this point, wall time used, ...)
+                    the gauges CSV at this point, wall time used, ...) and the run's identity
+                    (``run_id``, ``created``)
+
+Checksums: each ``/state`` dataset carries the SHA-256 of its bytes (attribute ``sha256``),
+the root the SHA-256 of the case, of the bookkeeping and of the root attributes that say where
+the run is (``t``, ``step``, ``dt_first``, ``complete``, ...: ``attrs_sha256``).
+:func:`read_checkpoint` verifies every one and refuses a checkpoint that does not match (a
+flipped byte, a file cut short, garbage written into it) with :class:`CheckpointError`.  (A
+checkpoint written before soilshock wrote checksums, without ``attrs_sha256``, is read as
+before.)
 
 It is written to a temporary file in the same folder, fsync'ed and renamed
 over the previous one (``os.replace``), so a run killed at any moment leaves
@@ -23,6 +32,7 @@ either the old or the new checkpoint, never a broken one.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -43,6 +53,8 @@ FORMAT = "soilshock-checkpoint"
 FORMAT_VERSION = 2
 #: the format versions this code reads
 READABLE_VERSIONS = (1, 2)
+#: root attributes covered by the checksum ``attrs_sha256``
+CHECKED_ATTRS = ("format_version", "simulation", "t", "step", "dt_first", "complete", "fields_version")
 
 
 class CheckpointError(ValueError):
@@ -116,16 +128,21 @@ def write_checkpoint(path: str | Path, sim, *, case_text: str, bookkeeping: Mapp
             f.attrs["dt_first"] = math.nan if sim.dt_first is None else float(sim.dt_first)
             f.attrs["complete"] = bool(complete)
             f.attrs["fields_version"] = int(getattr(sim, "FIELDS_VERSION", 0)) if getattr(sim, "FIELDS", ()) else 0
+            f.attrs["attrs_sha256"] = _attrs_digest({k: f.attrs[k] for k in CHECKED_ATTRS})
             f.create_dataset("case", data=case_text, dtype=h5py.string_dtype())
+            f.attrs["case_sha256"] = _digest(case_text.encode())
             g = f.create_group("state")
             specs = {fs.name: fs for fs in getattr(sim, "FIELDS", ())}
             for name, arr in simulation_arrays(sim).items():
                 d = g.create_dataset(name, data=arr)
+                d.attrs["sha256"] = _array_digest(arr)
                 if name in specs:
                     d.attrs["role"] = specs[name].role
                     d.attrs["units"] = specs[name].units
                     d.attrs["description"] = specs[name].description
-            f.create_dataset("bookkeeping", data=json.dumps(dict(bookkeeping)), dtype=h5py.string_dtype())
+            book_text = json.dumps(dict(bookkeeping))
+            f.create_dataset("bookkeeping", data=book_text, dtype=h5py.string_dtype())
+            f.attrs["bookkeeping_sha256"] = _digest(book_text.encode())
         atomic_replace(tmp, path)
     finally:
         if tmp.exists():
@@ -135,6 +152,51 @@ def write_checkpoint(path: str | Path, sim, *, case_text: str, bookkeeping: Mapp
 
 def _text(v) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def _digest(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _array_digest(arr: np.ndarray) -> str:
+    """SHA-256 of an array's dtype, shape and bytes (C order)."""
+    a = np.ascontiguousarray(arr)
+    h = hashlib.sha256(f"{a.dtype.str}{list(a.shape)}".encode())
+    h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def _attrs_digest(attrs: Mapping[str, Any]) -> str:
+    def plain(v):
+        if isinstance(v, bytes):
+            return v.decode()
+        if isinstance(v, np.generic):
+            v = v.item()
+        return repr(v) if isinstance(v, float) else v
+
+    return _digest(json.dumps({k: plain(v) for k, v in sorted(attrs.items())}, sort_keys=True).encode())
+
+
+def _verify(path: Path, f, arrays: Mapping[str, np.ndarray], case_text: str, book_text: str) -> None:
+    """Check the checksums of a checkpoint; CheckpointError naming what does not match."""
+    def damaged(what: str) -> CheckpointError:
+        return CheckpointError(f"{path} is damaged: the checksum of {what} does not match what was written "
+                               "(the file was changed or corrupted after it was written): it cannot be trusted; "
+                               "run the case again, or restart from a good copy of the checkpoint")
+
+    for key in ("attrs_sha256", "case_sha256", "bookkeeping_sha256"):
+        if key not in f.attrs:
+            raise damaged(f"the root attributes (no {key})")
+    if _text(f.attrs["attrs_sha256"]) != _attrs_digest({k: f.attrs[k] for k in CHECKED_ATTRS if k in f.attrs}):
+        raise damaged("its root attributes (t, step, dt_first, complete, ...)")
+    if _text(f.attrs["case_sha256"]) != _digest(case_text.encode()):
+        raise damaged("/case")
+    if _text(f.attrs["bookkeeping_sha256"]) != _digest(book_text.encode()):
+        raise damaged("/bookkeeping")
+    for name, arr in arrays.items():
+        want = f["state"][name].attrs.get("sha256")
+        if want is None or _text(want) != _array_digest(arr):
+            raise damaged(f"state/{name}")
 
 
 def read_checkpoint(path: str | Path) -> Checkpoint:
@@ -156,14 +218,20 @@ def read_checkpoint(path: str | Path) -> Checkpoint:
             attrs = {k: (_text(v) if isinstance(v, (bytes, str)) else v) for k, v in f.attrs.items()}
             arrays = {k: np.array(v) for k, v in f["state"].items()}
             case_text = _text(f["case"][()])
-            book = json.loads(_text(f["bookkeeping"][()]))
+            book_text = _text(f["bookkeeping"][()])
+            if version >= 2 and "attrs_sha256" in f.attrs:
+                _verify(path, f, arrays, case_text, book_text)
+            book = json.loads(book_text)
+            dt_first = float(attrs["dt_first"])
+            t, step = float(attrs["t"]), int(attrs["step"])
+            if not isinstance(book, dict):
+                raise ValueError("its bookkeeping is not a table")
     except CheckpointError:
         raise
-    except (OSError, KeyError, ValueError) as exc:
-        raise CheckpointError(f"cannot read checkpoint {path}: {exc}") from None
-    dt_first = float(attrs["dt_first"])
-    return Checkpoint(path, case_text, float(attrs["t"]), int(attrs["step"]),
-                      None if math.isnan(dt_first) else dt_first, arrays, book, attrs)
+    except Exception as exc:  # h5py raises OSError, KeyError, ValueError, RuntimeError, TypeError on a broken file
+        raise CheckpointError(f"cannot read checkpoint {path} (damaged or not a checkpoint: {type(exc).__name__}: "
+                              f"{exc})") from None
+    return Checkpoint(path, case_text, t, step, None if math.isnan(dt_first) else dt_first, arrays, book, attrs)
 
 
 def restore_simulation(sim, ckpt: Checkpoint) -> None:
@@ -176,6 +244,16 @@ def restore_simulation(sim, ckpt: Checkpoint) -> None:
     """
     if ckpt.attrs.get("simulation") not in (None, type(sim).__name__):
         raise CheckpointError(f"checkpoint of a {ckpt.attrs['simulation']}, not a {type(sim).__name__}")
+    try:
+        _restore(sim, ckpt)
+    except CheckpointError:
+        raise
+    except Exception as exc:  # e.g. material indices out of range in an old checkpoint: never a traceback
+        raise CheckpointError(f"checkpoint {ckpt.path} does not restore ({type(exc).__name__}: {exc}): it is "
+                              "damaged or of another case") from None
+
+
+def _restore(sim, ckpt: Checkpoint) -> None:
     if getattr(sim, "FIELDS", ()):
         _restore_declared(sim, ckpt)
         return

@@ -311,6 +311,12 @@ class GaugeRecorder:
             [[float(v) for v in p] for p in self.positions]
         return {"positions": positions, "t_last": self.t_last, "rows": self.rows, "offset": self.flush()}
 
+    def pending(self) -> int:
+        """About the bytes not flushed yet (what a flush will write)."""
+        if self._file is None:
+            return 0
+        return 64 * 1024  # the text layer's buffer holds at most about this much
+
     def flush(self) -> int:
         """Flush to the OS; returns the file's length in bytes."""
         if self._file is None:
@@ -359,6 +365,8 @@ def read_gauges_csv(path: str | Path) -> dict[str, np.ndarray]:
     path = Path(path)
     with open(path, encoding="utf-8") as f:
         lines = [line for line in f if not line.startswith("#")]
+    if len(lines) > 1 and not lines[-1].endswith("\n"):
+        lines = lines[:-1]  # a row cut short by a kill or a full disk
     header = lines[0].strip().split(",") if lines else []
     data = np.loadtxt(lines[1:], delimiter=",", ndmin=2, comments=None) if len(lines) > 1 else np.zeros((0, 0))
     if data.size == 0:

@@ -38,7 +38,7 @@ from .profiles import PROFILE_COLUMNS
 
 __all__ = ["RESULTS_NAME", "FORMAT", "FORMAT_VERSION", "STATE_COLUMNS", "resolved_case", "case_json",
            "ResultsWriter", "Snapshot", "results_path", "read_meta", "read_case_dict", "snapshot_index",
-           "read_snapshot", "nearest_snapshot", "read_reference", "now_iso"]
+           "read_snapshot", "nearest_snapshot", "read_reference", "now_iso", "read_identity"]
 
 RESULTS_NAME = "results.h5"
 FORMAT = "soilshock-results"
@@ -163,26 +163,37 @@ class ResultsWriter:
         with h5py.File(self.path, "a") as f:
             if name in f:
                 del f[name]
-            g = f.create_group(name)
-            g.attrs["time"] = float(sim.t)
-            g.attrs["time_units"] = "s"
-            g.attrs["requested_time"] = float(requested_time)
-            g.attrs["step"] = int(sim.step)
-            g.attrs["index"] = int(index)
-            g.attrs["written"] = now_iso()
-            for col, unit in PROFILE_COLUMNS.items():
-                _put(g, col, np.asarray(profile[col], dtype=float), unit, PROFILE_DESCRIPTIONS[col])
-            for arr, (unit, desc) in _array_specs(geometry).items():
-                src = "u" if arr == "un" else arr
-                value = getattr(sim, src, None)
-                if arr == "un" and not (isinstance(value, np.ndarray) and value.shape == (sim.cells + 1,)):
-                    value = None
-                if isinstance(value, np.ndarray):
-                    extra = {"columns": ",".join(STATE_COLUMNS)} if arr == "W" else {}
-                    if arr == "cons":
-                        extra = {"columns": "M,Mu,Ms_rr,Ms_thth,Mrho_star"}
-                    _put(g, arr, value, unit, desc, **extra)
+            try:
+                self._snapshot(f, name, sim, index, requested_time, profile, geometry)
+            except BaseException:
+                try:  # a snapshot cut short (a full disk, an interrupt) is not left behind
+                    if name in f:
+                        del f[name]
+                except Exception:
+                    pass
+                raise
         return name
+
+    def _snapshot(self, f, name, sim, index, requested_time, profile, geometry) -> None:
+        g = f.create_group(name)
+        g.attrs["time"] = float(sim.t)
+        g.attrs["time_units"] = "s"
+        g.attrs["requested_time"] = float(requested_time)
+        g.attrs["step"] = int(sim.step)
+        g.attrs["index"] = int(index)
+        g.attrs["written"] = now_iso()
+        for col, unit in PROFILE_COLUMNS.items():
+            _put(g, col, np.asarray(profile[col], dtype=float), unit, PROFILE_DESCRIPTIONS[col])
+        for arr, (unit, desc) in _array_specs(geometry).items():
+            src = "u" if arr == "un" else arr
+            value = getattr(sim, src, None)
+            if arr == "un" and not (isinstance(value, np.ndarray) and value.shape == (sim.cells + 1,)):
+                value = None
+            if isinstance(value, np.ndarray):
+                extra = {"columns": ",".join(STATE_COLUMNS)} if arr == "W" else {}
+                if arr == "cons":
+                    extra = {"columns": "M,Mu,Ms_rr,Ms_thth,Mrho_star"}
+                _put(g, arr, value, unit, desc, **extra)
 
     def write_reference(self, name: str, profile: Mapping[str, np.ndarray], *, time: float,
                         attrs: Mapping[str, Any] = ()) -> None:
@@ -273,10 +284,29 @@ def read_case_dict(path: str | Path) -> dict[str, Any]:
     return json.loads(text.decode() if isinstance(text, bytes) else text)
 
 
-def snapshot_index(path: str | Path) -> list[tuple[str, float, int]]:
-    """``(group name, time, step)`` of every stored snapshot, in time order."""
+def read_identity(path: str | Path) -> tuple[str, str, int]:
+    """``(run_id, case text, number of snapshots)`` of a results file (run_id "" if it has none)."""
     with h5py.File(results_path(path), "r") as f:
-        out = [(f"snapshots/{n}", float(g.attrs["time"]), int(g.attrs["step"])) for n, g in f["snapshots"].items()]
+        run_id = _plain(f.attrs.get("run_id", ""))
+        text = f["case"][()]
+        n = len(f["snapshots"]) if "snapshots" in f else 0
+    return str(run_id or ""), text.decode() if isinstance(text, bytes) else str(text), n
+
+
+def _whole(g) -> bool:
+    """A snapshot group with its attributes and profile columns (one cut short by a failed write is not)."""
+    try:
+        return "time" in g.attrs and "step" in g.attrs and all(c in g for c in PROFILE_COLUMNS)
+    except Exception:
+        return False
+
+
+def snapshot_index(path: str | Path) -> list[tuple[str, float, int]]:
+    """``(group name, time, step)`` of every stored snapshot, in time order (a snapshot a failed write left
+    incomplete is skipped)."""
+    with h5py.File(results_path(path), "r") as f:
+        out = [(f"snapshots/{n}", float(g.attrs["time"]), int(g.attrs["step"])) for n, g in f["snapshots"].items()
+               if _whole(g)]
     return sorted(out, key=lambda r: r[1])
 
 

@@ -14,7 +14,8 @@ import csv
 from pathlib import Path
 from typing import Mapping, Sequence
 
-__all__ = ["FORCES_NAME", "HISTORY_NAME", "HISTORY_NAMES", "history_files", "read_history", "write_history"]
+__all__ = ["FORCES_NAME", "HISTORY_NAME", "HISTORY_NAMES", "history_files", "read_history", "write_history",
+           "open_history", "append_rows"]
 
 FORCES_NAME = "forces.csv"
 HISTORY_NAME = "history.csv"
@@ -35,6 +36,21 @@ def write_history(path: Path, columns: Sequence[str], rows: Mapping[str, list], 
     return path
 
 
+def open_history(path: Path, columns: Sequence[str], rows: Mapping[str, list], header: dict):
+    """Write a history CSV with the rows so far (atomically, as :func:`write_history`) and return it open
+    for appending more (:func:`append_rows`); the caller closes it."""
+    write_history(path, columns, rows, header)
+    return open(path, "a", newline="")
+
+
+def append_rows(fh, rows: Mapping[str, list], start: int, stop: int) -> None:
+    """Append rows ``start`` .. ``stop - 1`` of ``rows`` to an open history CSV, as write_history writes them."""
+    w = csv.writer(fh)
+    columns = list(rows.values())
+    for i in range(start, stop):
+        w.writerow([repr(float(c[i])) for c in columns])
+
+
 def history_files(folder: Path) -> list[Path]:
     """The history CSVs of a 2D run's output folder (none: not a 2D run's)."""
     return [folder / n for n in HISTORY_NAMES if (folder / n).is_file()]
@@ -43,5 +59,10 @@ def history_files(folder: Path) -> list[Path]:
 def read_history(path: str | Path) -> dict[str, list[float]]:
     """The columns of a history CSV (forces.csv, history.csv) by their headers."""
     with open(path) as fh:
-        rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
+        lines = [line for line in fh if not line.startswith("#")]
+    if lines and not lines[-1].endswith("\n") and len(lines) > 1:
+        lines = lines[:-1]  # a row cut short by a kill or a full disk
+    rows = [r for r in csv.reader(lines)]
+    if not rows:
+        raise ValueError(f"{path} has no column names")
     return {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}

@@ -22,8 +22,8 @@ from pydantic import Field, model_validator
 from ..io.history import HISTORY_NAME
 from ..io.sections import (NO_VALUE, Density, Length, MaterialRef, Pressure, Section, Time, Velocity, err,
                            raise_errors, range_errors)
-from .common import SIDES_2D, boundary_from_spec, cfl_of
-from .registry import DocTable, ProblemType
+from .common import SIDES_2D, boundary_from_spec, cfl_of, state_speed
+from .registry import DocTable, ProblemType, RunSize
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
@@ -114,7 +114,10 @@ class Grid2DProblem(Section):
         if all(r.void for r in self.regions):
             errors.append(err(("regions",), "at least one region must hold a material", NO_VALUE))
         if self.slide_y is not None and not errors:
-            rows = [self.y[0] + (self.y[1] - self.y[0]) * j / self.cells[1] for j in range(1, self.cells[1])]
+            (y0, y1), ny = self.y, self.cells[1]
+            near = [j for j in {math.floor((self.slide_y - y0) / (y1 - y0) * ny),
+                                math.ceil((self.slide_y - y0) / (y1 - y0) * ny)} if 0 < j < ny]
+            rows = [y0 + (y1 - y0) * j / ny for j in near]  # the inner rows nearest to slide_y
             if not any(abs(r - self.slide_y) <= 1e-9 * max(1.0, abs(r)) for r in rows):
                 errors.append(err(("slide_y",), f"must be an inner grid row: y0 + k (y1 - y0) / {self.cells[1]}",
                                    self.slide_y))
@@ -141,6 +144,10 @@ def _centres(a: float, b: float, n: int) -> np.ndarray:
     return 0.25 * (nodes[:-1] + nodes[1:] + nodes[1:] + nodes[:-1])
 
 
+def _holds_a_centre(reg, xc: np.ndarray, yc: np.ndarray) -> bool:
+    return bool(np.any((reg.x[0] <= xc) & (xc < reg.x[1])) and np.any((reg.y[0] <= yc) & (yc < reg.y[1])))
+
+
 def _layout_errors(case: "Case", prob: "Grid2DProblem", materials: list) -> list:
     """What the set-up of the grid would refuse: a cell in no region, fixed nodes on a material surface."""
     xc, yc = _centres(prob.x[0], prob.x[1], prob.cells[0]), _centres(prob.y[0], prob.y[1], prob.cells[1])
@@ -154,6 +161,13 @@ def _layout_errors(case: "Case", prob: "Grid2DProblem", materials: list) -> list
         return [err(("problem", "regions"), f"do not cover the grid: the cell ({fx[a]}, {fy[b]}) at "
                     f"({xc[fx[a]]:.6g}, {yc[fy[b]]:.6g}) m lies in no region", NO_VALUE)]
     errors = []
+    held = set(np.unique(region).tolist())
+    for k, reg in enumerate(prob.regions):
+        if k not in held:
+            errors.append(err(("problem", "regions", k), "covers no cell: no cell centre of the grid lies in its "
+                              "rectangle" + (" that an earlier region does not take" if _holds_a_centre(reg, xc, yc)
+                                             else f" (cells {prob.cells[0]} x {prob.cells[1]} over x {list(prob.x)} m, "
+                                                  f"y {list(prob.y)} m)"), {"x": list(reg.x), "y": list(reg.y)}))
     if prob.slide_y is not None and prob.motion != "surfaces":
         errors.append(err(("problem", "slide_y"), "needs problem.motion = 'surfaces' (the nodes below the line "
                           "follow the contact)", prob.slide_y))
@@ -201,6 +215,19 @@ def check(case: "Case", errors: list) -> None:
                               "problem.motion)", getattr(solver, key)))
     if not errors:
         errors += _layout_errors(case, prob, materials)
+
+
+def domain(case: "Case") -> tuple:
+    return (tuple(case.problem.x), tuple(case.problem.y))
+
+
+def size(case: "Case") -> RunSize:
+    prob: Grid2DProblem = case.problem
+    (x0, x1), (y0, y1), (nx, ny) = prob.x, prob.y, prob.cells
+    hx, hy = (x1 - x0) / nx, (y1 - y0) / ny
+    speed = max([state_speed(case, reg, ("problem", "regions", k)) for k, reg in enumerate(prob.regions)
+                 if not reg.void] or [0.0])
+    return RunSize(nx * ny, ("problem", "cells"), min(hx, hy), ("problem", "cells"), speed, 2)
 
 
 def build(case: "Case") -> "Simulation2D":
@@ -277,5 +304,5 @@ def outputs(case: "Case") -> list:
 
 
 PROBLEM_TYPE = ProblemType(name="grid2d", schema=Grid2DProblem, dimension=2, build=build, outputs=outputs,
-                           check=check, order=40,
+                           check=check, domain=domain, size=size, order=40,
                            doc_tables=(DocTable("`[[problem.regions]]`", RegionSpec),))

@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING, Literal
 from pydantic import Field, model_validator
 
 from ..io.sections import Length, Section, StateSpec, Time, err, raise_errors
-from .common import simulation_1d
-from .registry import DocTable, ProblemType
+from .common import auto_motion, end_errors, motion_errors, moving_faces, simulation_1d, state_motion, state_speed
+from .registry import DocTable, ProblemType, RunSize
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
@@ -56,15 +56,48 @@ class LayersProblem(Section):
 
 
 def check(case: "Case", errors: list) -> None:
-    """Each layer's state in its material; the cross scheme's centre needs a symmetry (or wall) end."""
+    """Each layer's state in its material; the ends the geometry allows (a centre r = 0 is a symmetry or
+    wall end, a symmetry end is the centre); fixed faces refused where an interface or an end moves."""
     prob: LayersProblem = case.problem
-    for k, layer in enumerate(prob.layers):
-        case.checked_state(layer, ("problem", "layers", k), errors)
+    mats = [case.checked_state(layer, ("problem", "layers", k), errors) for k, layer in enumerate(prob.layers)]
     left = case.boundaries.left.kind
     if case.solver.scheme == "cross" and prob.geometry != "planar" and prob.inner == 0 and \
             left not in ("wall", "symmetry"):
         errors.append(err(("boundaries", "left"), f"a {prob.geometry} domain from the centre (problem.inner = 0) "
                           "run by the cross scheme needs a 'symmetry' (or 'wall') left end", left))
+    else:
+        errors += end_errors(case, prob.geometry, prob.inner)
+    if errors or None in mats:
+        return
+    states = [(("problem", "layers", k), state_motion(case, layer, ("problem", "layers", k)))
+              for k, layer in enumerate(prob.layers)]
+    errors += motion_errors(case, moving_faces(case, states, list(range(len(prob.layers) - 1))))
+
+
+def motion(case: "Case") -> str:
+    """``solver.motion = "auto"``: redistributed faces when there are interfaces (two layers or more) or a
+    Lagrangian end, fixed ones otherwise."""
+    return auto_motion(case, len(case.problem.layers) - 1)
+
+
+def domain(case: "Case") -> tuple:
+    return ((case.problem.inner, case.problem.layers[-1].outer),)
+
+
+def size(case: "Case") -> RunSize:
+    prob: LayersProblem = case.problem
+    cells = sum(layer.cells for layer in prob.layers)
+    r0, smallest, key, biggest = prob.inner, float("inf"), (), 0
+    for k, layer in enumerate(prob.layers):
+        h = (layer.outer - r0) / layer.cells
+        if h < smallest:
+            smallest, key = h, ("problem", "layers", k, "cells")
+        if layer.cells > prob.layers[biggest].cells:
+            biggest = k
+        r0 = layer.outer
+    speed = max(state_speed(case, layer, ("problem", "layers", k)) for k, layer in enumerate(prob.layers))
+    cells_key = ("problem", "layers", biggest, "cells") if len(prob.layers) > 1 else ("problem", "layers", 0, "cells")
+    return RunSize(cells, cells_key, smallest, key, speed, 1)
 
 
 def blocks(case: "Case") -> list:
@@ -104,7 +137,7 @@ def resolve(problem: LayersProblem, state_dict) -> dict:
 
 PROBLEM_TYPE = ProblemType(
     name="layers", schema=LayersProblem, dimension=1, build=build, outputs=outputs, check=check, resolve=resolve,
-    order=20,
+    domain=domain, size=size, motion=motion, order=20,
     doc_tables=(DocTable("`[[problem.layers]]`", LayerSpec,
                          text=("The state keys are those of `[problem.left]` above, plus:",),
                          rows=("outer", "cells")),))

@@ -39,7 +39,7 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
 
-__all__ = ["ProblemType", "DocTable", "register", "unregister", "problem_types", "problem_type", "find",
+__all__ = ["ProblemType", "DocTable", "RunSize", "register", "unregister", "problem_types", "problem_type", "find",
            "simulation_from_case", "forget_discovered"]
 
 #: the name of the attribute a problem module defines
@@ -59,6 +59,24 @@ class DocTable:
     model: type
     text: Sequence[str] = ()
     rows: Sequence[str] = ()
+
+
+@dataclass(frozen=True)
+class RunSize:
+    """What a run will hold, known before its simulation is built (``ProblemType.size``).
+
+    ``cells``: the number of cells, set by the case's key ``cells_key`` (a path
+    such as ``("solver", "cells")``); ``smallest``: the smallest cell [m], set
+    by ``smallest_key``; ``speed``: the fastest signal of the initial state,
+    |u| + the longitudinal wave speed [m/s]; ``dimension``: 1 or 2.
+    """
+
+    cells: int
+    cells_key: tuple
+    smallest: float
+    smallest_key: tuple
+    speed: float
+    dimension: int
 
 
 def _no_check(case, errors: list) -> None:
@@ -106,6 +124,20 @@ class ProblemType:
         ``[materials]``). Default: ``problem.model_dump()``.
     doc_tables
         Sub-tables for the generated ``docs/case-files.md``.
+    domain
+        ``domain(case) -> ((x0, x1),)`` in 1D, ``((x0, x1), (y0, y1))`` in 2D:
+        the extent of the grid at t = 0 [m]; a gauge outside it is refused.
+        None: not checked.
+    size
+        ``size(case) -> RunSize``: the cells, the smallest cell and the
+        fastest initial wave, each with the key that sets it, known without
+        building the simulation; a run that would not fit in memory is
+        refused naming that key, and an enormous one is announced before it
+        starts (:mod:`soilshock.problems.common`). None: not estimated.
+    motion
+        ``motion(case) -> str``: what ``solver.motion = "auto"`` (the
+        default) resolves to for this case, recorded in the resolved case.
+        None: the type does not use ``solver.motion``.
     order
         Position in listings (error messages, docs); then by name.
     """
@@ -118,6 +150,9 @@ class ProblemType:
     check: Callable[["Case", list], None] = _no_check
     resolve: Callable[[Any, Callable], dict[str, Any]] = _dump
     doc_tables: tuple[DocTable, ...] = ()
+    domain: Callable[["Case"], tuple] | None = None
+    size: Callable[["Case"], "RunSize"] | None = None
+    motion: Callable[["Case"], str] | None = None
     order: int = 100
     module: str = field(default="", compare=False)
 

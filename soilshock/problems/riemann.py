@@ -19,8 +19,8 @@ from typing import TYPE_CHECKING, Literal
 from pydantic import Field, model_validator
 
 from ..io.sections import Length, Section, StateSpec, Time, err, raise_errors
-from .common import simulation_1d
-from .registry import DocTable, ProblemType
+from .common import auto_motion, motion_errors, moving_faces, simulation_1d, state_motion, state_speed
+from .registry import DocTable, ProblemType, RunSize
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
@@ -51,9 +51,42 @@ class RiemannProblem(Section):
 
 
 def check(case: "Case", errors: list) -> None:
-    """Each side's state within the range and the yield limit of its material."""
-    for side in ("left", "right"):
-        case.checked_state(getattr(case.problem, side), ("problem", side), errors)
+    """Each side's state within the range and the yield limit of its material; fixed faces refused where
+    the interface between two materials moves."""
+    mats = [case.checked_state(getattr(case.problem, side), ("problem", side), errors) for side in ("left", "right")]
+    if errors or None in mats:
+        return
+    states = [(("problem", side), state_motion(case, getattr(case.problem, side), ("problem", side)))
+              for side in ("left", "right")]
+    errors += motion_errors(case, moving_faces(case, states, [0] if _two_blocks(case) else []))
+
+
+def _two_blocks(case: "Case") -> bool:
+    """The two sides are of different materials: two blocks joined by a Lagrangian interface."""
+    mat_l, mat_r = case.state_material("left"), case.state_material("right")
+    return not (mat_l is mat_r or mat_l.spec == mat_r.spec)
+
+
+def motion(case: "Case") -> str:
+    """``solver.motion = "auto"``: redistributed faces for two materials (their interface moves) or a
+    Lagrangian end; fixed faces for one material between fixed ends (Table 1, as in the paper)."""
+    return auto_motion(case, 1 if _two_blocks(case) else 0)
+
+
+def domain(case: "Case") -> tuple:
+    return (tuple(case.problem.domain),)
+
+
+def size(case: "Case") -> RunSize:
+    prob: RiemannProblem = case.problem
+    a, b = prob.domain
+    n = case.solver.cells
+    smallest = (b - a) / n
+    if _two_blocks(case):
+        n_left = max(1, round(n * (prob.interface - a) / (b - a)))
+        smallest = min((prob.interface - a) / n_left, (b - prob.interface) / max(1, n - n_left))
+    speed = max(state_speed(case, getattr(prob, side), ("problem", side)) for side in ("left", "right"))
+    return RunSize(n, ("solver", "cells"), smallest, ("solver", "cells"), speed, 1)
 
 
 def blocks(case: "Case") -> list:
@@ -99,6 +132,6 @@ def resolve(problem: RiemannProblem, state_dict) -> dict:
 
 PROBLEM_TYPE = ProblemType(
     name="riemann", schema=RiemannProblem, dimension=1, build=build, outputs=outputs, check=check,
-    resolve=resolve, order=10,
+    resolve=resolve, domain=domain, size=size, motion=motion, order=10,
     doc_tables=(DocTable("`[problem.left]`, `[problem.right]`", StateSpec,
                          text=("Give at most one of `stress` and `deviator`; with neither, the deviator is 0.",)),))

@@ -39,7 +39,7 @@ from ..io.history import FORCES_NAME, read_history
 from ..io.sections import NO_VALUE, Length, MaterialRef, Section, Time, Velocity, err, raise_errors
 from ..materials import preset
 from ..materials.model import Material
-from .registry import ProblemType
+from .registry import ProblemType, RunSize
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
@@ -281,6 +281,32 @@ def check(case: "Case", errors: list) -> None:
         errors.append(err(("solver", "order"), "the 2D scheme is first order (order = 1)", solver.order))
 
 
+def _grid(prob: "RodImpactProblem") -> tuple[float, float, float, int, int]:
+    """x0, x1, y1 of the grid and its cells along x and y (as rod_impact_simulation lays them out)."""
+    h = prob.cell
+    nx_rod, nx_soil, ny = round(prob.rod_length / h), round(prob.soil_depth / h), round(prob.soil_radius / h)
+    return -nx_rod * h, nx_soil * h, ny * h, nx_rod + nx_soil, ny
+
+
+def domain(case: "Case") -> tuple:
+    x0, x1, y1, _, _ = _grid(case.problem)
+    return ((x0, x1), (0.0, y1))
+
+
+def size(case: "Case") -> RunSize:
+    prob: RodImpactProblem = case.problem
+    _, _, _, nx, ny = _grid(prob)
+    speed = 0.0
+    for role in ("rod", "soil"):
+        try:
+            mat = case.material_at(getattr(prob, f"{role}_material"), ("problem", f"{role}_material"))
+            rho = mat.reference_density
+            speed = max(speed, float(mat.longitudinal_speed(rho, mat.initial_max_density(rho))))
+        except Exception:
+            pass
+    return RunSize(nx * ny, ("problem", "cell"), prob.cell, ("problem", "cell"), speed + prob.velocity, 2)
+
+
 def build(case: "Case") -> "Simulation2D":
     """The Simulation2D of a rod_impact case at t = 0."""
     return rod_impact_simulation(rod_impact_from_case(case))
@@ -348,4 +374,4 @@ def outputs(case: "Case") -> list:
 
 
 PROBLEM_TYPE = ProblemType(name="rod_impact", schema=RodImpactProblem, dimension=2, build=build, outputs=outputs,
-                           check=check, order=30)
+                           check=check, domain=domain, size=size, order=30)

@@ -7,7 +7,8 @@ checkpoints, the progress bar, the figures) are the trackers of
 :mod:`soilshock.runner.trackers`; ``docs/architecture.md`` describes both.
 """
 
-from .controller import RunResult, restart, run_case, snapshot_plan
+from .controller import Interrupted, RunResult, restart, run_case, snapshot_plan
+from .folder import FolderInUse
 from .trackers import format_time
 
-__all__ = ["RunResult", "format_time", "restart", "run_case", "snapshot_plan"]
+__all__ = ["FolderInUse", "Interrupted", "RunResult", "format_time", "restart", "run_case", "snapshot_plan"]

@@ -36,20 +36,53 @@ way as ``interrupted``; what was written before stays readable.
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from .._version import __version__
-from ..io.case import Case, end_time, load_case
+from ..io.case import Case, CaseError, end_time, load_case
 from ..io.checkpoint import CHECKPOINT_NAME, CheckpointError, read_checkpoint, restore_simulation, write_checkpoint
 from ..io.hdf5 import case_json, now_iso
+from ..io.space import DiskFullError, ensure_space, guard, is_disk_full
 from ..problems.registry import problem_type
 from ..solver import SimulationError
+from .folder import FolderInUse, RunFolder
 from .trackers import TIME_RTOL, Checkpoints, Progress, RunEnd, Tracker, format_time
 
-__all__ = ["Run", "RunResult", "run_case", "restart", "snapshot_plan", "format_time", "explain_failure"]
+__all__ = ["Run", "RunResult", "run_case", "restart", "snapshot_plan", "format_time", "explain_failure",
+           "Interrupted", "FolderInUse", "DiskFullError"]
+
+#: the signals a run stops on cleanly (at the end of the step: histories flushed, a checkpoint written)
+STOP_SIGNALS = tuple(s for s in (getattr(signal, "SIGINT", None), getattr(signal, "SIGTERM", None)) if s is not None)
+
+
+class Interrupted(KeyboardInterrupt):
+    """A run stopped by a signal: Ctrl-C (SIGINT) or SIGTERM (what ``kill``, ``timeout`` and schedulers send).
+
+    ``at_step_end``: it stopped between two steps (the first signal), so the outputs were flushed and a
+    checkpoint written (``checkpoint``: its path, None if none could be); a second signal stops at once.
+    """
+
+    def __init__(self, signum: int, at_step_end: bool = True):
+        self.signum = int(signum)
+        self.at_step_end = at_step_end
+        self.checkpoint = None
+        super().__init__(self.signal_name)
+
+    @property
+    def signal_name(self) -> str:
+        try:
+            return signal.Signals(self.signum).name
+        except ValueError:  # pragma: no cover
+            return f"signal {self.signum}"
+
+    def __str__(self) -> str:
+        return f"{self.signal_name} " + ("at the end of a step" if self.at_step_end else "during a step")
 
 
 def snapshot_plan(case: Case, t_end: float | None = None) -> list[float]:
@@ -96,10 +129,20 @@ class RunResult:
     errors: dict[str, float] | None = None   # L1 error against the exact solution (Riemann problems)
     restarted_from: int | None = None        # step of the checkpoint this call started from
     notes: list[str] = field(default_factory=list)
+    compile_time: float = 0.0        # seconds of numba compilation in this call (set-up and stepping: kernels
+                                     # compiled on first use; 0 when every kernel came from the cache)
+    stepping_compile_time: float = 0.0   # the part of compile_time inside wall_time
+
+    @property
+    def computing_time(self) -> float:
+        """Seconds of stepping without compilation: what the rate is of."""
+        return max(self.wall_time - self.stepping_compile_time, 0.0)
 
     @property
     def cell_updates_per_second(self) -> float:
-        return self.simulation.cells * self.steps / self.wall_time if self.wall_time > 0 else math.nan
+        """Cell-updates per second of stepping, compilation not counted."""
+        t = self.computing_time
+        return self.simulation.cells * self.steps / t if t > 0 else math.nan
 
     @property
     def completed(self) -> bool:
@@ -116,8 +159,10 @@ class RunResult:
         if self.steps == 0 and self.restarted_from is not None:
             lines += [f"  note: {n}" for n in self.notes]
             return "\n".join(lines)
+        compiling = (f"; compiling the kernels {self.compile_time:.3g} s (first run only), not counted"
+                     if self.compile_time > 0.05 else "")
         lines.append(f"  {state} t = {format_time(self.t)} (end {format_time(self.t_end)}), step {self.step}: "
-                     f"{self.steps} steps in {self.wall_time:.3g} s (set-up {self.setup_time:.3g} s), "
+                     f"{self.steps} steps in {self.computing_time:.3g} s (set-up {self.setup_time:.3g} s{compiling}), "
                      f"{self.cell_updates_per_second:.3g} cell-updates/s")
         if self.errors:
             lines.append(f"  L1 error against the exact solution (mean |error| over the cells): "
@@ -179,7 +224,7 @@ class Run:
 
     The trackers read what they need from here (see :mod:`soilshock.runner.trackers`):
     ``case``, ``out``, ``sim``, ``t_end``, ``times``, ``case_text``,
-    ``created``, ``restarts``, ``figure``, :meth:`wall_time`, and write a
+    ``created``, ``restarts``, ``run_id``, ``figure``, :meth:`wall_time`, and write a
     checkpoint with :meth:`checkpoint`.
     """
 
@@ -195,18 +240,23 @@ class Run:
         self.figure = figure
         self.callbacks = list(callbacks)
         self.created = now_iso()
+        self.run_id = uuid.uuid4().hex   # the identity of the run: in results.h5, fields files, checkpoints
         self.restarts = 0
         self.wall_before = 0.0   # wall time of earlier invocations
         self._w0: float | None = None
         self._wall: float | None = None
+        self._signal: int | None = None
+        self._stopping = False
         self.limit = case.solver.max_steps
         out = case.output
         self.checkpoints = Checkpoints(out.checkpoint_every_steps, out.checkpoint_every_seconds)
-        self.trackers: list[Tracker] = list(self.problem.outputs(case)) + [Progress(progress), self.checkpoints]
+        self.progress = Progress(progress)
+        self.trackers: list[Tracker] = list(self.problem.outputs(case)) + [self.progress, self.checkpoints]
         names = [t.name for t in self.trackers if t.name]
         if len(set(names)) != len(names):
             raise ValueError(f"problem type {self.problem.name!r}: two outputs keep their state under one name "
                              f"({', '.join(names)})")
+        self.folder = RunFolder(self.out, [p for tr in self.trackers for p in tr.patterns])
 
     # ---- bookkeeping ----
     def wall_time(self) -> float:
@@ -222,40 +272,89 @@ class Run:
         """The run's state besides the simulation's arrays: the controller's and each tracker's."""
         return {"problem": self.case.problem.type, "planned_times": self.times, "t_end": self.t_end,
                 "wall_time": self.wall_time(), "restarts": self.restarts, "created": self.created,
-                "snapshot_times": self.snapshot_times(),
+                "run_id": self.run_id, "snapshot_times": self.snapshot_times(),
                 "trackers": {tr.name: tr.state() for tr in self.trackers if tr.name}}
 
+    def checkpoint_bytes(self) -> int:
+        """About the size of a checkpoint of this run (its arrays and some room for the rest)."""
+        from ..io.checkpoint import simulation_arrays
+
+        return int(sum(a.nbytes for a in simulation_arrays(self.sim).values())) + 256 * 1024
+
     def checkpoint(self, complete: bool = False) -> Path:
-        """Write checkpoint.h5: the simulation and :meth:`bookkeeping` (atomically)."""
-        return write_checkpoint(self.out / CHECKPOINT_NAME, self.sim, case_text=self.case_text,
-                                bookkeeping=self.bookkeeping(), complete=complete, version=__version__)
+        """Write checkpoint.h5: the simulation and :meth:`bookkeeping` (atomically).
+
+        Refused before it writes (:class:`~soilshock.io.space.DiskFullError`) if the disk has no room
+        for it: the checkpoint there stays the last good one.
+        """
+        ensure_space(self.out, self.checkpoint_bytes(), "a checkpoint")
+        with guard(self.out, "a checkpoint"):
+            return write_checkpoint(self.out / CHECKPOINT_NAME, self.sim, case_text=self.case_text,
+                                    bookkeeping=self.bookkeeping(), complete=complete, version=__version__)
 
     # ---- fresh start / resume ----
     def start(self) -> None:
-        """A fresh run: the files of every tracker removed, then each tracker started (t = 0)."""
-        self.out.mkdir(parents=True, exist_ok=True)
-        for tr in self.trackers:
-            for pattern in tr.patterns:
-                for old in self.out.glob(pattern):
-                    old.unlink(missing_ok=True)
-        for tr in self.trackers:
-            tr.start(self)
+        """A fresh run: the files of the run in the folder set aside, each tracker started (t = 0); once
+        they have started the old files go (if one fails, the old run is put back as it was).  The
+        folder must be locked (:func:`run_case` does it)."""
+        folder = self.folder
+        if not folder.locked:
+            folder.lock("run")
+        folder.remove_temporaries()
+        ensure_space(self.out, self.checkpoint_bytes(), "the start of the run")
+        folder.set_aside()
+        try:
+            with guard(self.out, "the first outputs"):
+                for tr in self.trackers:
+                    tr.start(self)
+        except BaseException:
+            self._close()
+            folder.restore()
+            raise
+        folder.discard()
+        from .. import logs
+
+        logs.claim_folder(self.out)
 
     def resume(self, book: dict[str, Any], source: Path | str = "the checkpoint") -> None:
-        """Continue from a checkpoint's bookkeeping (the simulation is restored already)."""
+        """Continue from a checkpoint's bookkeeping (the simulation is restored already).
+
+        Every tracker first checks that the files of the folder are those the checkpoint was written
+        with (``verify``: the same run, files long enough), and only then does any resume.
+        """
         states = book.get("trackers")
         if not isinstance(states, dict):
             raise CheckpointError(f"{source} was written by an earlier soilshock (its bookkeeping has no tracker "
                                   "states): its run cannot be continued; run the case again")
-        if [float(t) for t in book["planned_times"]] != self.times:
+        try:
+            planned = [float(t) for t in book["planned_times"]]
+            self.wall_before = float(book.get("wall_time", 0.0))
+            self.restarts = int(book.get("restarts", 0)) + 1
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CheckpointError(f"{source}: its bookkeeping is damaged ({type(exc).__name__}: {exc})") from None
+        if planned != self.times:
             raise CheckpointError("the checkpoint's snapshot times differ from the case's")
-        self.wall_before = float(book.get("wall_time", 0.0))
-        self.restarts = int(book.get("restarts", 0)) + 1
         self.created = str(book.get("created", self.created))
+        self.run_id = str(book.get("run_id", "")) or None
         for tr in self.trackers:
             if tr.name and tr.name not in states:
                 raise CheckpointError(f"{source} has no state of the output {tr.name!r}")
-            tr.resume(self, states.get(tr.name))
+        for tr in self.trackers:
+            try:
+                tr.verify(self, states.get(tr.name))
+            except CheckpointError:
+                raise
+            except (KeyError, TypeError, ValueError, IndexError) as exc:
+                raise CheckpointError(f"{source}: the state of the output {tr.name or type(tr).__name__!r} "
+                                      f"is damaged ({type(exc).__name__}: {exc})") from None
+        with guard(self.out, "the outputs of the restart"):
+            for tr in self.trackers:
+                tr.resume(self, states.get(tr.name))
+        if self.run_id is None:  # a checkpoint of an older soilshock: the run gets its identity now
+            self.run_id = uuid.uuid4().hex
+        from .. import logs
+
+        logs.claim_folder(self.out)
 
     # ---- the loop ----
     def _tell(self, hook: str, exc: BaseException) -> None:
@@ -272,8 +371,37 @@ class Run:
             except Exception:
                 pass
 
+    def _on_signal(self, signum, frame) -> None:
+        """SIGINT or SIGTERM: stop at the end of the step; a second one stops at once (but not while the run
+        is flushing its files and writing its checkpoint)."""
+        if self._stopping:
+            return
+        if self._signal is not None:
+            raise Interrupted(signum, at_step_end=False)
+        self._signal = signum
+        self.progress.say(f"{Interrupted(signum).signal_name}: stopping at the end of this step (again to stop "
+                          "at once)")
+
+    def _handle_signals(self):
+        """Install the stop-at-the-end-of-the-step handlers (main thread only); returns the old ones."""
+        if threading.current_thread() is not threading.main_thread():
+            return {}
+        old = {}
+        for sig in STOP_SIGNALS:
+            try:
+                old[sig] = signal.signal(sig, self._on_signal)
+            except (ValueError, OSError):  # pragma: no cover - not allowed here
+                pass
+        return old
+
     def execute(self, stop_after_steps: int | None = None) -> int:
-        """Step to the end (or ``solver.max_steps``, or ``stop_after_steps`` more steps); returns the steps taken."""
+        """Step to the end (or ``solver.max_steps``, or ``stop_after_steps`` more steps); returns the steps taken.
+
+        Ctrl-C and SIGTERM stop the run at the end of the step: the outputs are flushed, a checkpoint
+        is written and :class:`Interrupted` is raised (a second signal stops at once, without a
+        checkpoint).  A full disk stops it before the write that would not fit
+        (:class:`~soilshock.io.space.DiskFullError`).
+        """
         sim = self.sim
         self.limit = self.case.solver.max_steps
         if stop_after_steps is not None:
@@ -284,23 +412,55 @@ class Run:
         def on_step(s) -> None:
             for act in actions:
                 act(s)
+            if self._signal is not None:
+                raise Interrupted(self._signal)
 
         stops = sorted({t for tr in self.trackers for t in tr.stop_times(self)})
+        self._signal = None
+        self._stopping = False
+        old_handlers = self._handle_signals()
         self._w0 = time.perf_counter()
+        self.progress.stepping_begins(sim)
         try:
             if sim.step < self.limit:
                 sim.run(self.t_end, stop_times=stops, on_step=on_step, max_steps=self.limit)
         except SimulationError as exc:
+            self._stopping = True
             self._wall = time.perf_counter() - self._w0
             exc = explain_failure(sim, exc)
             self._tell("failed", exc)
             self._close()
             raise exc from None
-        except BaseException as exc:
+        except (OSError, RuntimeError) as exc:
+            self._stopping = True
             self._wall = time.perf_counter() - self._w0
+            if not is_disk_full(exc):
+                self._tell("interrupted", exc)
+                self._close()
+                raise
+            full = exc if isinstance(exc, DiskFullError) else DiskFullError(
+                f"the disk of {self.out} is full: a write failed ({type(exc).__name__}: {exc})")
+            self._tell("failed", full)
+            self._close()
+            raise full from None
+        except BaseException as exc:
+            self._stopping = True
+            self._wall = time.perf_counter() - self._w0
+            if isinstance(exc, Interrupted) and exc.at_step_end:
+                try:  # the state is that of a whole step: it can be continued
+                    exc.checkpoint = self.checkpoint()
+                except Exception:  # (a full disk) the last checkpoint stays the one to restart from
+                    exc.checkpoint = None
             self._tell("interrupted", exc)
             self._close()
             raise
+        finally:
+            self.progress.stepping_ends()
+            for sig, handler in old_handlers.items():
+                try:
+                    signal.signal(sig, handler)
+                except (ValueError, OSError, TypeError):  # pragma: no cover
+                    pass
         self._wall = time.perf_counter() - self._w0
         return sim.step - step0
 
@@ -321,10 +481,14 @@ class Run:
         end = self.end()
         checkpoint = None
         try:
-            if not end.completed or self.checkpoints.cadence or (self.out / CHECKPOINT_NAME).exists():
-                checkpoint = self.checkpoint(complete=end.completed)
-            for tr in self.trackers:
-                tr.finish(self, end)
+            with guard(self.out, "the last outputs"):
+                if not end.completed or self.checkpoints.cadence or (self.out / CHECKPOINT_NAME).exists():
+                    checkpoint = self.checkpoint(complete=end.completed)
+                for tr in self.trackers:
+                    tr.finish(self, end)
+        except DiskFullError as exc:
+            self._tell("failed", exc)
+            raise
         finally:
             self._close()
         paths: dict[str, Path] = {}
@@ -338,7 +502,8 @@ class Run:
         return RunResult(case=self.case, simulation=sim, out_dir=self.out, paths=paths, status=end.status,
                          t=float(sim.t), t_end=self.t_end, step=int(sim.step), steps=steps,
                          wall_time=self._wall or 0.0, setup_time=setup_time, snapshot_times=self.snapshot_times(),
-                         errors=errors, restarted_from=restarted_from, notes=notes)
+                         errors=errors, restarted_from=restarted_from, notes=notes,
+                         compile_time=self.progress.compile_time, stepping_compile_time=self.progress.stepping_compile)
 
 
 # --------------------------------------------------------------------------
@@ -381,14 +546,21 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
     """
     out = Path(out_dir)
     t0 = time.perf_counter()
-    sim = problem_type(case).build(case) if simulation is None else simulation
-    if sim.step != 0 or sim.t != 0:
-        raise ValueError("run_case needs a simulation at its start (t = 0, step 0); continue with restart()")
-    run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
-    run.start()
-    setup = time.perf_counter() - t0
-    steps = run.execute(stop_after_steps)
-    return run.finish(steps, setup)
+    watch = Progress.watch_compilation(progress)
+    with watch:
+        sim = problem_type(case).build(case) if simulation is None else simulation
+        if sim.step != 0 or sim.t != 0:
+            raise ValueError("run_case needs a simulation at its start (t = 0, step 0); continue with restart()")
+        run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
+        run.progress.adopt(watch)
+        run.folder.lock("run")   # nothing in the folder is touched before this (a second run stops here)
+        try:
+            run.start()
+            setup = time.perf_counter() - t0
+            steps = run.execute(stop_after_steps)
+            return run.finish(steps, setup)
+        finally:
+            run.folder.unlock()
 
 
 def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
@@ -404,20 +576,43 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
     if out.suffix == ".h5" and out.is_file():
         out = out.parent
     t0 = time.perf_counter()
-    ckpt = read_checkpoint(out)
-    case = load_case(ckpt.case_dict)
-    sim = problem_type(case).build(case)
-    restore_simulation(sim, ckpt)
-    run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
-    if ckpt.complete:
-        note = f"the run was already complete (t = {sim.t!r} s, step {sim.step}); nothing done"
-        return RunResult(case=case, simulation=sim, out_dir=out, paths={"checkpoint": ckpt.path},
-                         status="completed", t=float(sim.t), t_end=run.t_end, step=int(sim.step), steps=0,
-                         wall_time=0.0, setup_time=time.perf_counter() - t0,
-                         snapshot_times=[float(t) for t in ckpt.bookkeeping.get("snapshot_times", [])],
-                         restarted_from=int(sim.step), notes=[note])
-    run.resume(ckpt.bookkeeping, ckpt.path)
-    setup = time.perf_counter() - t0
-    step0 = sim.step
-    steps = run.execute(stop_after_steps)
-    return run.finish(steps, setup, restarted_from=step0)
+    if not (out / CHECKPOINT_NAME).is_file():
+        read_checkpoint(out)  # the message: no checkpoint there (nothing touched)
+    folder = RunFolder(out)
+    folder.lock("restart")   # a run going on in the folder stops a restart here
+    try:
+        folder.remove_temporaries()
+        watch = Progress.watch_compilation(progress)
+        with watch:
+            ckpt = read_checkpoint(out)   # verified: its checksums, then its case
+            try:
+                case = load_case(ckpt.case_dict)
+            except (CaseError, ValueError) as exc:
+                raise CheckpointError(f"{ckpt.path}: its case does not load ({exc})") from None
+            sim = problem_type(case).build(case)
+            restore_simulation(sim, ckpt)
+            run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
+            run.folder = folder
+            run.progress.adopt(watch)
+            if ckpt.complete:
+                from .. import logs
+
+                logs.claim_folder(out)  # (the checkpoint is good: the run's log says what was asked)
+                note = f"the run was already complete (t = {sim.t!r} s, step {sim.step}); nothing done"
+                return RunResult(case=case, simulation=sim, out_dir=out, paths={"checkpoint": ckpt.path},
+                                 status="completed", t=float(sim.t), t_end=run.t_end, step=int(sim.step), steps=0,
+                                 wall_time=0.0, setup_time=time.perf_counter() - t0,
+                                 snapshot_times=[float(t) for t in ckpt.bookkeeping.get("snapshot_times", [])],
+                                 restarted_from=int(sim.step), notes=[note])
+            # room for what the restart writes first (a checkpoint, a snapshot), before it writes anything
+            ensure_space(out, 2 * run.checkpoint_bytes(), "the restart")
+            run.resume(ckpt.bookkeeping, ckpt.path)
+            # the count of restarts goes into the checkpoint now: a restart killed before its first
+            # checkpoint still counts
+            run.checkpoint(complete=False)
+            setup = time.perf_counter() - t0
+            step0 = sim.step
+            steps = run.execute(stop_after_steps)
+            return run.finish(steps, setup, restarted_from=step0)
+    finally:
+        folder.unlock()

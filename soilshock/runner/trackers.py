@@ -5,8 +5,9 @@ A problem type lists the trackers that write its files
 (:mod:`soilshock.runner.controller`) adds the progress bar and the checkpoints
 and calls each tracker at the same moments, whatever the dimension::
 
-    fresh run      the files of every tracker removed, then start(run)
-    restart        resume(run, state)          (state: what state() gave at the checkpoint)
+    fresh run      the files of the run there set aside, then start(run)   (then the old files go)
+    restart        verify(run, state) of every tracker, then resume(run, state)
+                                               (state: what state() gave at the checkpoint)
     every step     step(sim)                   (after the step; each tracker keeps its own cadence)
     a checkpoint   state() -> JSON-able dict   (files flushed: the state matches them)
     the end        finish(run, end)            (end: completed, or stopped and why)
@@ -139,6 +140,12 @@ class Tracker:
     def resume(self, run, state: Any) -> None:
         pass
 
+    def verify(self, run, state: Any) -> None:
+        """Before any tracker resumes: check that the folder's files are those ``state`` was written with
+        (the same run, long enough); raise :class:`soilshock.io.checkpoint.CheckpointError` if not.
+        Nothing may be written here."""
+        pass
+
     def step(self, sim) -> None:
         pass
 
@@ -161,8 +168,27 @@ class Tracker:
 # --------------------------------------------------------------------------
 # every run
 # --------------------------------------------------------------------------
+COMPILING = "compiling the kernels (first run only)"
+
+
+def _eta(seconds: float) -> str:
+    seconds = int(round(seconds))
+    h, rest = divmod(seconds, 3600)
+    m, sec = divmod(rest, 60)
+    return f"{h}:{m:02d}:{sec:02d}" if h else f"{m:02d}:{sec:02d}"
+
+
 class Progress(Tracker):
-    """tqdm bar of simulated time on stderr, updated at most every PROGRESS_INTERVAL seconds."""
+    """tqdm bar of simulated time on stderr, updated at most every PROGRESS_INTERVAL seconds.
+
+    It says "compiling the kernels (first run only)" while numba compiles (a
+    :class:`soilshock.logs.CompileWatch`, :meth:`watch_compilation`), and its
+    ETA is of the stepping without the compilation (the bar's own estimate
+    would count a 30 s compilation of the first step as the pace of the run).
+    ``compile_time`` and ``stepping_compile`` are the seconds of compilation
+    of the whole call and of its stepping (RunResult keeps them out of the
+    rates).
+    """
 
     def __init__(self, enabled: bool = True):
         super().__init__()
@@ -172,7 +198,70 @@ class Progress(Tracker):
         self.dt = math.nan
         self.t_prev = 0.0
         self.t_end = math.inf
+        self.watch = None
+        self.announced = False
+        self._w0 = None            # wall clock, simulated time and compile total when the stepping began
+        self._t0 = 0.0
+        self._c0 = 0.0
+        self.stepping_compile = 0.0
 
+    # ---- compilation ----
+    @staticmethod
+    def watch_compilation(enabled: bool = True):
+        """A :class:`~soilshock.logs.CompileWatch` to enter around the set-up and the stepping (the run
+        controller does); until a Progress adopts it, a compilation is announced on stderr if ``enabled``."""
+        from ..logs import CompileWatch
+
+        watch = CompileWatch()
+        holder = Progress(enabled)
+        watch.on_start = holder._compiling
+        watch._holder = holder  # type: ignore[attr-defined]
+        return watch
+
+    def adopt(self, watch) -> None:
+        """Report the compilations of ``watch`` (one already announced is not announced again)."""
+        self.watch = watch
+        holder = getattr(watch, "_holder", None)
+        self.announced = bool(holder is not None and holder.announced)
+        watch.on_start = self._compiling
+
+    @property
+    def compile_time(self) -> float:
+        return self.watch.total() if self.watch is not None else 0.0
+
+    def _compiling(self) -> None:
+        if self.announced:
+            return
+        self.announced = True
+        from ..logs import log
+
+        log.info("%s", COMPILING)
+        if not self.enabled:
+            return
+        if self.bar is not None:
+            self.bar.set_description_str(COMPILING + " ...", refresh=True)
+        else:
+            import sys
+
+            print(f"soilshock: {COMPILING} ...", file=sys.stderr, flush=True)
+
+    def say(self, text: str) -> None:
+        """A line on stderr above the bar (and in the log)."""
+        from ..logs import log
+
+        log.info("%s", text)
+        if not self.enabled:
+            return
+        if self.bar is not None:
+            from tqdm import tqdm
+
+            tqdm.write(text)
+        else:
+            import sys
+
+            print(text, file=sys.stderr, flush=True)
+
+    # ---- the bar ----
     def _open(self, run) -> None:
         self.t_end = run.t_end
         self.t_prev = float(run.sim.t)
@@ -180,13 +269,30 @@ class Progress(Tracker):
             from tqdm import tqdm
 
             self.bar = tqdm(total=run.t_end, initial=run.sim.t, bar_format="{percentage:3.0f}%|{bar}| {desc} "
-                            "[{elapsed}<{remaining}]", dynamic_ncols=True, leave=True)
+                            "[{elapsed}]", dynamic_ncols=True, leave=True)
 
     def start(self, run) -> None:
         self._open(run)
 
     def resume(self, run, state) -> None:
         self._open(run)
+
+    def stepping_begins(self, sim) -> None:
+        self._w0, self._t0, self._c0 = time.perf_counter(), float(sim.t), self.compile_time
+
+    def stepping_ends(self) -> None:
+        if self._w0 is not None:
+            self.stepping_compile = max(self.compile_time - self._c0, 0.0)
+
+    def eta(self, t: float) -> float:
+        """Seconds of wall time left at this pace, compilation not counted (NaN before a measure)."""
+        if self._w0 is None:
+            return math.nan
+        spent = time.perf_counter() - self._w0 - (self.compile_time - self._c0)
+        done = t - self._t0
+        if not (done > 0 and spent > 0):
+            return math.nan
+        return max(self.t_end - t, 0.0) * spent / done
 
     def step(self, sim) -> None:
         self.update(sim, time.monotonic())
@@ -201,7 +307,9 @@ class Progress(Tracker):
         self.last = now
         self.bar.n = min(float(sim.t), self.t_end)
         dt_text = f", dt = {self.dt:.3g} s" if math.isfinite(self.dt) else ""
-        self.bar.set_description_str(f"t = {format_time(sim.t)}, step {sim.step}{dt_text}", refresh=False)
+        eta = self.eta(float(sim.t))
+        eta_text = f", ETA {_eta(eta)}" if math.isfinite(eta) and sim.t < self.t_end else ""
+        self.bar.set_description_str(f"t = {format_time(sim.t)}, step {sim.step}{dt_text}{eta_text}", refresh=False)
         self.bar.refresh()
 
     def finish(self, run, end: RunEnd) -> None:
@@ -277,7 +385,7 @@ class ResultsSnapshots(Tracker):
             "cfl": float(getattr(sim, "cfl", math.nan)), "motion": opts.motion, "order": int(opts.order),
             "end_time": float(run.t_end), "end_time_units": "s", "problem": case.problem.type,
             "simulation": type(sim).__name__,
-            "materials": [m.name for m in getattr(sim, "materials", [])],
+            "materials": [m.name for m in getattr(sim, "materials", [])], "run_id": run.run_id,
         }
 
     @staticmethod
@@ -307,16 +415,31 @@ class ResultsSnapshots(Tracker):
                            gauges=self.gauges_meta(run.case))
         self.step(run.sim)  # a snapshot at t = 0 if one is asked for
 
+    def verify(self, run, state) -> None:
+        from ..io.checkpoint import CheckpointError
+        from ..io.hdf5 import RESULTS_NAME, read_identity
+
+        path = run.out / RESULTS_NAME
+        if not path.is_file():
+            raise CheckpointError(f"{path} is missing: a restart appends to the results of the interrupted run")
+        try:
+            run_id, case_text, snapshots = read_identity(path)
+        except Exception as exc:
+            raise CheckpointError(f"{path} cannot be read ({type(exc).__name__}: {exc}): the restart would "
+                                  "append to a damaged file") from None
+        if (run.run_id and run_id and run_id != run.run_id) or case_text != run.case_text:
+            raise CheckpointError(f"the checkpoint is of another run than {path} (its case or its run differ): "
+                                  "was it copied from another folder? Restart in the folder it was written in")
+        done = int(state["snapshots_done"])
+        if snapshots < done:
+            raise CheckpointError(f"{path} holds {snapshots} snapshots, the checkpoint counts {done}: the "
+                                  "results were changed after it was written")
+
     def resume(self, run, state) -> None:
-        from ..io.hdf5 import now_iso, results_path
+        from ..io.hdf5 import now_iso
 
         self._open(run)
         self.done = int(state["snapshots_done"])
-        try:
-            results_path(self.writer.path)
-        except FileNotFoundError:
-            raise FileNotFoundError(f"{self.writer.path} is missing: a restart appends to the results "
-                                    "of the interrupted run") from None
         self.writer.keep_snapshots(range(self.done))
         self.writer.drop_attrs("failure_")
         self.writer.set_attrs(status="running", message="", restarts=run.restarts,
@@ -326,9 +449,14 @@ class ResultsSnapshots(Tracker):
         return self.times[self.done:]
 
     def step(self, sim) -> None:
+        from ..io.space import ensure_space, guard
+
         while _due(self.times, self.done, sim.t):
-            self.writer.write_snapshot(sim, index=self.done, requested_time=self.times[self.done],
-                                       profile=sim.profile(), geometry=getattr(sim, "geometry", "planar"))
+            need = 8 * 24 * int(sim.cells) + 64 * 1024  # the snapshot's arrays, and room for its metadata
+            ensure_space(self.writer.path.parent, need, f"snapshot {self.done} of results.h5")
+            with guard(self.writer.path.parent, f"snapshot {self.done} of results.h5"):
+                self.writer.write_snapshot(sim, index=self.done, requested_time=self.times[self.done],
+                                           profile=sim.profile(), geometry=getattr(sim, "geometry", "planar"))
             self.done += 1
 
     def state(self) -> dict:
@@ -336,7 +464,8 @@ class ResultsSnapshots(Tracker):
 
     def failed(self, run, exc) -> None:
         self.writer.set_attrs(status="failed", message=str(exc), snapshots_written=self.done,
-                              failure_step=exc.step, failure_time=exc.time, failure_index=exc.index)
+                              failure_step=getattr(exc, "step", run.sim.step),
+                              failure_time=getattr(exc, "time", run.sim.t), failure_index=getattr(exc, "index", -1))
 
     def interrupted(self, run, exc) -> None:
         self.writer.set_attrs(status="interrupted", message=f"{type(exc).__name__}: {exc}",
@@ -381,9 +510,15 @@ class FieldsSnapshots(Tracker):
 
         k = len(self.written)
         run = self.run
-        _, xmf = write_fields2d(sim, run.out / fields_name(k), attrs={
-            "case": run.case_text, "title": run.case.title, "soilshock": __version__, "problem": run.case.problem.type,
-            "predictor": sim.predictor, "snapshot": k})
+        from ..io.space import ensure_space, guard
+
+        what = f"the fields file {fields_name(k)}"
+        ensure_space(run.out, 8 * 16 * int(sim.cells) + 64 * 1024, what)
+        with guard(run.out, what):
+            _, xmf = write_fields2d(sim, run.out / fields_name(k), attrs={
+                "case": run.case_text, "title": run.case.title, "soilshock": __version__,
+                "problem": run.case.problem.type, "predictor": sim.predictor, "snapshot": k,
+                "run_id": run.run_id or ""})
         self.written.append(float(sim.t))
         self.paths.setdefault("fields", xmf)
         self.paths["last fields"] = xmf
@@ -393,6 +528,33 @@ class FieldsSnapshots(Tracker):
         self.write(run.sim)  # t = 0, always; a snapshot time at 0 is that one
         while _due(self.times, self.done, run.sim.t):
             self.done += 1
+
+    def verify(self, run, state) -> None:
+        import h5py
+
+        from ..io.checkpoint import CheckpointError
+
+        written = [float(t) for t in state["written"]]
+        int(state["done"])
+        for k in range(len(written)):
+            path = run.out / fields_name(k)
+            if not path.is_file():
+                raise CheckpointError(f"{path} is missing: the checkpoint was written after it (a restart "
+                                      "continues the fields files of the interrupted run)")
+        if not written:
+            return
+        path = run.out / fields_name(0)
+        try:
+            with h5py.File(path, "r") as h:
+                case_text = h.attrs.get("case", "")
+                run_id = h.attrs.get("run_id", "")
+            case_text = case_text.decode() if isinstance(case_text, bytes) else str(case_text)
+            run_id = run_id.decode() if isinstance(run_id, bytes) else str(run_id)
+        except Exception as exc:
+            raise CheckpointError(f"{path} cannot be read ({type(exc).__name__}: {exc})") from None
+        if (run.run_id and run_id and run_id != run.run_id) or case_text != run.case_text:
+            raise CheckpointError(f"the checkpoint is of another run than {path} (its case or its run differ): "
+                                  "was it copied from another folder? Restart in the folder it was written in")
 
     def resume(self, run, state) -> None:
         self._open(run)
@@ -421,7 +583,10 @@ class FieldsSnapshots(Tracker):
         return {"written": list(self.written), "done": self.done}
 
     def failed(self, run, exc) -> None:
-        self.write(run.sim)
+        from ..io.space import is_disk_full
+
+        if not is_disk_full(exc):  # (no fields of the last state on a full disk)
+            self.write(run.sim)
 
     def finish(self, run, end: RunEnd) -> None:
         if end.reason == "max_steps":
@@ -470,6 +635,25 @@ class Gauges(Tracker):
         self._open(run)
         self.recorder.start(run.sim)
 
+    def verify(self, run, state) -> None:
+        from ..io.checkpoint import CheckpointError
+        from ..io.gauges import GAUGES_NAME
+
+        if not run.case.output.gauges:
+            return
+        path = run.out / GAUGES_NAME
+        offset = int(state["offset"])
+        if not path.is_file() or path.stat().st_size < offset:
+            size = path.stat().st_size if path.is_file() else None
+            raise CheckpointError(f"{path} is {'missing' if size is None else f'shorter ({size} bytes)'} than at "
+                                  f"the checkpoint ({offset} bytes): a restart cannot continue it")
+        case_line = "# case: " + json.dumps(json.loads(run.case_text), separators=(",", ":"))
+        with open(path, encoding="utf-8", errors="replace") as f:
+            head = [f.readline().rstrip("\n") for _ in range(8)]
+        if case_line not in head:
+            raise CheckpointError(f"the checkpoint is of another run than {path} (its '# case:' line differs): "
+                                  "was it copied from another folder? Restart in the folder it was written in")
+
     def resume(self, run, state) -> None:
         self._open(run)
         self.recorder.resume(state)
@@ -483,14 +667,25 @@ class Gauges(Tracker):
             rec.record(sim)
         now = time.monotonic()
         if self.flush_cadence.due(sim.step, now):
-            rec.flush()
+            self.flush()
             self.flush_cadence.reset(now)
+
+    def flush(self) -> int:
+        from ..io.space import ensure_space, guard
+
+        rec = self.recorder
+        ensure_space(rec.path.parent, rec.pending(), "the rows of gauges.csv")
+        with guard(rec.path.parent, "gauges.csv"):
+            return rec.flush()
 
     def state(self) -> dict:
         return self.recorder.state()
 
     def failed(self, run, exc) -> None:
-        self.recorder.flush()
+        try:
+            self.recorder.flush()
+        except OSError:  # a full disk: what was flushed before stays
+            pass
 
     interrupted = failed
 
@@ -505,53 +700,127 @@ class History(Tracker):
     ``recorder`` is the problem's (e.g. the rod impact's forces, the grid's
     totals): ``file_name``, ``columns``, ``rows`` (a dict of lists, one per
     column, in order), ``record(sim)`` (appends a row), ``header()`` (the
-    problem's '#' items), ``notes()`` and ``plot(path, title)``.  The rows
-    are kept in memory (and in the checkpoints) and the file is written
-    whole, atomically, when the run ends, stops, fails or is interrupted.
+    problem's '#' items), ``notes()`` and ``plot(path, title)``.  Rows are
+    appended to the file as they come (``# status: running`` at the top) and
+    flushed every FLUSH_INTERVAL seconds of wall time and at every
+    checkpoint, so a killed run keeps them; when the run ends, stops, fails
+    or is interrupted the file is written again whole, atomically, with its
+    status.  The rows are also kept in memory and in the checkpoints: a
+    restart writes the file as it was at the checkpoint and appends.
     """
 
     name = "history"
 
     def __init__(self, recorder):
         super().__init__()
+        from ..io.gauges import FLUSH_INTERVAL
+
         self.recorder = recorder
         self.patterns = (recorder.file_name,)
         self.run = None
+        self.file = None
+        self.written = 0          # rows in the file
+        self.flush_cadence = Cadence(seconds=FLUSH_INTERVAL)
+
+    def header(self, status: str) -> dict:
+        run, rec = self.run, self.recorder
+        return {"title": run.case.title, "soilshock": __version__, "created": run.created, **rec.header(),
+                "restarts": run.restarts, "case": json.dumps(json.loads(run.case_text), separators=(",", ":")),
+                "status": status}
+
+    def _append_open(self) -> None:
+        """Write the file with the rows so far (status running) and keep it open to append."""
+        from ..io.history import open_history
+
+        rec = self.recorder
+        self.file = open_history(self.run.out / rec.file_name, rec.columns, rec.rows, self.header("running"))
+        self.written = len(next(iter(rec.rows.values()), []))
+        self.paths["history"] = self.run.out / rec.file_name
+        self.flush_cadence.reset()
 
     def start(self, run) -> None:
         self.run = run
+        self._append_open()
 
     def resume(self, run, state) -> None:
         self.run = run
         for key, column in self.recorder.rows.items():
             column[:] = [float(v) for v in state[key]]
+        self._append_open()
 
     def step(self, sim) -> None:
-        self.recorder.record(sim)
+        from ..io.history import append_rows
+
+        rec = self.recorder
+        rec.record(sim)
+        n = len(next(iter(rec.rows.values()), []))
+        if self.file is not None and n > self.written:
+            append_rows(self.file, rec.rows, self.written, n)
+            self.written = n
+            now = time.monotonic()
+            if self.flush_cadence.due(sim.step, now):
+                self.flush()
+                self.flush_cadence.reset(now)
+
+    def flush(self) -> None:
+        from ..io.space import ensure_space, guard
+
+        if self.file is not None:
+            out = self.run.out
+            ensure_space(out, 0, f"the rows of {self.recorder.file_name}")
+            with guard(out, self.recorder.file_name):
+                self.file.flush()
 
     def state(self) -> dict:
+        self.flush()
         return {k: list(v) for k, v in self.recorder.rows.items()}
+
+    def _close_file(self) -> None:
+        if self.file is not None:
+            try:
+                self.file.close()
+            except OSError:
+                pass
+            self.file = None
 
     def write(self, status: str) -> Path:
         from ..io.history import write_history
 
+        self._close_file()
         run, rec = self.run, self.recorder
-        header = {"title": run.case.title, "soilshock": __version__, "created": run.created, **rec.header(),
-                  "restarts": run.restarts, "case": json.dumps(json.loads(run.case_text), separators=(",", ":")),
-                  "status": status}
-        path = write_history(run.out / rec.file_name, rec.columns, rec.rows, header)
+        path = write_history(run.out / rec.file_name, rec.columns, rec.rows, self.header(status))
         self.paths["history"] = path
         return path
 
+    def _ended_badly(self, status: str, exc) -> None:
+        from ..io.space import is_disk_full
+
+        if self.run is None:
+            return
+        if is_disk_full(exc):  # no room for a second copy: the appended rows stay, with a last line
+            try:
+                if self.file is not None:
+                    text = str(exc).replace("\n", " ")
+                    self.file.write(f"# status: {status}: {text}\n")
+                    self.file.flush()
+            except OSError:
+                pass
+            self._close_file()
+            return
+        self.write(status)
+
     def failed(self, run, exc) -> None:
-        self.write("failed")
+        self._ended_badly("failed", exc)
 
     def interrupted(self, run, exc) -> None:
-        self.write("interrupted")
+        self._ended_badly("interrupted", exc)
 
     def finish(self, run, end: RunEnd) -> None:
         self.write(end.status)
         self.notes = list(self.recorder.notes())
+
+    def close(self) -> None:
+        self._close_file()
 
 
 class HistoryFigure(Tracker):
