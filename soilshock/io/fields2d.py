@@ -56,6 +56,24 @@ def write_fields2d(sim, path: str | Path, attrs: dict | None = None) -> tuple[Pa
     path.parent.mkdir(parents=True, exist_ok=True)
     fields = cell_fields(sim)
     nx, ny = sim.shape
+    # written under temporary names and renamed when whole: a run killed while writing leaves no
+    # half-written fields file (the temporaries go at the next start)
+    tmp_h5 = path.with_name(f".{path.name}.tmp")
+    try:
+        _write_h5(sim, tmp_h5, fields, attrs)
+        xmf = path.with_suffix(".xmf")
+        tmp_xmf = xmf.with_name(f".{xmf.name}.tmp")
+        _write_xmf(sim, tmp_xmf, path.name, fields)
+        tmp_h5.replace(path)
+        tmp_xmf.replace(xmf)
+    finally:
+        for t in (tmp_h5, path.with_name(f".{path.with_suffix('.xmf').name}.tmp")):
+            if t.exists():
+                t.unlink()
+    return path, xmf
+
+
+def _write_h5(sim, path: Path, fields: dict, attrs: dict | None) -> None:
     with h5py.File(path, "w") as h:
         h.attrs["format"] = FORMAT
         h.attrs["geometry"] = sim.geometry
@@ -71,8 +89,10 @@ def write_fields2d(sim, path: str | Path, attrs: dict | None = None) -> tuple[Pa
         for name, arr in fields.items():
             d = h.create_dataset(f"cells/{name}", data=np.ascontiguousarray(arr))
             d.attrs["unit"], d.attrs["description"] = FIELDS[name]
-    xmf = path.with_suffix(".xmf")
-    h5 = path.name
+
+
+def _write_xmf(sim, xmf: Path, h5: str, fields: dict) -> None:
+    nx, ny = sim.shape
 
     def item(dataset: str, dims: str, arr: np.ndarray) -> str:
         number = "Int" if arr.dtype.kind == "i" else "Float"
@@ -99,4 +119,3 @@ def write_fields2d(sim, path: str | Path, attrs: dict | None = None) -> tuple[Pa
   </Domain>
 </Xdmf>
 """)
-    return path, xmf

@@ -23,8 +23,8 @@ One :class:`GaugeRecorder` writes one CSV for all gauges (``gauges.csv``)::
     t,step,A.rho,A.u,A.p,A.s,A.sigma,B.x,B.rho,B.u,B.p,B.s,B.sigma
 
 A row every ``output.gauge_every`` steps (step 0 included), appended and
-flushed as the run goes (at least every ``FLUSH_INTERVAL`` seconds and at
-every checkpoint), so a killed run keeps its rows; a restart cuts the file
+flushed as the run goes (each row as it is written; the free space of the disk
+is checked every ``FLUSH_INTERVAL`` seconds), so a killed run keeps its rows; a restart cuts the file
 at the length the checkpoint recorded and appends, bit for bit.  Numbers are
 written with ``repr`` (shortest round-trip form), so a value read back is
 the float that was computed.  A gauge outside the domain (a free surface
@@ -55,7 +55,7 @@ GAUGE_QUANTITIES = {"rho": "kg/m^3", "u": "m/s", "p": "Pa", "s": "Pa", "sigma": 
 GAUGE2D_QUANTITIES = {"rho": "kg/m^3", "u_x": "m/s", "u_y": "m/s", "p": "Pa", "sigma_xx": "Pa",
                       "sigma_yy": "Pa", "sigma_xy": "Pa"}
 
-#: seconds of wall time between two flushes of the CSV to the operating system
+#: seconds of wall time between two checks of the free space while rows are appended
 FLUSH_INTERVAL = 2.0
 
 

@@ -58,6 +58,9 @@ def simulation_1d(case: "Case", blocks: list, geometry: str):
 # --------------------------------------------------------------------------
 from .size import BYTES_PER_CELL, available_memory, size_errors  # noqa: E402,F401  (re-exported)
 
+__all__ += ["BYTES_PER_CELL", "available_memory", "size_errors", "RATE", "LONG_RUN", "estimate", "cost_note",
+            "state_speed", "end_errors", "auto_motion", "motion_errors", "moving_faces", "state_motion"]
+
 #: cell-updates per second of wall time this estimate assumes (measured 1.5e6 .. 9e6 in 1D and
 #: 0.8e6 .. 0.9e6 in 2D on one core)
 RATE = {1: 2e6, 2: 5e5}
@@ -205,7 +208,7 @@ def moving_faces(case, states: list[tuple[tuple, tuple[float, float] | None]], i
     that moves."""
     out = []
     for k in interfaces:
-        (key_a, a), (key_b, b) = states[k], states[k + 1]
+        (_, a), (key_b, b) = states[k], states[k + 1]
         if a is not None and b is not None and (_differ(a[0], b[0]) or _differ(a[1], b[1])):
             out.append((key_b, "an interface between materials across which the velocity or the stress jumps"))
     for side, (key, st) in (("left", states[0]), ("right", states[-1])):

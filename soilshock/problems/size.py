@@ -10,14 +10,14 @@ when a case is validated, so ``validate`` refuses what ``run`` would run out of 
 
 from __future__ import annotations
 
-import os
 
 __all__ = ["BYTES_PER_CELL", "available_memory", "size_errors"]
 
 #: bytes of memory per cell a run needs, with room for its outputs (measured: the arrays of a 1D
-#: Godunov run are 217 B per cell, the cross scheme's 136, a 2D run's 566; the peak while building
+#: Godunov run are 217 B per cell, the cross scheme's 136, a 2D run's 566 (613 on a small grid, its ghost
+#: layers included); the peak while building
 #: and writing a snapshot about 1.5 times that; tests/unit/test_inputs_refused.py checks them)
-BYTES_PER_CELL = {1: 600, 2: 1200}
+BYTES_PER_CELL = {1: 600, 2: 1500}
 
 
 def available_memory() -> int | None:

@@ -40,7 +40,7 @@ RUN_FILES = ("results.h5", "gauges.csv", "checkpoint.h5", "profiles.png", "run.l
              "forces.csv", "history.csv", "forces.png", "history.png", "forces_plot.png", "history_plot.png",
              "snapshots.png", "ground_shock.csv", "ground_shock.nc", "ground_shock.png")
 #: what a run killed while writing leaves behind (never part of a run's output)
-TEMPORARIES = (".checkpoint.h5.*.tmp", "*.csv.tmp", ".*.h5.tmp")
+TEMPORARIES = (".checkpoint.h5.*.tmp", "*.csv.tmp", ".*.h5.tmp", ".*.xmf.tmp")
 LOCK_NAME = ".soilshock.lock"
 PREVIOUS_NAME = ".previous-run"
 

@@ -604,8 +604,9 @@ class Gauges(Tracker):
     """gauges.csv (io/gauges.py): fixed gauges and tracers, a row every ``output.gauge_every`` steps.
 
     ``sampler``: :class:`soilshock.io.gauges.Sampler1D` or ``Sampler2D``.
-    Rows are appended as they come and flushed every FLUSH_INTERVAL seconds
-    of wall time, at every checkpoint and at the end.
+    Rows are appended as they come and flushed to the file at once (a killed
+    run keeps every row recorded); the free space of the disk is checked every
+    FLUSH_INTERVAL seconds of wall time.
     """
 
     name = "gauges"
@@ -665,16 +666,18 @@ class Gauges(Tracker):
         rec.advect(sim)
         if rec.due(sim.step):
             rec.record(sim)
-        now = time.monotonic()
-        if self.flush_cadence.due(sim.step, now):
-            self.flush()
-            self.flush_cadence.reset(now)
+            now = time.monotonic()
+            check = self.flush_cadence.due(sim.step, now)
+            self.flush(check_space=check)  # every row goes to the file at once: a kill keeps it
+            if check:
+                self.flush_cadence.reset(now)
 
-    def flush(self) -> int:
+    def flush(self, check_space: bool = True) -> int:
         from ..io.space import ensure_space, guard
 
         rec = self.recorder
-        ensure_space(rec.path.parent, rec.pending(), "the rows of gauges.csv")
+        if check_space:
+            ensure_space(rec.path.parent, rec.pending(), "the rows of gauges.csv")
         with guard(rec.path.parent, "gauges.csv"):
             return rec.flush()
 
@@ -702,8 +705,7 @@ class History(Tracker):
     column, in order), ``record(sim)`` (appends a row), ``header()`` (the
     problem's '#' items), ``notes()`` and ``plot(path, title)``.  Rows are
     appended to the file as they come (``# status: running`` at the top) and
-    flushed every FLUSH_INTERVAL seconds of wall time and at every
-    checkpoint, so a killed run keeps them; when the run ends, stops, fails
+    flushed at once, so a killed run keeps them; when the run ends, stops, fails
     or is interrupted the file is written again whole, atomically, with its
     status.  The rows are also kept in memory and in the checkpoints: a
     restart writes the file as it was at the checkpoint and appends.
@@ -758,16 +760,18 @@ class History(Tracker):
             append_rows(self.file, rec.rows, self.written, n)
             self.written = n
             now = time.monotonic()
-            if self.flush_cadence.due(sim.step, now):
-                self.flush()
+            check = self.flush_cadence.due(sim.step, now)
+            self.flush(check_space=check)  # every row goes to the file at once: a kill keeps it
+            if check:
                 self.flush_cadence.reset(now)
 
-    def flush(self) -> None:
+    def flush(self, check_space: bool = True) -> None:
         from ..io.space import ensure_space, guard
 
         if self.file is not None:
             out = self.run.out
-            ensure_space(out, 0, f"the rows of {self.recorder.file_name}")
+            if check_space:
+                ensure_space(out, 0, f"the rows of {self.recorder.file_name}")
             with guard(out, self.recorder.file_name):
                 self.file.flush()
 
