@@ -10,11 +10,13 @@ Pipeline::
 A run is one :class:`Run`: its case, output folder, simulation and
 trackers (:mod:`soilshock.runner.trackers`): the outputs its problem type
 declares (``ProblemType.outputs``), then :class:`~soilshock.runner.trackers.Progress`
-and :class:`~soilshock.runner.trackers.Checkpoints`.  A fresh run (:func:`run_case`)
-removes the files of its trackers, then starts each; a restart
-(:func:`restart`) rebuilds the simulation from the case stored in the
-checkpoint, restores every array and resumes each tracker from its state
-in the checkpoint's bookkeeping -- then both step through the same
+and :class:`~soilshock.runner.trackers.Checkpoints`.  Both lock the output
+folder first (:mod:`soilshock.runner.folder`: one run at a time).  A fresh run
+(:func:`run_case`) sets the files of the run there aside, starts each tracker,
+and only then lets the old files go; a restart (:func:`restart`) verifies the
+checkpoint, rebuilds the simulation from the case stored in it, restores every
+array, has every tracker verify the folder's files and then resumes each from
+its state in the checkpoint's bookkeeping -- then both step through the same
 :meth:`Run.execute` and end in the same :meth:`Run.finish`, so a restarted
 run is the uninterrupted one bit for bit.
 
@@ -23,8 +25,11 @@ end is reached when ``sim.t >= t_end (1 - 1e-14)``.  A run that goes bad
 raises :class:`~soilshock.solver.SimulationError` (naming the cell, the step
 and the time) after every tracker has recorded the failure (results.h5
 ``status = "failed"``, a 2D run's history and last fields), and an
-interruption (Ctrl-C, an exception from a callback) is recorded the same
-way as ``interrupted``; what was written before stays readable.
+interruption (Ctrl-C, SIGTERM, an exception from a callback) is recorded the
+same way as ``interrupted`` (a signal stops the run at the end of its step
+and writes a checkpoint: :class:`Interrupted`); a full disk stops it before
+the write that would not fit (:class:`~soilshock.io.space.DiskFullError`);
+what was written before stays readable.
 
 >>> from soilshock.problems.table1 import default_case
 >>> from soilshock.runner import run_case
@@ -161,8 +166,9 @@ class RunResult:
             return "\n".join(lines)
         compiling = (f"; compiling the kernels {self.compile_time:.3g} s (first run only), not counted"
                      if self.compile_time > 0.05 else "")
+        setup = max(self.setup_time - (self.compile_time - self.stepping_compile_time), 0.0)
         lines.append(f"  {state} t = {format_time(self.t)} (end {format_time(self.t_end)}), step {self.step}: "
-                     f"{self.steps} steps in {self.computing_time:.3g} s (set-up {self.setup_time:.3g} s{compiling}), "
+                     f"{self.steps} steps in {self.computing_time:.3g} s (set-up {setup:.3g} s{compiling}), "
                      f"{self.cell_updates_per_second:.3g} cell-updates/s")
         if self.errors:
             lines.append(f"  L1 error against the exact solution (mean |error| over the cells): "
@@ -302,8 +308,8 @@ class Run:
             folder.lock("run")
         folder.remove_temporaries()
         ensure_space(self.out, self.checkpoint_bytes(), "the start of the run")
-        folder.set_aside()
         try:
+            folder.set_aside()
             with guard(self.out, "the first outputs"):
                 for tr in self.trackers:
                     tr.start(self)
@@ -518,9 +524,11 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
     case
         A validated case (:func:`soilshock.io.case.load_case`).
     out_dir
-        Output folder (created); the files an earlier run of the same kind
-        wrote there (results.h5 or fields_*, gauges.csv, the history CSV,
-        checkpoint.h5, the figure) are replaced.
+        Output folder (created, and locked while the run goes: a second run
+        into it raises :class:`~soilshock.runner.folder.FolderInUse`).  The
+        files of the run there (any problem type's) are replaced once this
+        run has started: until then they are set aside, and put back if the
+        start fails.
     progress
         Show a tqdm progress bar (stderr).
     stop_after_steps
@@ -541,6 +549,13 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
         The run went bad (the message names the cell, the step and the time);
         what was written stays readable (results.h5 ``status = "failed"``; a
         2D run's history and the fields of its last state).
+    DiskFullError
+        The disk had no room for the next write (checked before it).
+    Interrupted
+        Ctrl-C or SIGTERM: stopped at the end of a step, a checkpoint written
+        (``.checkpoint``).
+    FolderInUse
+        Another run holds the folder.
     ValueError
         Input that passed validation but cannot be run.
     """
@@ -567,10 +582,14 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
             figure: bool = True, callbacks: Sequence[Callable] = ()) -> RunResult:
     """Continue the run of ``out_dir`` (or of its ``results.h5``) from its checkpoint.
 
-    The case is the one stored in the checkpoint; every array is restored, so
-    the result is bit-identical to an uninterrupted run.  Snapshots and gauge
-    rows written after the checkpoint are dropped, then written again.  A
-    complete run is left as it is.
+    The checkpoint is verified first (its checksums; that the folder's files
+    are of its run): :class:`~soilshock.io.checkpoint.CheckpointError` if it
+    is not what was written, with nothing in the folder touched.  The case is
+    the one stored in the checkpoint; every array is restored, so the result
+    is bit-identical to an uninterrupted run.  Snapshots and gauge rows
+    written after the checkpoint are dropped, then written again.  A complete
+    run is left as it is.  A disk without room for a checkpoint and a
+    snapshot refuses the restart before it writes (``DiskFullError``).
     """
     out = Path(out_dir)
     if out.suffix == ".h5" and out.is_file():

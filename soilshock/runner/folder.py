@@ -79,6 +79,7 @@ class RunFolder:
         self._fd: int | None = None
         self.previous = self.out / PREVIOUS_NAME
         self._moved: list[Path] = []
+        self._aside = False
 
     # ---- the lock ----
     @property
@@ -152,28 +153,31 @@ class RunFolder:
         """Move the files of the run in the folder to ``.previous-run/`` (call with the lock held)."""
         if self.previous.exists():  # left by a start that was killed: the files there are an older run's
             shutil.rmtree(self.previous, ignore_errors=True)
+        self._aside = False
         files = self.files()
-        if not files:
-            return []
-        self.previous.mkdir()
-        for p in files:
-            p.replace(self.previous / p.name)
-            self._moved.append(p)
+        if files:
+            self.previous.mkdir()
+            for p in files:
+                p.replace(self.previous / p.name)
+                self._moved.append(p)
+        self._aside = True   # every old file is set aside: what matches the patterns now is the new run's
         return list(self._moved)
 
     def restore(self) -> None:
         """The start failed: remove what it wrote and put the set-aside files back."""
-        for p in self.files():
-            try:
-                p.unlink()
-            except OSError:
-                pass
+        if getattr(self, "_aside", False):  # (if setting aside was itself cut short, nothing new was written)
+            for p in self.files():
+                try:
+                    p.unlink()
+                except OSError:
+                    pass
         for p in self._moved:
             try:
                 (self.previous / p.name).replace(p)
             except OSError:
                 pass
         self._moved = []
+        self._aside = False
         shutil.rmtree(self.previous, ignore_errors=True)
 
     def discard(self) -> None:

@@ -550,3 +550,23 @@ def test_a_folder_holds_one_run(whole1d, tmp_path, capsys):
     # and back: the 1D run leaves no fields files
     assert main(["run", "--out", str(out), "--quiet", "--set", "solver.cells=40"]) == 0
     assert not list(out.glob("fields_*")) and not (out / "history.csv").exists()
+
+
+def test_setting_the_old_run_aside_cut_short_puts_it_back(whole1d, tmp_path, monkeypatch):
+    """An interrupt while the old files are moved aside: the ones moved go back, none is deleted."""
+    out = _copy(whole1d[0], tmp_path / "run")
+    before = _files(out)
+    real, moved = Path.replace, {"n": 0}
+
+    def replace(self, target):
+        if ".previous-run" in str(target):
+            moved["n"] += 1
+            if moved["n"] == 2:
+                raise KeyboardInterrupt
+        return real(self, target)
+
+    monkeypatch.setattr(Path, "replace", replace)
+    with pytest.raises(KeyboardInterrupt):
+        run_case(load_case(TABLE1, RUN1D), out, progress=False)
+    monkeypatch.setattr(Path, "replace", real)
+    assert _files(out) == before and not (out / ".previous-run").exists()

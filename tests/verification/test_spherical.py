@@ -79,8 +79,10 @@ def test_blake_pressurised_cavity():
 
 
 def _sand_case(overrides=()):
+    # (the example's gauges at 1.5 and 2 m lie beyond this 1 m domain: a gauge outside the grid is refused)
     return load_case(SAND_SPHERE, ["problem.time=0.1ms", "problem.layers.0.cells=8",
-                                   "problem.layers.1.cells=120", "problem.layers.1.outer=1.0", *overrides])
+                                   "problem.layers.1.cells=120", "problem.layers.1.outer=1.0", "output.gauges=[]",
+                                   *overrides])
 
 
 def test_explosion_conserves_mass_to_round_off():
