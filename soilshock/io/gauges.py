@@ -23,8 +23,8 @@ One :class:`GaugeRecorder` writes one CSV for all gauges (``gauges.csv``)::
     t,step,A.rho,A.u,A.p,A.s,A.sigma,B.x,B.rho,B.u,B.p,B.s,B.sigma
 
 A row every ``output.gauge_every`` steps (step 0 included), appended and
-flushed as the run goes (at least every ``FLUSH_INTERVAL`` seconds and at
-every checkpoint), so a killed run keeps its rows; a restart cuts the file
+flushed as the run goes (each row as it is written; the free space of the disk
+is checked every ``FLUSH_INTERVAL`` seconds), so a killed run keeps its rows; a restart cuts the file
 at the length the checkpoint recorded and appends, bit for bit.  Numbers are
 written with ``repr`` (shortest round-trip form), so a value read back is
 the float that was computed.  A gauge outside the domain (a free surface
@@ -55,7 +55,7 @@ GAUGE_QUANTITIES = {"rho": "kg/m^3", "u": "m/s", "p": "Pa", "s": "Pa", "sigma": 
 GAUGE2D_QUANTITIES = {"rho": "kg/m^3", "u_x": "m/s", "u_y": "m/s", "p": "Pa", "sigma_xx": "Pa",
                       "sigma_yy": "Pa", "sigma_xy": "Pa"}
 
-#: seconds of wall time between two flushes of the CSV to the operating system
+#: seconds of wall time between two checks of the free space while rows are appended
 FLUSH_INTERVAL = 2.0
 
 
@@ -311,6 +311,12 @@ class GaugeRecorder:
             [[float(v) for v in p] for p in self.positions]
         return {"positions": positions, "t_last": self.t_last, "rows": self.rows, "offset": self.flush()}
 
+    def pending(self) -> int:
+        """About the bytes not flushed yet (what a flush will write)."""
+        if self._file is None:
+            return 0
+        return 64 * 1024  # the text layer's buffer holds at most about this much
+
     def flush(self) -> int:
         """Flush to the OS; returns the file's length in bytes."""
         if self._file is None:
@@ -359,6 +365,8 @@ def read_gauges_csv(path: str | Path) -> dict[str, np.ndarray]:
     path = Path(path)
     with open(path, encoding="utf-8") as f:
         lines = [line for line in f if not line.startswith("#")]
+    if len(lines) > 1 and not lines[-1].endswith("\n"):
+        lines = lines[:-1]  # a row cut short by a kill or a full disk
     header = lines[0].strip().split(",") if lines else []
     data = np.loadtxt(lines[1:], delimiter=",", ndmin=2, comments=None) if len(lines) > 1 else np.zeros((0, 0))
     if data.size == 0:
