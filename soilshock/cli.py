@@ -178,7 +178,7 @@ def cmd_run(args) -> int:
     case = _load_run_case(args.case, args.set)
     stop = _positive_int("--stop-after", args.stop_after)
     return _simulate(args, run_case, case=case, out_dir=Path(args.out), progress=logs.progress_wanted(args.quiet),
-                     stop_after_steps=stop)
+                     stop_after_steps=stop, **_mpi(args))
 
 
 def cmd_restart(args) -> int:
@@ -187,7 +187,12 @@ def cmd_restart(args) -> int:
     _threads(args)
     stop = _positive_int("--stop-after", args.stop_after)
     return _simulate(args, restart, out_dir=Path(args.output), progress=logs.progress_wanted(args.quiet),
-                     stop_after_steps=stop)
+                     stop_after_steps=stop, **_mpi(args))
+
+
+def _mpi(args) -> dict:
+    """Under mpiexec (rank 0): the controller's hook that cuts the simulation into tiles (soilshock/parallel)."""
+    return {"wrap_simulation": args.mpi.wrap} if getattr(args, "mpi", None) is not None else {}
 
 
 def _results(path: str) -> Path:
@@ -397,6 +402,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(continue with `soilshock restart`)")
     r.add_argument("--threads", metavar="N", help="threads of a 2D run's face passes and corrector (default: "
                    "solver.threads, else every core); the results are the same for any number")
+    r.add_argument("--tiles", metavar="TXxTY", help="under mpiexec: the tiles of a 2D grid, along x times along "
+                   "y (default: chosen for the ranks; a slide line takes whole rows, 1xN)")
     add_set(r)
     r.set_defaults(func=cmd_run)
 
@@ -405,6 +412,8 @@ def build_parser() -> argparse.ArgumentParser:
     rs.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     rs.add_argument("--stop-after", metavar="N", help="stop after N more steps and write a checkpoint")
     rs.add_argument("--threads", metavar="N", help="threads of a 2D run (as for run)")
+    rs.add_argument("--tiles", metavar="TXxTY", help="under mpiexec: the tiles (as for run; any number of ranks "
+                    "restarts any checkpoint)")
     rs.set_defaults(func=cmd_restart)
 
     e = sub.add_parser("export", help="write a snapshot as columns x,rho,u,p,s,sigma (SI)")
@@ -498,6 +507,27 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(_join_values(logs.hoist_log_level(argv)))
+    args.mpi = None
+    if args.command in ("run", "restart"):  # under mpiexec: rank 0 runs the command, the others its tiles
+        from . import parallel
+
+        try:
+            args.mpi = parallel.session(args.tiles)
+        except ImportError as exc:
+            print(f"soilshock {args.command}: error: {exc}", file=sys.stderr)
+            return EXIT_INPUT
+        if args.mpi is not None and args.mpi.worker:
+            return args.mpi.serve()
+    status = EXIT_FAILED
+    try:
+        status = _main(args, argv)
+        return status
+    finally:
+        if args.mpi is not None:
+            args.mpi.release(status)
+
+
+def _main(args, argv: list[str]) -> int:
     try:
         logs.configure(args.log_level)
         with logs.for_command(args, argv):

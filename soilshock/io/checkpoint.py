@@ -77,6 +77,12 @@ def simulation_arrays(sim) -> dict[str, np.ndarray]:
     return {k: v for k, v in vars(sim).items() if isinstance(v, np.ndarray)}
 
 
+def simulation_kind(sim) -> str:
+    """The kind of simulation a checkpoint records: its class, or the one it stands for (``checkpoint_kind``:
+    a distributed 2D run writes the global Simulation2D's fields)."""
+    return getattr(sim, "checkpoint_kind", None) or type(sim).__name__
+
+
 def _fsync_dir(folder: Path) -> None:
     try:
         fd = os.open(folder, os.O_RDONLY)
@@ -110,7 +116,7 @@ def write_checkpoint(path: str | Path, sim, *, case_text: str, bookkeeping: Mapp
             f.attrs["format_version"] = FORMAT_VERSION
             f.attrs["soilshock_version"] = version
             f.attrs["written"] = now_iso()
-            f.attrs["simulation"] = type(sim).__name__
+            f.attrs["simulation"] = simulation_kind(sim)
             f.attrs["t"] = float(sim.t)
             f.attrs["step"] = int(sim.step)
             f.attrs["dt_first"] = math.nan if sim.dt_first is None else float(sim.dt_first)
@@ -174,8 +180,8 @@ def restore_simulation(sim, ckpt: Checkpoint) -> None:
     checkpoint is of another grid, other materials or other boundaries),
     derived fields recomputed by ``sim.refresh()``.
     """
-    if ckpt.attrs.get("simulation") not in (None, type(sim).__name__):
-        raise CheckpointError(f"checkpoint of a {ckpt.attrs['simulation']}, not a {type(sim).__name__}")
+    if ckpt.attrs.get("simulation") not in (None, simulation_kind(sim)):
+        raise CheckpointError(f"checkpoint of a {ckpt.attrs['simulation']}, not a {simulation_kind(sim)}")
     if getattr(sim, "FIELDS", ()):
         _restore_declared(sim, ckpt)
         return

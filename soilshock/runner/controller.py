@@ -345,7 +345,8 @@ class Run:
 # the API
 # --------------------------------------------------------------------------
 def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
-             figure: bool = True, simulation=None, callbacks: Sequence[Callable] = ()) -> RunResult:
+             figure: bool = True, simulation=None, callbacks: Sequence[Callable] = (),
+             wrap_simulation: Callable | None = None) -> RunResult:
     """Run a case from its start, writing its outputs into ``out_dir`` (any problem type, 1D or 2D).
 
     Parameters
@@ -369,6 +370,9 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
         the one its problem type builds.
     callbacks
         Functions ``f(sim)`` called after every step, after the outputs.
+    wrap_simulation
+        ``f(sim, case)`` -> the simulation to run instead of the built one
+        (an MPI run's rank 0: the distributed simulation, soilshock/parallel).
 
     Raises
     ------
@@ -382,6 +386,8 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
     out = Path(out_dir)
     t0 = time.perf_counter()
     sim = problem_type(case).build(case) if simulation is None else simulation
+    if wrap_simulation is not None:
+        sim = wrap_simulation(sim, case)
     if sim.step != 0 or sim.t != 0:
         raise ValueError("run_case needs a simulation at its start (t = 0, step 0); continue with restart()")
     run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
@@ -392,13 +398,15 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
 
 
 def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
-            figure: bool = True, callbacks: Sequence[Callable] = ()) -> RunResult:
+            figure: bool = True, callbacks: Sequence[Callable] = (),
+            wrap_simulation: Callable | None = None) -> RunResult:
     """Continue the run of ``out_dir`` (or of its ``results.h5``) from its checkpoint.
 
     The case is the one stored in the checkpoint; every array is restored, so
     the result is bit-identical to an uninterrupted run.  Snapshots and gauge
     rows written after the checkpoint are dropped, then written again.  A
-    complete run is left as it is.
+    complete run is left as it is.  ``wrap_simulation`` as for :func:`run_case` (the restored simulation:
+    a checkpoint holds the global arrays, so it restarts on any number of ranks).
     """
     out = Path(out_dir)
     if out.suffix == ".h5" and out.is_file():
@@ -408,6 +416,8 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
     case = load_case(ckpt.case_dict)
     sim = problem_type(case).build(case)
     restore_simulation(sim, ckpt)
+    if wrap_simulation is not None and not ckpt.complete:
+        sim = wrap_simulation(sim, case)
     run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
     if ckpt.complete:
         note = f"the run was already complete (t = {sim.t!r} s, step {sim.step}); nothing done"

@@ -226,14 +226,7 @@ class Simulation2D(DeclaredFields, StepLoop):
                              FI=np.zeros((nx + 1 + 2 * NG, ny + 2 * NG, D.NF)),
                              CJ=ghosted(CJ, FACE_NONE), SJ=ghosted(SJ), VJ=ghosted(VJ, -1),
                              FJ=np.zeros((nx + 2 * NG, ny + 1 + 2 * NG, D.NF)))
-        self.work = D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(3, dtype=np.int64),
-                           cover=np.zeros((3, nx + 2 * NG)), frec=np.zeros((1, 1, D.NF)),
-                           cnt=np.zeros_like(self.nodes_data.X), cnty=np.zeros_like(self.nodes_data.X),
-                           flips=np.array(D.MIRROR_FLIPS, dtype=np.int64),
-                           rows=np.zeros(nx + 1 + 2 * NG, dtype=np.int64),
-                           rows_j=np.full(nx + 1 + 2 * NG, -1, dtype=np.int64),
-                           rows_scratch=np.zeros((nx + 1 + 2 * NG, 4, Q.NOUT)),
-                           rows_dt=np.zeros(nx + 2 * NG))
+        self.work = self._make_work(nx)
         self.X, self.Y, self.VX, self.VY = (interior(a) for a in self.nodes_data)
         self.mid, self.W, self.cons, self.aux = (interior(a) for a in self.cell_data)
         self.CI, self.SI, self.VI, self.FI, self.CJ, self.SJ, self.VJ, self.FJ = (interior(a) for a in self.faces)
@@ -243,6 +236,17 @@ class Simulation2D(DeclaredFields, StepLoop):
         self.dt_first: float | None = None
         conservative_from_primitive(self.nu, self.nodes_data, self.cell_data)
         self.refresh()
+
+    def _make_work(self, nx: int) -> D.Work:
+        """The work arrays of the kernels for a grid of nx columns (nodes_data set already)."""
+        return D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(3, dtype=np.int64),
+                      cover=np.zeros((3, nx + 2 * NG)), frec=np.zeros((1, 1, D.NF)),
+                      cnt=np.zeros_like(self.nodes_data.X), cnty=np.zeros_like(self.nodes_data.X),
+                      flips=np.array(D.MIRROR_FLIPS, dtype=np.int64),
+                      rows=np.zeros(nx + 1 + 2 * NG, dtype=np.int64),
+                      rows_j=np.full(nx + 1 + 2 * NG, -1, dtype=np.int64),
+                      rows_scratch=np.zeros((nx + 1 + 2 * NG, 4, Q.NOUT)),
+                      rows_dt=np.zeros(nx + 2 * NG))
 
     def _use_threads(self) -> None:
         """The threads of the parallel passes (core/threads.py: --threads, ``threads``, or all cores)."""
@@ -283,8 +287,9 @@ class Simulation2D(DeclaredFields, StepLoop):
             self.Y[:, js + 1] = np.interp(self.X[:, js + 1], self.X[:, js], self.Y[:, js])
         if self.motion == "surfaces" and self.node_velocity is None:
             # (the decays on the current grid: a step of length 1 at rest)
-            if not surface_node_velocities(self._params(1.0), self.mats, self.nodes_data, self.cell_data,
-                                           self.faces, self.work):
+            ok = surface_node_velocities(self._params(1.0), self.mats, self.nodes_data, self.cell_data,
+                                         self.faces, self.work)
+            if not self._motion_done(ok):
                 raise SimulationError(f"a surface decay failed at step {self.step + 1}, t = {self.t:.6g} s",
                                       step=self.step + 1, time=self.t, index=-1)
         self._use_threads()
@@ -292,11 +297,21 @@ class Simulation2D(DeclaredFields, StepLoop):
                                 self.work)
         self.t += dt
         self.step += 1
+        status, i, j = self._step_done(status)
         if status != 0:
-            i, j = int(self.work.diag[1]), int(self.work.diag[2])
             what = "face" if status in FACE_CODES else "cell"
             raise SimulationError(status_message(status, f"{what} ({i}, {j})", self.step, self.t), step=self.step,
                                   time=self.t, index=i)
+
+    def _motion_done(self, ok: bool) -> bool:
+        """After the node velocities of motion "surfaces": did every decay succeed? (A tile of an MPI run
+        completes its nodes from its neighbours here: soilshock/parallel.)"""
+        return bool(ok)
+
+    def _step_done(self, status: int) -> tuple[int, int, int]:
+        """After the step kernel: its status and the interior indices of the offending cell or face (a
+        tile of an MPI run agrees on them with the other tiles here: soilshock/parallel)."""
+        return int(status), int(self.work.diag[1]), int(self.work.diag[2])
 
     def collapse_error(self, dt: float) -> SimulationError:
         """The error for a collapsing step: names the smallest material cell (a folding grid shows there)."""

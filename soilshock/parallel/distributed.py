@@ -1,0 +1,408 @@
+"""The distributed 2D simulation: rank 0 drives, every rank steps its tile.
+
+``mpiexec -n N soilshock run CASE``: rank 0 runs the command as in a serial
+run -- the case, the controller, every tracker and every file -- on a
+:class:`DistributedSimulation2D`, which *is* the global Simulation2D (the
+same attributes, constants and methods) except that
+
+* ``stable_dt()`` and ``advance(dt)`` are commands that every rank carries
+  out on its tile (tile.py: halo exchange, one allreduce(MIN) for the step,
+  the node motion across tiles, the agreed status);
+* its state arrays (``X, Y, VX, VY, W, cons, aux, FI, FJ``) are gathered
+  from their owners when read (:class:`Gathered`): a small array (up to
+  FULL_GATHER values) whole, once per step, a large one in the box of the
+  rows and columns asked for; written (a restore, ``sim.W[...] = ...``) they
+  are sent back to every tile.
+
+The other ranks do nothing but serve rank 0's commands (:func:`serve`): they
+read no case and write no file.  Outputs are the serial run's files, written
+by rank 0 from the gathered arrays; checkpoints hold the global arrays (and
+restart on any number of ranks).  Every collective is started by rank 0, so
+the ranks cannot disagree on what comes next: no deadlock by construction.
+A rank whose command raises anything but the agreed SimulationError prints
+the traceback and aborts the whole job (MPI_Abort): the others never wait.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import time
+import traceback
+
+import numpy as np
+
+from ..errors import SimulationError
+from ..solver.godunov2d.simulation import Simulation2D
+from .tile import TileSimulation2D, tile_parts
+from .tiling import Tiling, make_tiling
+
+# commands (the first value of the header every rank receives)
+STOP, SETUP, DT, ADVANCE, GATHER, SCATTER, REFRESH, PRIMITIVE = range(8)
+TAG_SETUP = 21
+TAG_GATHER = 22
+TAG_SCATTER = 23
+
+#: arrays of at most this many values are gathered whole (once per step) whatever part is read
+FULL_GATHER = 1 << 21
+
+#: the state arrays and the kind of index range each has (tiling.owned_of)
+STATE_KINDS = {"X": "nodes", "Y": "nodes", "VX": "nodes", "VY": "nodes", "W": "cells", "cons": "cells",
+               "aux": "cells", "FI": "iface", "FJ": "jface"}
+
+
+def _abort(comm, where: str) -> None:  # pragma: no cover - the job ends here
+    sys.stderr.write(f"soilshock (MPI rank {comm.Get_rank()} of {comm.Get_size()}): {where} failed; "
+                     f"aborting every rank\n{traceback.format_exc()}")
+    sys.stderr.flush()
+    comm.Abort(1)
+
+
+class Node:
+    """The part every rank plays in a command (rank 0 in its own call, the others in :func:`serve`)."""
+
+    def __init__(self, comm):
+        self.comm = comm
+        self.rank = comm.Get_rank()
+        self.tile: TileSimulation2D | None = None
+        self.tiling: Tiling | None = None
+        self.error: SimulationError | None = None
+
+    def setup(self, parts: dict, tiling: Tiling, threads: int | None) -> None:
+        from ..solver.core.threads import set_override
+
+        set_override(threads)
+        self.tiling = tiling
+        self.tile = TileSimulation2D.from_parts(parts, self.comm, tiling, self.rank)
+
+    def run(self, code: int, args: tuple, payload):
+        tile = self.tile
+        if code == DT:
+            return tile.global_dt()
+        if code == ADVANCE:
+            t, dt = args
+            tile.t = t
+            self.error = None
+            try:
+                tile.advance(dt)
+            except SimulationError as exc:  # agreed by every tile (tile.py): each raises the same
+                self.error = exc
+            return None
+        if code == GATHER:
+            return self._gather(*payload)
+        if code == SCATTER:
+            return self._scatter(*payload)
+        if code == REFRESH:
+            tile.refresh()
+            return None
+        if code == PRIMITIVE:
+            tile.from_primitive()
+            return None
+        raise ValueError(f"unknown command {code}")
+
+    def _local(self, name, kind, region):
+        i0, i1, j0, j1 = region
+        bi, _, bj, _ = self.tiling.box(self.rank)
+        return getattr(self.tile, name)[i0 - bi:i1 - bi, j0 - bj:j1 - bj]
+
+    def _gather(self, name, kind, box, store=None):
+        t = self.tiling
+        reqs = []
+        for r in range(t.size):
+            o = t.owned_of(r, kind)
+            reg = (max(o[0], box[0]), min(o[1], box[1]), max(o[2], box[2]), min(o[3], box[3]))
+            if reg[0] >= reg[1] or reg[2] >= reg[3]:
+                continue
+            if r == self.rank and self.rank == 0:
+                store[reg[0]:reg[1], reg[2]:reg[3]] = self._local(name, kind, reg)
+            elif r == self.rank:
+                self.comm.Send(np.ascontiguousarray(self._local(name, kind, reg)), dest=0, tag=TAG_GATHER)
+            elif self.rank == 0:
+                dst = store[reg[0]:reg[1], reg[2]:reg[3]]
+                buf = np.empty(dst.shape, dtype=dst.dtype)
+                self.comm.Recv(buf, source=r, tag=TAG_GATHER)
+                dst[...] = buf
+        return None
+
+    def _scatter(self, name, kind, store=None):
+        t = self.tiling
+        mine = getattr(self.tile, name)
+        if self.rank == 0:
+            for r in range(t.size):
+                b = t.box_of(r, kind)
+                block = np.ascontiguousarray(store[b[0]:b[1], b[2]:b[3]])
+                if r == 0:
+                    mine[...] = block
+                else:
+                    self.comm.Send(block, dest=r, tag=TAG_SCATTER)
+        else:
+            buf = np.empty(mine.shape, dtype=mine.dtype)
+            self.comm.Recv(buf, source=0, tag=TAG_SCATTER)
+            mine[...] = buf
+        return None
+
+
+def _wait_header(comm, header: np.ndarray) -> None:
+    """Receive rank 0's next command header, sleeping while nothing comes (no core spins while rank 0
+    writes outputs)."""
+    req = comm.Ibcast(header, root=0)
+    pause = 0.0
+    while not req.Test():
+        if pause:
+            time.sleep(pause)
+        pause = min(2e-3, pause * 2 if pause else 2e-5)
+
+
+def serve(comm=None) -> int:
+    """The loop of a rank > 0: build its tile, carry out rank 0's commands until it says stop.
+
+    Returns rank 0's exit status (as the rank's own).
+    """
+    if comm is None:
+        from mpi4py import MPI
+
+        comm = MPI.COMM_WORLD
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is rank 0's: it writes the outputs, then says stop
+    node = Node(comm)
+    header = np.zeros(4)
+    while True:
+        _wait_header(comm, header)
+        code = int(header[0])
+        try:
+            if code == STOP:
+                return int(header[1])
+            if code == SETUP:
+                parts, tiling, threads = comm.recv(source=0, tag=TAG_SETUP)
+                node.setup(parts, tiling, threads)
+                continue
+            payload = comm.bcast(None, root=0) if code in (GATHER, SCATTER) else None
+            node.run(code, (float(header[1]), float(header[2])), payload)
+        except Exception:  # pragma: no cover - a bug or a broken machine: never leave rank 0 waiting
+            _abort(comm, f"command {code}")
+
+
+class Leader:
+    """Rank 0's side of the commands: the header to every rank, then its own part."""
+
+    def __init__(self, comm):
+        self.comm = comm
+        self.node = Node(comm)
+        self.stopped = False
+
+    def _header(self, code: int, a: float = 0.0, b: float = 0.0) -> None:
+        h = np.array([code, a, b, 0.0])
+        self.comm.Ibcast(h, root=0).Wait()
+
+    def setup(self, g: Simulation2D, tiling: Tiling, threads: int | None) -> None:
+        self._header(SETUP)
+        for r in range(1, tiling.size):
+            self.comm.send((tile_parts(g, tiling, r), tiling, threads), dest=r, tag=TAG_SETUP)
+        self.node.setup(tile_parts(g, tiling, 0), tiling, threads)
+
+    def call(self, code: int, a: float = 0.0, b: float = 0.0, payload=None, store=None):
+        try:
+            self._header(code, a, b)
+            if code in (GATHER, SCATTER):
+                self.comm.bcast(payload, root=0)
+                return self.node._gather(*payload, store=store) if code == GATHER else \
+                    self.node._scatter(*payload, store=store)
+            return self.node.run(code, (a, b), payload)
+        except Exception:  # pragma: no cover
+            _abort(self.comm, f"command {code}")
+
+    def stop(self, status: int = 0) -> None:
+        if not self.stopped:
+            self.stopped = True
+            self._header(STOP, float(status))
+
+
+class Gathered(np.lib.mixins.NDArrayOperatorsMixin):
+    """A state array of the distributed simulation: numpy-like, its values gathered when read.
+
+    Indexing returns a view of rank 0's global array (gathered for the rows and
+    columns asked for), as indexing the serial array does; numpy functions and
+    operators see the whole array.
+    """
+
+    __slots__ = ("_sim", "_name")
+
+    def __init__(self, sim: "DistributedSimulation2D", name: str):
+        self._sim = sim
+        self._name = name
+
+    @property
+    def _store(self) -> np.ndarray:
+        return self._sim.__dict__[self._name]
+
+    @property
+    def shape(self):
+        return self._store.shape
+
+    @property
+    def dtype(self):
+        return self._store.dtype
+
+    @property
+    def ndim(self):
+        return self._store.ndim
+
+    @property
+    def size(self):
+        return self._store.size
+
+    def __len__(self):
+        return len(self._store)
+
+    def __array__(self, dtype=None, copy=None):
+        a = self._sim._fetch(self._name, None)
+        if copy:
+            return np.array(a, dtype=dtype, copy=True)
+        return a if dtype is None else a.astype(dtype)
+
+    def __getitem__(self, key):
+        return self._sim._fetch(self._name, key)[key]
+
+    def __setitem__(self, key, value):
+        self._sim._assign(self._name, key, value)
+
+    def __iter__(self):
+        return iter(np.asarray(self))
+
+    def __array_ufunc__(self, ufunc, method, *inputs, **kwargs):
+        inputs = tuple(np.asarray(x) if isinstance(x, Gathered) else x for x in inputs)
+        if "out" in kwargs:
+            kwargs["out"] = tuple(np.asarray(x) if isinstance(x, Gathered) else x for x in kwargs["out"])
+        return getattr(ufunc, method)(*inputs, **kwargs)
+
+    def __getattr__(self, attr):  # .sum(), .copy(), .max(), .astype(), ... of the whole array
+        if attr.startswith("_"):
+            raise AttributeError(attr)
+        return getattr(np.asarray(self), attr)
+
+    def __repr__(self) -> str:
+        return f"Gathered({self._name}, shape {self.shape})"
+
+
+def _box(key, shape) -> tuple[int, int, int, int] | None:
+    """The rows and columns (i0, i1, j0, j1) a basic index reads; None: another kind of index (whole)."""
+    if not isinstance(key, tuple):
+        key = (key,)
+    out = []
+    for axis in range(2):
+        k = key[axis] if axis < len(key) else slice(None)
+        n = shape[axis]
+        if isinstance(k, (int, np.integer)) and not isinstance(k, bool):
+            k = int(k) + (n if k < 0 else 0)
+            if not 0 <= k < n:
+                return None
+            out += [k, k + 1]
+        elif isinstance(k, slice):
+            r = range(*k.indices(n))
+            if len(r) == 0:
+                out += [0, 0]
+            else:
+                out += [min(r[0], r[-1]), max(r[0], r[-1]) + 1]
+        else:
+            return None
+    return tuple(out)
+
+
+def _state_property(name: str):
+    def get(self):
+        return Gathered(self, name)
+    return property(get, doc=f"{name}: gathered from the tiles when read")
+
+
+class DistributedSimulation2D(Simulation2D):
+    """Rank 0's view of a 2D run whose tiles are stepped on every rank (see the module docstring)."""
+
+    X, Y, VX, VY = (_state_property(n) for n in ("X", "Y", "VX", "VY"))
+    W, cons, aux = (_state_property(n) for n in ("W", "cons", "aux"))
+    FI, FJ = _state_property("FI"), _state_property("FJ")
+
+    #: a checkpoint holds the global simulation's fields: it restores into a serial run or a distributed one
+    checkpoint_kind = "Simulation2D"
+
+    @classmethod
+    def of(cls, g: Simulation2D, leader: Leader, tiling: Tiling) -> "DistributedSimulation2D":
+        self = object.__new__(cls)
+        self.__dict__.update(g.__dict__)
+        self.leader = leader
+        self.tiling = tiling
+        self._stamp = 0
+        self._fresh: dict[str, int] = {n: 0 for n in STATE_KINDS}   # the global arrays hold step 0
+        return self
+
+    def __repr__(self) -> str:
+        return f"DistributedSimulation2D({self.tiling.describe()}, t = {self.t!r} s, step {self.step})"
+
+    # ---- the arrays
+    def _fetch(self, name: str, key) -> np.ndarray:
+        store = self.__dict__[name]
+        if self._fresh.get(name) == self._stamp:
+            return store
+        box = None if key is None or store.size <= FULL_GATHER else _box(key, store.shape)
+        if box is None:
+            box = (0, store.shape[0], 0, store.shape[1])
+        self.leader.call(GATHER, payload=(name, STATE_KINDS[name], box), store=store)
+        if box == (0, store.shape[0], 0, store.shape[1]):
+            self._fresh[name] = self._stamp
+        return store
+
+    def _assign(self, name: str, key, value) -> None:
+        store = self._fetch(name, None)
+        store[key] = value
+        self.leader.call(SCATTER, payload=(name, STATE_KINDS[name]), store=store)
+
+    def _changed(self) -> None:
+        self._stamp += 1
+
+    # ---- the stepping
+    def stable_dt(self) -> float:
+        return self.leader.call(DT)
+
+    def advance(self, dt: float) -> None:
+        node = self.leader.node
+        try:
+            self.leader.call(ADVANCE, self.t, dt)
+        finally:
+            self._changed()
+            self.t = node.tile.t
+            self.step = node.tile.step
+        if node.error is not None:
+            raise node.error
+
+    def refresh(self) -> None:
+        self.leader.call(REFRESH)
+        self._changed()
+
+    def from_primitive(self) -> None:
+        self.leader.call(PRIMITIVE)
+        self._changed()
+
+    def _volumes(self, nu: int) -> np.ndarray:
+        self._fetch("X", None)
+        self._fetch("Y", None)
+        return super()._volumes(nu)
+
+
+def distribute(g: Simulation2D, comm, tiles: tuple[int, int] | None = None, local_ranks: int = 1
+               ) -> DistributedSimulation2D:
+    """The distributed run of the global simulation ``g`` (rank 0): its tiles sent to every rank.
+
+    ``local_ranks``: the ranks on this machine (the default threads of each: its share of the cores).
+    """
+    from ..solver.core import threads as T
+
+    if not isinstance(g, Simulation2D):
+        raise ValueError(f"mpiexec -n {comm.Get_size()}: only 2D problems (grid2d, rod_impact) are cut into tiles; "
+                         f"run a {type(g).__name__} without mpiexec (or with -n 1)")
+    nx, ny = g.shape
+    tiling = make_tiling(nx, ny, comm.Get_size(), slide_j=g.slide_j, tiles=tiles)
+    threads = T._override if T._override is not None else g.threads
+    if threads is None:  # the cores of this machine shared by its ranks
+        threads = max(1, (os.cpu_count() or 1) // max(1, local_ranks))
+    leader = Leader(comm)
+    leader.setup(g, tiling, threads)
+    return DistributedSimulation2D.of(g, leader, tiling)
