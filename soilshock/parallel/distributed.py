@@ -143,6 +143,18 @@ class Node:
         return None
 
 
+#: "RANK:STEP": that rank (> 0) raises in that step (the test of a failing rank: the job must abort, not hang)
+FAULT_VARIABLE = "SOILSHOCK_MPI_FAULT"
+
+
+def _fault(rank: int) -> int | None:
+    text = os.environ.get(FAULT_VARIABLE, "")
+    if not text:
+        return None
+    r, _, step = text.partition(":")
+    return int(step or 1) if int(r) == rank else None
+
+
 def _wait_header(comm, header: np.ndarray) -> None:
     """Receive rank 0's next command header, sleeping while nothing comes (no core spins while rank 0
     writes outputs)."""
@@ -151,7 +163,7 @@ def _wait_header(comm, header: np.ndarray) -> None:
     while not req.Test():
         if pause:
             time.sleep(pause)
-        pause = min(2e-3, pause * 2 if pause else 2e-5)
+        pause = min(2e-4, pause * 2 if pause else 1e-5)
 
 
 def serve(comm=None) -> int:
@@ -165,6 +177,7 @@ def serve(comm=None) -> int:
         comm = MPI.COMM_WORLD
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is rank 0's: it writes the outputs, then says stop
     node = Node(comm)
+    fault = _fault(comm.Get_rank())
     header = np.zeros(4)
     while True:
         _wait_header(comm, header)
@@ -177,6 +190,8 @@ def serve(comm=None) -> int:
                 node.setup(parts, tiling, threads)
                 continue
             payload = comm.bcast(None, root=0) if code in (GATHER, SCATTER) else None
+            if fault is not None and code == ADVANCE and node.tile.step + 1 >= fault:
+                raise RuntimeError(f"a fault injected by {FAULT_VARIABLE} at step {node.tile.step + 1}")
             node.run(code, (float(header[1]), float(header[2])), payload)
         except Exception:  # pragma: no cover - a bug or a broken machine: never leave rank 0 waiting
             _abort(comm, f"command {code}")

@@ -23,9 +23,11 @@ from ..kernel import kernel
 
 
 @kernel
-def line_anchors(pos, vel, anch, along_j, l0, l1, k0, k1, g0, n_last, out):
-    """First and last anchor of each line l in [l0, l1) among the owned nodes k in [k0, k1) (global index
-    g0 + k - k0; anchored: anch > 0 or an end 0, n_last): out[l - l0] = (g, pos, vel) of both, g = -1: none."""
+def line_anchors(pos, vel, anch, along_j, lines, out):
+    """First and last anchor of each line l in [l0, l1) among the owned nodes k in [k0, k1) (``lines`` =
+    (l0, l1, k0, k1, g0, n_last): global index g0 + k - k0; anchored: anch > 0 or an end 0, n_last):
+    out[l - l0] = (g, pos, vel) of both, g = -1: none.  ``along_j``: the lines are columns pos[l, :]."""
+    l0, l1, k0, k1, g0, n_last = lines
     for l in range(l0, l1):
         r = l - l0
         out[r, 0] = -1.0
@@ -46,10 +48,11 @@ def line_anchors(pos, vel, anch, along_j, l0, l1, k0, k1, g0, n_last, out):
 
 
 @kernel
-def redistribute_owned(pos, vel, anch, along_j, l0, l1, k0, k1, g0, n_last, before, after):
+def redistribute_owned(pos, vel, anch, along_j, lines, before, after):
     """The owned non-anchor nodes of each line from the nearest anchors of the whole line (as
-    motion._redistribute): ``before[l - l0]``, ``after[l - l0]`` = (g, pos, vel) of the nearest anchor
-    before the owned range and after it (g = -1: not needed)."""
+    motion._redistribute; ``lines`` as for :func:`line_anchors`): ``before[l - l0]``, ``after[l - l0]`` =
+    (g, pos, vel) of the nearest anchor before the owned range and after it (g = -1: not needed)."""
+    l0, l1, k0, k1, g0, n_last = lines
     for l in range(l0, l1):
         r = l - l0
         ga = before[r, 0]

@@ -176,11 +176,12 @@ class TileSimulation2D(Simulation2D):
             pos, vel, anch, comm, me = n.X, n.VX, w.cnt, self.row_comm, a
             l0, l1, k0, k1, g0, last = oj0 - bj + NG, oj1 - bj + NG, oi0 - bi + NG, oi1 - bi + NG, oi0, t.nx
         mine = np.empty((l1 - l0, 6))
-        line_anchors(pos, vel, anch, along_j, l0, l1, k0, k1, g0, last, mine)
+        lines = (l0, l1, k0, k1, g0, last)
+        line_anchors(pos, vel, anch, along_j, lines, mine)
         table = np.empty((comm.Get_size(), l1 - l0, 6))
         comm.Allgather(mine, table)
         before, after = nearest(table, me)
-        redistribute_owned(pos, vel, anch, along_j, l0, l1, k0, k1, g0, last, before, after)
+        redistribute_owned(pos, vel, anch, along_j, lines, before, after)
 
     def _failure_key(self, status: int) -> int:
         """This tile's failure as one number whose minimum over the tiles is the serial sweep's report."""
