@@ -197,6 +197,34 @@ def serve(comm=None) -> int:
             _abort(comm, f"command {code}")
 
 
+class _signals_deferred:
+    """Ctrl-C (SIGINT) and a Python handler's SIGTERM wait until the command in hand is done on every rank,
+    then take their course (the run is interrupted between two commands, and its outputs written)."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __enter__(self):
+        import threading
+
+        self.old = {}
+        self.caught = []
+        if threading.current_thread() is not threading.main_thread():
+            return self
+        for sig in self.SIGNALS:
+            old = signal.getsignal(sig)
+            if callable(old):
+                self.old[sig] = old
+                signal.signal(sig, lambda signum, frame: self.caught.append((signum, frame)))
+        return self
+
+    def __exit__(self, *exc):
+        for sig, old in self.old.items():
+            signal.signal(sig, old)
+        for signum, frame in self.caught[:1]:
+            self.old[signum](signum, frame)
+        return False
+
+
 class Leader:
     """Rank 0's side of the commands: the header to every rank, then its own part."""
 
@@ -210,21 +238,26 @@ class Leader:
         self.comm.Ibcast(h, root=0).Wait()
 
     def setup(self, g: Simulation2D, tiling: Tiling, threads: int | None) -> None:
-        self._header(SETUP)
-        for r in range(1, tiling.size):
-            self.comm.send((tile_parts(g, tiling, r), tiling, threads), dest=r, tag=TAG_SETUP)
-        self.node.setup(tile_parts(g, tiling, 0), tiling, threads)
+        with _signals_deferred():
+            try:
+                self._header(SETUP)
+                for r in range(1, tiling.size):
+                    self.comm.send((tile_parts(g, tiling, r), tiling, threads), dest=r, tag=TAG_SETUP)
+                self.node.setup(tile_parts(g, tiling, 0), tiling, threads)
+            except Exception:  # pragma: no cover
+                _abort(self.comm, "the set-up of the tiles")
 
     def call(self, code: int, a: float = 0.0, b: float = 0.0, payload=None, store=None):
-        try:
-            self._header(code, a, b)
-            if code in (GATHER, SCATTER):
-                self.comm.bcast(payload, root=0)
-                return self.node._gather(*payload, store=store) if code == GATHER else \
-                    self.node._scatter(*payload, store=store)
-            return self.node.run(code, (a, b), payload)
-        except Exception:  # pragma: no cover
-            _abort(self.comm, f"command {code}")
+        with _signals_deferred():  # a command is never left half done: the ranks would disagree on the next
+            try:
+                self._header(code, a, b)
+                if code in (GATHER, SCATTER):
+                    self.comm.bcast(payload, root=0)
+                    return self.node._gather(*payload, store=store) if code == GATHER else \
+                        self.node._scatter(*payload, store=store)
+                return self.node.run(code, (a, b), payload)
+            except Exception:  # pragma: no cover
+                _abort(self.comm, f"command {code}")
 
     def stop(self, status: int = 0) -> None:
         if not self.stopped:

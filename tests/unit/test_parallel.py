@@ -175,14 +175,22 @@ PLATE_CASE = ["--set", "problem.cells=[31, 40]", "--set", 'problem.time="8 us"',
               'output.times=["4 us"]']
 
 
+def _plate_without_slide_line(folder: Path) -> Path:
+    path = folder / "plate.toml"
+    path.write_text("\n".join(ln for ln in PLATE.read_text().splitlines() if not ln.startswith("slide_y")))
+    return path
+
+
 @needs_mpi
 @pytest.mark.parametrize("case, sets, tiles", [
-    (ROD, ROD_CASE, None),                                      # a slide line: whole rows, 1 x 2
-    (PLATE, PLATE_CASE + ["--set", "problem.slide_y=null"], "2x1"),   # columns: the x redistribution across tiles
+    (ROD, ROD_CASE, None),                 # a slide line: whole rows, 1 x 2 (the y redistribution across tiles)
+    ("plate", PLATE_CASE, "2x1"),          # columns: the x redistribution across tiles
 ])
 def test_two_ranks_give_the_serial_run_bit_for_bit(tmp_path, case, sets, tiles):
     """fields_NNNN.h5 (every node and cell), the history (forces: the serial sums of the gathered faces;
     totals), the gauges and tracers of mpiexec -n 2 are the serial run's to the last bit."""
+    if case == "plate":
+        case = _plate_without_slide_line(tmp_path)
     serial, mpi = tmp_path / "serial", tmp_path / "mpi"
     r1 = _soilshock(["run", case, "--out", serial, "--quiet", "--threads", "1"] + sets)
     assert r1.returncode == 0, r1.stderr
