@@ -9,10 +9,10 @@ same attributes, constants and methods) except that
   out on its tile (tile.py: halo exchange, one allreduce(MIN) for the step,
   the node motion across tiles, the agreed status);
 * its state arrays (``X, Y, VX, VY, W, cons, aux, FI, FJ``) are gathered
-  from their owners when read (:class:`Gathered`): a small array (up to
-  FULL_GATHER values) whole, once per step, a large one in the box of the
-  rows and columns asked for; written (a restore, ``sim.W[...] = ...``) they
-  are sent back to every tile.
+  from their owners when read (:class:`Gathered`): the box of rows, columns
+  and components the index reads (one value: its grid column), once per
+  step (a part read again is not gathered again); written (a restore,
+  ``sim.W[...] = ...``) they are sent back to every tile.
 
 The other ranks do nothing but serve rank 0's commands (:func:`serve`): they
 read no case and write no file.  Outputs are the serial run's files, written
@@ -43,9 +43,6 @@ STOP, SETUP, DT, ADVANCE, GATHER, SCATTER, REFRESH, PRIMITIVE = range(8)
 TAG_SETUP = 21
 TAG_GATHER = 22
 TAG_SCATTER = 23
-
-#: arrays of at most this many values are gathered whole (once per step) whatever part is read
-FULL_GATHER = 1 << 21
 
 #: the state arrays and the kind of index range each has (tiling.owned_of)
 STATE_KINDS = {"X": "nodes", "Y": "nodes", "VX": "nodes", "VY": "nodes", "W": "cells", "cons": "cells",
@@ -101,25 +98,29 @@ class Node:
             return None
         raise ValueError(f"unknown command {code}")
 
-    def _local(self, name, kind, region):
-        i0, i1, j0, j1 = region
+    def _local(self, name, kind, region, comps=None):
+        i0, i1, j0, j1 = region[:4]
         bi, _, bj, _ = self.tiling.box(self.rank)
-        return getattr(self.tile, name)[i0 - bi:i1 - bi, j0 - bj:j1 - bj]
+        a = getattr(self.tile, name)[i0 - bi:i1 - bi, j0 - bj:j1 - bj]
+        return a if comps is None or a.ndim < 3 else a[:, :, comps[0]:comps[1]]
 
     def _gather(self, name, kind, box, store=None):
+        """The owned values of ``box`` (i0, i1, j0, j1, c0, c1) of array ``name`` to rank 0's ``store``."""
         t = self.tiling
-        reqs = []
+        comps = box[4:6]
         for r in range(t.size):
             o = t.owned_of(r, kind)
             reg = (max(o[0], box[0]), min(o[1], box[1]), max(o[2], box[2]), min(o[3], box[3]))
             if reg[0] >= reg[1] or reg[2] >= reg[3]:
                 continue
             if r == self.rank and self.rank == 0:
-                store[reg[0]:reg[1], reg[2]:reg[3]] = self._local(name, kind, reg)
+                dst = store[reg[0]:reg[1], reg[2]:reg[3]]
+                (dst if dst.ndim < 3 else dst[:, :, comps[0]:comps[1]])[...] = self._local(name, kind, reg, comps)
             elif r == self.rank:
-                self.comm.Send(np.ascontiguousarray(self._local(name, kind, reg)), dest=0, tag=TAG_GATHER)
+                self.comm.Send(np.ascontiguousarray(self._local(name, kind, reg, comps)), dest=0, tag=TAG_GATHER)
             elif self.rank == 0:
                 dst = store[reg[0]:reg[1], reg[2]:reg[3]]
+                dst = dst if dst.ndim < 3 else dst[:, :, comps[0]:comps[1]]
                 buf = np.empty(dst.shape, dtype=dst.dtype)
                 self.comm.Recv(buf, source=r, tag=TAG_GATHER)
                 dst[...] = buf
@@ -156,14 +157,16 @@ def _fault(rank: int) -> int | None:
 
 
 def _wait_header(comm, header: np.ndarray) -> None:
-    """Receive rank 0's next command header, sleeping while nothing comes (no core spins while rank 0
-    writes outputs)."""
+    """Receive rank 0's next command header: polled, yielding the core for the first 2 ms (rank 0's
+    trackers send their commands in quick succession), then sleeping up to 1 ms between polls (no core
+    spins while rank 0 writes a snapshot)."""
     req = comm.Ibcast(header, root=0)
+    t0 = time.perf_counter()
     pause = 0.0
     while not req.Test():
-        if pause:
+        if pause or time.perf_counter() - t0 > 2e-3:
+            pause = min(1e-3, pause * 2 if pause else 1e-5)
             time.sleep(pause)
-        pause = min(2e-4, pause * 2 if pause else 1e-5)
 
 
 def serve(comm=None) -> int:
@@ -332,28 +335,41 @@ class Gathered(np.lib.mixins.NDArrayOperatorsMixin):
         return f"Gathered({self._name}, shape {self.shape})"
 
 
-def _box(key, shape) -> tuple[int, int, int, int] | None:
-    """The rows and columns (i0, i1, j0, j1) a basic index reads; None: another kind of index (whole)."""
+def _box(key, shape) -> tuple[int, ...] | None:
+    """The part of an array a basic index reads: (i0, i1, j0, j1, c0, c1), rows, columns and the range of
+    the last axis of a 3D array (0, 1 for a 2D one); None: another kind of index (the whole array).
+
+    One value (i, j) reads the whole grid column i: a recorder that walks a column (the rod's section
+    force) or a cell's corners then costs one gather, not one per value.
+    """
     if not isinstance(key, tuple):
         key = (key,)
+    if any(k is Ellipsis or k is None for k in key):
+        return None
     out = []
-    for axis in range(2):
+    for axis in range(3):
+        if axis == 2 and len(shape) < 3:
+            out += [0, 1]
+            break
         k = key[axis] if axis < len(key) else slice(None)
         n = shape[axis]
-        if isinstance(k, (int, np.integer)) and not isinstance(k, bool):
+        if isinstance(k, (int, np.integer)) and not isinstance(k, (bool, np.bool_)):
             k = int(k) + (n if k < 0 else 0)
             if not 0 <= k < n:
                 return None
             out += [k, k + 1]
         elif isinstance(k, slice):
             r = range(*k.indices(n))
-            if len(r) == 0:
-                out += [0, 0]
-            else:
-                out += [min(r[0], r[-1]), max(r[0], r[-1]) + 1]
+            out += [min(r[0], r[-1]), max(r[0], r[-1]) + 1] if len(r) else [0, 0]
         else:
             return None
+    if out[1] - out[0] == 1 and out[3] - out[2] == 1:  # one value: its grid column
+        out[2], out[3] = 0, shape[1]
     return tuple(out)
+
+
+def _inside(b, big) -> bool:
+    return all(big[2 * k] <= b[2 * k] and b[2 * k + 1] <= big[2 * k + 1] for k in range(3))
 
 
 def _state_property(name: str):
@@ -379,7 +395,9 @@ class DistributedSimulation2D(Simulation2D):
         self.leader = leader
         self.tiling = tiling
         self._stamp = 0
-        self._fresh: dict[str, int] = {n: 0 for n in STATE_KINDS}   # the global arrays hold step 0
+        # the parts of each array gathered at the current stamp (the global arrays hold the start: all)
+        self._fresh: dict[str, tuple[int, list]] = {n: (0, [(0, 1 << 62, 0, 1 << 62, 0, 1 << 62)])
+                                                    for n in STATE_KINDS}
         return self
 
     def __repr__(self) -> str:
@@ -387,21 +405,25 @@ class DistributedSimulation2D(Simulation2D):
 
     # ---- the arrays
     def _fetch(self, name: str, key) -> np.ndarray:
+        """The global array ``name`` with (at least) the part ``key`` reads up to date (None: all of it)."""
         store = self.__dict__[name]
-        if self._fresh.get(name) == self._stamp:
+        whole = (0, store.shape[0], 0, store.shape[1], 0, store.shape[2] if store.ndim > 2 else 1)
+        box = whole if key is None else (_box(key, store.shape) or whole)
+        stamp, boxes = self._fresh.get(name, (-1, []))
+        if stamp != self._stamp:
+            boxes = []
+            self._fresh[name] = (self._stamp, boxes)
+        if box[0] == box[1] or box[2] == box[3] or box[4] == box[5] or any(_inside(box, b) for b in boxes):
             return store
-        box = None if key is None or store.size <= FULL_GATHER else _box(key, store.shape)
-        if box is None:
-            box = (0, store.shape[0], 0, store.shape[1])
         self.leader.call(GATHER, payload=(name, STATE_KINDS[name], box), store=store)
-        if box == (0, store.shape[0], 0, store.shape[1]):
-            self._fresh[name] = self._stamp
+        boxes.append(box)
         return store
 
     def _assign(self, name: str, key, value) -> None:
         store = self._fetch(name, None)
         store[key] = value
         self.leader.call(SCATTER, payload=(name, STATE_KINDS[name]), store=store)
+        self._fresh[name] = (self._stamp, [(0, 1 << 62, 0, 1 << 62, 0, 1 << 62)])
 
     def _changed(self) -> None:
         self._stamp += 1

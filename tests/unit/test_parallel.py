@@ -236,3 +236,55 @@ def test_a_failing_rank_ends_the_job_with_its_error(tmp_path):
                    env={"SOILSHOCK_MPI_FAULT": "1:3"})
     assert r.returncode != 0
     assert "a fault injected by SOILSHOCK_MPI_FAULT at step 3" in r.stderr and "aborting every rank" in r.stderr
+
+
+# ------------------------------------------------------------------ rank 0's gathered arrays (no MPI)
+class _FakeLeader:
+    """Stands for the ranks: a gather copies the asked box from ``truth`` (the tiles' values)."""
+
+    def __init__(self, truth):
+        self.truth = truth
+        self.gathers = []
+
+    def call(self, code, a=0.0, b=0.0, payload=None, store=None):
+        from soilshock.parallel.distributed import GATHER
+
+        assert code == GATHER
+        name, _, (i0, i1, j0, j1, c0, c1) = payload
+        self.gathers.append(payload)
+        dst = store[i0:i1, j0:j1]
+        src = self.truth[name][i0:i1, j0:j1]
+        if dst.ndim > 2:
+            dst, src = dst[:, :, c0:c1], src[:, :, c0:c1]
+        dst[...] = src
+
+
+def test_rank_0_gathers_what_is_read_once_per_step_and_behaves_as_the_array(tmp_path):
+    from soilshock.parallel.distributed import DistributedSimulation2D
+    from soilshock.parallel.tiling import make_tiling
+    from soilshock.io.case import load_case
+    from soilshock.problems.registry import problem_type
+
+    case = load_case(PLATE, ["problem.cells=[12, 10]"])
+    g = problem_type(case).build(case)
+    truth = {n: np.asarray(getattr(g, n)) + 1.0 for n in ("X", "Y", "VX", "VY", "W", "cons", "aux", "FI", "FJ")}
+    leader = _FakeLeader(truth)
+    sim = DistributedSimulation2D.of(g, leader, make_tiling(*g.shape, 2, slide_j=g.slide_j))
+    assert np.array_equal(sim.W, g.W) and not leader.gathers   # the start: no gather
+    sim._changed()                                             # a step later
+    assert sim.W[3, 4, 0] == truth["W"][3, 4, 0] and leader.gathers[-1][2] == (3, 4, 0, g.shape[1], 0, 1)
+    assert sim.W[3, 7, 0] == truth["W"][3, 7, 0] and len(leader.gathers) == 1   # its column came with it
+    assert np.array_equal(sim.FI[0], truth["FI"][0]) and leader.gathers[-1][2][:2] == (0, 1)
+    m = sim.totals()[0]
+    assert m == float(truth["cons"][:, :, 0].sum())            # the serial sum of the gathered values
+    assert [p[2][4:] for p in leader.gathers if p[0] == "cons"] == [(0, 1), (1, 2), (2, 3)]
+    n = len(leader.gathers)
+    assert np.array_equal(sim.X - 1.0, truth["X"] - 1.0) and (sim.Y == truth["Y"]).all()
+    assert float(np.sum(sim.aux)) == float(np.sum(truth["aux"])) and sim.W.shape == g.W.shape
+    assert len(leader.gathers) == n + 3                        # X, Y, aux whole, once each
+    sim.X[2, 2]
+    assert len(leader.gathers) == n + 3
+    with h5py.File(tmp_path / "a.h5", "w") as h:
+        h.create_dataset("W", data=sim.W)
+    with h5py.File(tmp_path / "a.h5", "r") as h:
+        assert np.array_equal(h["W"][()], truth["W"])
