@@ -144,6 +144,31 @@ class Node:
         return None
 
 
+_CONTAINERS = ("nodes", "cells", "faces")
+
+
+def _send_parts(comm, rank: int, parts: dict, tiling: Tiling, threads) -> None:
+    """A tile's parts to its rank: the settings pickled, the arrays as buffers (no pickled copy of a
+    large grid)."""
+    shapes = {c: {k: (a.shape, a.dtype.str) for k, a in parts[c].items()} for c in _CONTAINERS}
+    comm.send((parts["attrs"], shapes, tiling, threads), dest=rank, tag=TAG_SETUP)
+    for c in _CONTAINERS:
+        for a in parts[c].values():
+            comm.Send(a, dest=rank, tag=TAG_SETUP)
+
+
+def _recv_parts(comm):
+    attrs, shapes, tiling, threads = comm.recv(source=0, tag=TAG_SETUP)
+    parts = {"attrs": attrs}
+    for c in _CONTAINERS:
+        parts[c] = {}
+        for k, (shape, dtype) in shapes[c].items():
+            a = np.empty(shape, dtype=np.dtype(dtype))
+            comm.Recv(a, source=0, tag=TAG_SETUP)
+            parts[c][k] = a
+    return parts, tiling, threads
+
+
 #: "RANK:STEP": that rank (> 0) raises in that step (the test of a failing rank: the job must abort, not hang)
 FAULT_VARIABLE = "SOILSHOCK_MPI_FAULT"
 
@@ -189,8 +214,7 @@ def serve(comm=None) -> int:
             if code == STOP:
                 return int(header[1])
             if code == SETUP:
-                parts, tiling, threads = comm.recv(source=0, tag=TAG_SETUP)
-                node.setup(parts, tiling, threads)
+                node.setup(*_recv_parts(comm))
                 continue
             payload = comm.bcast(None, root=0) if code in (GATHER, SCATTER) else None
             if fault is not None and code == ADVANCE and node.tile.step + 1 >= fault:
@@ -245,7 +269,7 @@ class Leader:
             try:
                 self._header(SETUP)
                 for r in range(1, tiling.size):
-                    self.comm.send((tile_parts(g, tiling, r), tiling, threads), dest=r, tag=TAG_SETUP)
+                    _send_parts(self.comm, r, tile_parts(g, tiling, r), tiling, threads)
                 self.node.setup(tile_parts(g, tiling, 0), tiling, threads)
             except Exception:  # pragma: no cover
                 _abort(self.comm, "the set-up of the tiles")
