@@ -475,6 +475,11 @@ class DistributedSimulation2D(Simulation2D):
         self.leader.call(PRIMITIVE)
         self._changed()
 
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        self._fetch("X", None)  # whole, once: the formula's four shifted windows are then free
+        self._fetch("Y", None)
+        return super().centres()
+
     def _volumes(self, nu: int) -> np.ndarray:
         self._fetch("X", None)
         self._fetch("Y", None)
