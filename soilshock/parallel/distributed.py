@@ -80,14 +80,15 @@ class Node:
         if code == ADVANCE:
             t, dt = args
             tile.t = t
+            tile.next_dt = None
             self.error = None
             try:
-                tile.advance(dt)
+                tile.advance(dt)  # (then the halo exchange and the next step: tile._step_done)
             except SimulationError as exc:  # agreed by every tile (tile.py): each raises the same
                 self.error = exc
-            return None
+            return tile.next_dt
         if code == GATHER:
-            return self._gather(*payload)
+            return self._gather_many(payload)
         if code == SCATTER:
             return self._scatter(*payload)
         if code == REFRESH:
@@ -103,6 +104,12 @@ class Node:
         bi, _, bj, _ = self.tiling.box(self.rank)
         a = getattr(self.tile, name)[i0 - bi:i1 - bi, j0 - bj:j1 - bj]
         return a if comps is None or a.ndim < 3 else a[:, :, comps[0]:comps[1]]
+
+    def _gather_many(self, items, stores=None):
+        """Each (name, kind, box) of ``items`` in turn (rank 0: into ``stores[name]``)."""
+        for name, kind, box in items:
+            self._gather(name, kind, box, None if stores is None else stores[name])
+        return None
 
     def _gather(self, name, kind, box, store=None):
         """The owned values of ``box`` (i0, i1, j0, j1, c0, c1) of array ``name`` to rank 0's ``store``."""
@@ -280,7 +287,7 @@ class Leader:
                 self._header(code, a, b)
                 if code in (GATHER, SCATTER):
                     self.comm.bcast(payload, root=0)
-                    return self.node._gather(*payload, store=store) if code == GATHER else \
+                    return self.node._gather_many(payload, store) if code == GATHER else \
                         self.node._scatter(*payload, store=store)
                 return self.node.run(code, (a, b), payload)
             except Exception:  # pragma: no cover
@@ -422,6 +429,9 @@ class DistributedSimulation2D(Simulation2D):
         # the parts of each array gathered at the current stamp (the global arrays hold the start: all)
         self._fresh: dict[str, tuple[int, list]] = {n: (0, [(0, 1 << 62, 0, 1 << 62, 0, 1 << 62)])
                                                     for n in STATE_KINDS}
+        self._gathered: list[set] = [set(), set()]   # the parts gathered in the step before and in this one
+        self._prefetch: list | None = None
+        self._next_dt: float | None = None
         return self
 
     def __repr__(self) -> str:
@@ -429,37 +439,63 @@ class DistributedSimulation2D(Simulation2D):
 
     # ---- the arrays
     def _fetch(self, name: str, key) -> np.ndarray:
-        """The global array ``name`` with (at least) the part ``key`` reads up to date (None: all of it)."""
+        """The global array ``name`` with (at least) the part ``key`` reads up to date (None: all of it).
+
+        The first read after a step also gathers, in the same command, every part that was gathered
+        in each of the two steps before (the trackers read the same parts every step: one command
+        a step, not one a part).
+        """
         store = self.__dict__[name]
         whole = (0, store.shape[0], 0, store.shape[1], 0, store.shape[2] if store.ndim > 2 else 1)
         box = whole if key is None else (_box(key, store.shape) or whole)
-        stamp, boxes = self._fresh.get(name, (-1, []))
-        if stamp != self._stamp:
-            boxes = []
-            self._fresh[name] = (self._stamp, boxes)
-        if box[0] == box[1] or box[2] == box[3] or box[4] == box[5] or any(_inside(box, b) for b in boxes):
+        if box[0] == box[1] or box[2] == box[3] or box[4] == box[5] or self._has(name, box):
             return store
-        self.leader.call(GATHER, payload=(name, STATE_KINDS[name], box), store=store)
-        boxes.append(box)
+        items = [(name, box)]
+        if self._prefetch is not None:
+            items += [it for it in self._prefetch if it != (name, box)]
+            self._prefetch = None
+        self.leader.call(GATHER, payload=[(n, STATE_KINDS[n], b) for n, b in items],
+                         store={n: self.__dict__[n] for n, _ in items})
+        for n, b in items:
+            self._has(n, b)  # (a part of a step before is dropped)
+            self._fresh[n][1].append(b)
+            self._gathered[-1].add((n, b))
         return store
+
+    def _has(self, name: str, box) -> bool:
+        stamp, boxes = self._fresh[name]
+        if stamp != self._stamp:
+            self._fresh[name] = (self._stamp, [])
+            return False
+        return any(_inside(box, b) for b in boxes)
 
     def _assign(self, name: str, key, value) -> None:
         store = self._fetch(name, None)
         store[key] = value
         self.leader.call(SCATTER, payload=(name, STATE_KINDS[name]), store=store)
+        self._next_dt = None
         self._fresh[name] = (self._stamp, [(0, 1 << 62, 0, 1 << 62, 0, 1 << 62)])
 
     def _changed(self) -> None:
         self._stamp += 1
+        last, now = self._gathered
+        self._prefetch = sorted(last & now) or None
+        self._gathered = [now, set()]
 
     # ---- the stepping
     def stable_dt(self) -> float:
+        """The step: the one the last advance computed for the state it left (nothing has changed it
+        since: trackers only read), else a command (halo exchange, allreduce)."""
+        if self._next_dt is not None:
+            dt, self._next_dt = self._next_dt, None
+            return dt
         return self.leader.call(DT)
 
     def advance(self, dt: float) -> None:
         node = self.leader.node
+        self._next_dt = None
         try:
-            self.leader.call(ADVANCE, self.t, dt)
+            self._next_dt = self.leader.call(ADVANCE, self.t, dt)
         finally:
             self._changed()
             self.t = node.tile.t
@@ -469,10 +505,12 @@ class DistributedSimulation2D(Simulation2D):
 
     def refresh(self) -> None:
         self.leader.call(REFRESH)
+        self._next_dt = None
         self._changed()
 
     def from_primitive(self) -> None:
         self.leader.call(PRIMITIVE)
+        self._next_dt = None
         self._changed()
 
     def centres(self) -> tuple[np.ndarray, np.ndarray]:

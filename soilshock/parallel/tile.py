@@ -44,6 +44,17 @@ _ATTRS = ("geometry", "predictor", "cfl", "adaptive_tolerance", "motion", "threa
 _NO_FAILURE = 1 << 62
 
 
+def _order_key(x: float) -> int:
+    """An int64 whose order is the order of the float64 x (so a MIN of keys is the MIN of the values)."""
+    b = int(np.float64(x).view(np.int64))
+    return b if b >= 0 else -(b & 0x7FFFFFFFFFFFFFFF) - 1
+
+
+def _from_order_key(k: int) -> float:
+    b = k if k >= 0 else (-k - 1) | -0x8000000000000000
+    return float(np.int64(b).view(np.float64))
+
+
 def _prescribed(X, Y):  # pragma: no cover - stands for a node_velocity callable (not called after set-up)
     raise RuntimeError("a tile does not evaluate node_velocity")
 
@@ -118,6 +129,7 @@ class TileSimulation2D(Simulation2D):
         self.tiling = tiling
         self.rank = rank
         self.halo = Halo(comm, tiling, rank)
+        self.next_dt = None
         a, b = tiling.coords(rank)
         # the tiles along one grid row share its x redistribution, along one column its y redistribution
         self.row_comm = comm.Split(b, a) if tiling.tx > 1 else None
@@ -210,9 +222,15 @@ class TileSimulation2D(Simulation2D):
         return key
 
     def _step_done(self, status: int) -> tuple[int, int, int]:
+        """The failure agreed by the tiles; and, in the same allreduce(MIN), the next step's length (after
+        the halo exchange the next step needs anyway: ``next_dt``, None after a failure)."""
         from mpi4py import MPI
 
-        key = int(self.comm.allreduce(self._failure_key(int(status)), op=MPI.MIN))
+        self.exchange_step()
+        both = np.array([self._failure_key(int(status)), _order_key(self.stable_dt())], dtype=np.int64)
+        self.comm.Allreduce(MPI.IN_PLACE, both, op=MPI.MIN)
+        key = int(both[0])
+        self.next_dt = _from_order_key(int(both[1])) if key == _NO_FAILURE else None
         if key == _NO_FAILURE:
             return 0, 0, 0
         t = self.tiling

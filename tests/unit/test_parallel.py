@@ -250,13 +250,14 @@ class _FakeLeader:
         from soilshock.parallel.distributed import GATHER
 
         assert code == GATHER
-        name, _, (i0, i1, j0, j1, c0, c1) = payload
-        self.gathers.append(payload)
-        dst = store[i0:i1, j0:j1]
-        src = self.truth[name][i0:i1, j0:j1]
-        if dst.ndim > 2:
-            dst, src = dst[:, :, c0:c1], src[:, :, c0:c1]
-        dst[...] = src
+        self.commands = getattr(self, "commands", 0) + 1
+        for name, kind, (i0, i1, j0, j1, c0, c1) in payload:
+            self.gathers.append((name, kind, (i0, i1, j0, j1, c0, c1)))
+            dst = store[name][i0:i1, j0:j1]
+            src = self.truth[name][i0:i1, j0:j1]
+            if dst.ndim > 2:
+                dst, src = dst[:, :, c0:c1], src[:, :, c0:c1]
+            dst[...] = src
 
 
 def test_rank_0_gathers_what_is_read_once_per_step_and_behaves_as_the_array(tmp_path):
@@ -288,3 +289,20 @@ def test_rank_0_gathers_what_is_read_once_per_step_and_behaves_as_the_array(tmp_
         h.create_dataset("W", data=sim.W)
     with h5py.File(tmp_path / "a.h5", "r") as h:
         assert np.array_equal(h["W"][()], truth["W"])
+    # two steps that read the same parts: the third gathers them all in its first command
+    for _ in range(2):
+        sim._changed()
+        sim.FI[0], sim.FJ[:, -1], sim.totals()
+    sim._changed()
+    before = leader.commands
+    sim.FI[0], sim.FJ[:, -1], sim.totals()
+    assert leader.commands == before + 1
+
+
+def test_the_step_travels_in_the_failure_allreduce_as_an_integer_of_the_same_order():
+    from soilshock.parallel.tile import _from_order_key, _order_key
+
+    vals = [-np.inf, -2.0, -1.0, -1e-300, -0.0, 0.0, 5e-324, 1e-300, 9.35e-10, 1.0, 1e300, np.inf]
+    keys = [_order_key(v) for v in vals]
+    assert keys == sorted(keys) and len(set(keys)) == len(keys)
+    assert all(np.float64(_from_order_key(k)).tobytes() == np.float64(v).tobytes() for k, v in zip(keys, vals))
