@@ -94,28 +94,32 @@ def cmd_measure(args) -> None:
 def cmd_model(args) -> None:
     c, n, a, b = args.cost, args.tile, args.latency, args.bandwidth
     print(f"weak scaling: {n} x {n} cells per rank, {c:.3g} s per cell update, latency {a:g} s, "
-          f"bandwidth {b:.3g} B/s")
-    print(f"{'ranks':>6} {'cells':>10} {'work':>9} {'halo':>9} {'reduce':>9} {'history':>9} {'step':>9} "
-          f"{'efficiency':>10}   (seconds per step)")
+          f"bandwidth {b:.3g} B/s; seconds per step")
+    print(f"{'ranks':>6} {'cells':>9} {'work':>8} {'halo':>9} {'collect.':>9} {'forces':>9} {'totals':>9} "
+          f"{'step':>8} {'eff.':>5} {'eff. (totals reduced)':>22}")
     work = n * n * c
-    for p in (1, 4, 16, 64, 256, 1000):
+    for p in (1, 4, 16, 64, 256, 1024):
         q = math.isqrt(p)
         tx = max(d for d in range(1, q + 1) if p % d == 0)
         ty = p // tx
         nb = (2 if tx > 1 else 0) + (2 if ty > 1 else 0) + (4 if tx > 1 and ty > 1 else 0)   # neighbours
         sides = (2 if tx > 1 else 0) + (2 if ty > 1 else 0)
-        halo_bytes = sides * 2 * n * 8 * (CELL_DOUBLES + NODE_DOUBLES + MOTION_DOUBLES)
-        halo = 2 * nb * a + halo_bytes / b
-        # the anchors' allgathers along the cut lines (6 doubles per grid line per tile)
-        anchors = sum(math.log2(k) * a + 48 * (n + 1) * k / b for k in (tx, ty) if k > 1)
-        # reductions and rank 0's command headers: the step, the motion's status, the step's status; DT, ADVANCE
-        reduce = 5 * a * max(1.0, math.log2(p)) if p > 1 else 0.0
-        # the history every step: the side forces gather O(side) values; the totals of mass and momentum
-        # gather 3 doubles per cell to rank 0 (bit for bit; a per-tile reduction would be 3 log2 P latencies)
-        history = (24 * n * n * p / b + p * a) if p > 1 else 0.0
-        step = work + halo + anchors + reduce + history
-        print(f"{p:6d} {p * n * n:10.3g} {work:9.3g} {halo + anchors:9.3g} {reduce:9.3g} {history:9.3g} "
-              f"{step:9.3g} {work / step:10.2f}")
+        # two exchanges a step (cells and nodes at the end of a step, node velocities after the motion),
+        # each one message each way per neighbour, 2 layers deep along each cut side
+        halo = 2 * nb * a + sides * 2 * n * 8 * (CELL_DOUBLES + NODE_DOUBLES + MOTION_DOUBLES) / b if p > 1 else 0.0
+        # the anchors' allgathers along the lines of tiles (6 doubles per grid line per tile)
+        halo += sum(math.log2(k) * a + 48 * (n + 1) * k / b for k in (tx, ty) if k > 1)
+        # rank 0's command header (a broadcast), the motion's status and the step's status and length
+        # (allreduce), rank 0's gather command: 4 collectives of log2(P) latencies
+        coll = 4 * a * math.log2(p) if p > 1 else 0.0
+        # the history: the side forces, O(sides) values from the tiles on the sides, gathered to rank 0
+        forces = (2 * (tx + ty) * a + 4 * 8 * 18 * n * (tx + ty) / b) if p > 1 else 0.0
+        # the totals of mass and momentum, bit for bit: 3 doubles of every cell gathered to rank 0
+        totals = (24 * n * n * p / b + p * a) if p > 1 else 0.0
+        step = work + halo + coll + forces + totals
+        reduced = work + halo + coll + forces + (3 * a * math.log2(p) if p > 1 else 0.0)
+        print(f"{p:6d} {p * n * n:9.3g} {work:8.3g} {halo:9.3g} {coll:9.3g} {forces:9.3g} {totals:9.3g} "
+              f"{step:8.3g} {work / step:5.2f} {work / reduced:22.2f}")
 
 
 def main() -> None:
@@ -128,7 +132,7 @@ def main() -> None:
     m.set_defaults(func=cmd_measure)
     mo = sub.add_parser("model")
     mo.add_argument("--cost", type=float, required=True, help="seconds per cell update on one core (measured)")
-    mo.add_argument("--tile", type=int, default=100)
+    mo.add_argument("--tile", type=int, default=100, help="cells along each side of a rank's tile")
     mo.add_argument("--latency", type=float, default=2e-6)
     mo.add_argument("--bandwidth", type=float, default=1e10)
     mo.set_defaults(func=cmd_model)
