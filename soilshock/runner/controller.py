@@ -516,7 +516,8 @@ class Run:
 # the API
 # --------------------------------------------------------------------------
 def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
-             figure: bool = True, simulation=None, callbacks: Sequence[Callable] = ()) -> RunResult:
+             figure: bool = True, simulation=None, callbacks: Sequence[Callable] = (),
+             wrap_simulation: Callable | None = None) -> RunResult:
     """Run a case from its start, writing its outputs into ``out_dir`` (any problem type, 1D or 2D).
 
     Parameters
@@ -542,6 +543,9 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
         the one its problem type builds.
     callbacks
         Functions ``f(sim)`` called after every step, after the outputs.
+    wrap_simulation
+        ``f(sim, case)`` -> the simulation to run instead of the built one
+        (an MPI run's rank 0: the distributed simulation, soilshock/parallel).
 
     Raises
     ------
@@ -564,6 +568,8 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
     watch = Progress.watch_compilation(progress)
     with watch:
         sim = problem_type(case).build(case) if simulation is None else simulation
+        if wrap_simulation is not None:
+            sim = wrap_simulation(sim, case)
         if sim.step != 0 or sim.t != 0:
             raise ValueError("run_case needs a simulation at its start (t = 0, step 0); continue with restart()")
         run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
@@ -579,7 +585,8 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
 
 
 def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int | None = None,
-            figure: bool = True, callbacks: Sequence[Callable] = ()) -> RunResult:
+            figure: bool = True, callbacks: Sequence[Callable] = (),
+            wrap_simulation: Callable | None = None) -> RunResult:
     """Continue the run of ``out_dir`` (or of its ``results.h5``) from its checkpoint.
 
     The checkpoint is verified first (its checksums; that the folder's files
@@ -590,6 +597,8 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
     written after the checkpoint are dropped, then written again.  A complete
     run is left as it is.  A disk without room for a checkpoint and a
     snapshot refuses the restart before it writes (``DiskFullError``).
+    ``wrap_simulation`` as for :func:`run_case` (the restored simulation: a
+    checkpoint holds the global arrays, so it restarts on any number of ranks).
     """
     out = Path(out_dir)
     if out.suffix == ".h5" and out.is_file():
@@ -610,6 +619,8 @@ def restart(out_dir: str | Path, *, progress: bool = True, stop_after_steps: int
                 raise CheckpointError(f"{ckpt.path}: its case does not load ({exc})") from None
             sim = problem_type(case).build(case)
             restore_simulation(sim, ckpt)
+            if wrap_simulation is not None and not ckpt.complete:
+                sim = wrap_simulation(sim, case)
             run = Run(case, out, sim, progress=progress, figure=figure, callbacks=callbacks)
             run.folder = folder
             run.progress.adopt(watch)
