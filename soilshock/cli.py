@@ -95,7 +95,7 @@ def _announce_cost(case) -> None:
 
 def cmd_validate(args) -> int:
     case = _load(args.case, args.set)
-    print(f"{args.case}: valid ({case.title})")
+    print(f"{args.case or 'the default case (Table 1)'}: valid ({case.title})")
     note = _cost_note(case)
     if note:
         print(f"  note: {note}")
@@ -543,7 +543,7 @@ def build_parser() -> argparse.ArgumentParser:
     mt.set_defaults(func=cmd_material)
 
     v = sub.add_parser("validate", help="check a case file without running it")
-    v.add_argument("case")
+    v.add_argument("case", nargs="?", help="case file (TOML); omitted: the embedded Table 1 case (as for run)")
     add_set(v)
     v.set_defaults(func=cmd_validate)
 
