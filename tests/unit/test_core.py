@@ -229,3 +229,29 @@ def test_the_kernel_cache_follows_every_kernel_source(tmp_path):
     eos.write_text(eos.read_text().replace("\n# an edit\n", ""))
     assert kernel._sources_digest(root) == before
     assert kernel.CACHE_DIR is None or kernel.CACHE_DIR.endswith(before)
+
+
+def test_step_call_resolves_once_and_follows_new_containers():
+    """StepCall (core/stepcall.py) calls the compiled version directly while the containers are the same
+    objects, and goes back to numba's dispatcher for new ones; the results are the dispatcher's."""
+    import numpy as np
+    from numba import njit
+
+    from soilshock.solver.core.stepcall import StepCall
+
+    @njit
+    def step(prm, a, b):
+        a[0] += prm[0] * b[0]
+        return a[0]
+
+    a, b = np.zeros(1), np.ones(1)
+    call = StepCall(step)
+    assert call((2.0, 1), a, b) == 2.0
+    assert call._entry is not None
+    assert call((3.0, 1), a, b) == 5.0          # the direct call
+    a2 = np.zeros(2, dtype=np.int64)              # other containers, another type: the dispatcher again
+    assert call((1.0, 1), a2, b) == 1
+    assert call._containers[0] is a2
+    assert call((1.5, 1), a, b) == 6.5
+    with np.testing.assert_raises(Exception):     # a wrong type still meets numba's type check
+        call(("x", 1), a, b)

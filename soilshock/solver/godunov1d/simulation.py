@@ -27,6 +27,7 @@ from ..core.status import FACE_CODES, OK, status_message
 from ..core.steploop import StepLoop
 from . import data as D
 from ..core.threads import threads_for, use_threads
+from ..core.stepcall import StepCall
 from .kernels import conservative_from_primitive, godunov_step, godunov_step_chunks, refresh_aux, stable_dt
 
 #: the fewest cells per thread for which the chunked sweep on several threads pays (below it one
@@ -144,6 +145,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         conservative_from_primitive(self.nu, self.face_data, self.cell_data)
         self._dt_next = None
         self._chunk_data = None
+        self._step_call = StepCall(godunov_step)
 
     def from_primitive(self) -> None:
         """Recompute the conserved sums, the cached p and a and the ghosts from W and stt (set by hand)."""
@@ -162,6 +164,8 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         cells per thread); the result is the same bit for bit either way.
         """
         n = self.cells
+        if n < 2 * CELLS_PER_THREAD:   # (first: this runs every step)
+            return None
         threads = threads_for(self.threads)
         nch = min(threads, n // CELLS_PER_THREAD)
         if nch < 2:
@@ -190,7 +194,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
                            self.bc_value, FACE_VELOCITIES[self.face_velocity])
         chunks = self._chunks()
         if chunks is None:
-            status = godunov_step(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
+            status = self._step_call(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
         else:
             use_threads(self.threads)
             status = godunov_step_chunks(prm, self.mats, self.face_data, self.cell_data, self.states, self.work,

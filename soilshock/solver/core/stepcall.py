@@ -1,0 +1,80 @@
+"""A step kernel called once a step with the same containers: numba's type dispatch done once.
+
+numba's dispatcher finds the compiled version of a kernel from the types of
+its arguments at every call.  For the named containers of a step (tuples of
+arrays: the faces, the cells, the work arrays) that look-up goes through
+numba's Python-level ``typeof`` and costs about 4 µs a call -- as long as
+the whole update of a 1000-cell 1D grid takes 50 µs, so a small grid ran
+8 % slower than with the positional arrays of before the redesign (measured
+with benchmarks/bench_godunov1d.py; docs/verification.md).
+
+:class:`StepCall` resolves the compiled version once and calls it directly
+while the arguments are what they were: the containers the very same
+objects (a container is an immutable tuple; its arrays are changed in
+place, never replaced, so its numba type cannot change), and the step's
+parameters (a tuple rebuilt each step) of the same field types, its array
+fields the same objects.  Anything else -- a restored simulation's new
+containers, another numba without the compiled versions' ``entry_point`` --
+goes through the dispatcher as before, which also compiles what is new.
+The results are the same: the entry point is the function the dispatcher
+itself calls.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class StepCall:
+    """``StepCall(kernel)(params, *containers)``: the kernel's result, its type look-up made once."""
+
+    __slots__ = ("kernel", "_entry", "_containers", "_param_types", "_param_arrays", "_resolutions")
+
+    #: look-ups after which arguments that keep changing are left to the dispatcher (a look-up costs
+    #: about 200 µs: arguments of other types every step would make this slower than the dispatcher)
+    MAX_RESOLUTIONS = 8
+
+    def __init__(self, kernel):
+        self.kernel = kernel
+        self._resolutions = 0
+        self._entry = None
+        self._containers: tuple = ()
+        self._param_types: tuple = ()
+        self._param_arrays: tuple = ()
+
+    def __reduce__(self):   # a copy (pickled to another process) resolves anew
+        return (StepCall, (self.kernel,))
+
+    def __call__(self, params, *containers):
+        entry = self._entry
+        if entry is not None and self._same(params, containers):
+            return entry(params, *containers)
+        result = self.kernel(params, *containers)   # compiles what is new
+        if self._resolutions < self.MAX_RESOLUTIONS:
+            self._resolutions += 1
+            self._resolve(params, containers)
+        else:
+            self._entry = None
+        return result
+
+    def _same(self, params, containers) -> bool:
+        if len(containers) != len(self._containers):
+            return False
+        for a, b in zip(containers, self._containers):
+            if a is not b:
+                return False
+        if tuple(map(type, params)) != self._param_types:
+            return False
+        return all(params[i] is a for i, a in self._param_arrays)
+
+    def _resolve(self, params, containers) -> None:
+        self._entry = None
+        try:
+            types = tuple(self.kernel.typeof_pyval(a) for a in (params, *containers))
+            entry = self.kernel.overloads[types].entry_point
+        except (AttributeError, KeyError, TypeError):   # not a numba dispatcher as known: dispatch each call
+            return
+        self._containers = containers
+        self._param_types = tuple(map(type, params))
+        self._param_arrays = tuple((i, a) for i, a in enumerate(params) if isinstance(a, np.ndarray))
+        self._entry = entry
