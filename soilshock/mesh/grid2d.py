@@ -91,38 +91,29 @@ def face_codes(mid: np.ndarray, bc_kind: np.ndarray):
     (+1 below/left of the face) and the index of the face's value in bc_value
     (-1: none).
     """
-    nx, ny = mid.shape
-    CI = np.full((nx + 1, ny), FACE_NONE, dtype=np.int64)
-    SI = np.zeros((nx + 1, ny), dtype=np.int64)
-    VI = np.full((nx + 1, ny), -1, dtype=np.int64)
-    CJ = np.full((nx, ny + 1), FACE_NONE, dtype=np.int64)
-    SJ = np.zeros((nx, ny + 1), dtype=np.int64)
-    VJ = np.full((nx, ny + 1), -1, dtype=np.int64)
-    free = B.FREE
-
-    def code(C, S, V, f, a, b, k_lo, k_hi):
-        # a: the cell below/left of face f or None at the low side; b: above/right or None
-        if a is None or b is None:
-            cell, side, k = (b, -1, k_lo) if a is None else (a, 1, k_hi)
-            if mid[cell] >= 0:
-                C[f], S[f] = bc_kind[k], side
-                V[f] = k
-            return
-        ma, mb = mid[a], mid[b]
-        if ma < 0 and mb < 0:
-            return
-        if ma < 0 or mb < 0:
-            C[f], S[f] = free, (1 if mb < 0 else -1)
-            return
-        C[f] = FACE_FLOW if ma == mb else FACE_INTERFACE
-
-    for i in range(nx + 1):
-        for j in range(ny):
-            code(CI, SI, VI, (i, j), (i - 1, j) if i > 0 else None, (i, j) if i < nx else None, LEFT, RIGHT)
-    for i in range(nx):
-        for j in range(ny + 1):
-            code(CJ, SJ, VJ, (i, j), (i, j - 1) if j > 0 else None, (i, j) if j < ny else None, BOTTOM, TOP)
+    CI, SI, VI = _face_codes_along(mid, bc_kind, LEFT, RIGHT)
+    CJ, SJ, VJ = (a.T.copy() for a in _face_codes_along(mid.T, bc_kind, BOTTOM, TOP))
     return CI, SI, VI, CJ, SJ, VJ
+
+
+def _face_codes_along(mid: np.ndarray, bc_kind: np.ndarray, k_lo: int, k_hi: int):
+    """The codes of the faces between mid[f - 1] and mid[f] along the first axis (face_codes; whole
+    arrays: a loop over the faces took 2.6 s of set-up at 10^6 cells)."""
+    n, m = mid.shape
+    C = np.full((n + 1, m), FACE_NONE, dtype=np.int64)
+    S = np.zeros((n + 1, m), dtype=np.int64)
+    V = np.full((n + 1, m), -1, dtype=np.int64)
+    for f, cell, side, k in ((0, mid[0], -1, k_lo), (n, mid[n - 1], 1, k_hi)):   # the grid's ends
+        medium = cell >= 0
+        C[f, medium], S[f, medium], V[f, medium] = bc_kind[k], side, k
+    ma, mb = mid[:-1], mid[1:]
+    Ci, Si = C[1:n], S[1:n]
+    free = (ma < 0) != (mb < 0)          # a free surface: medium on one side only
+    Ci[free] = B.FREE
+    Si[free] = np.where(mb[free] < 0, 1, -1)
+    both = (ma >= 0) & (mb >= 0)
+    Ci[both] = np.where(ma[both] == mb[both], FACE_FLOW, FACE_INTERFACE)
+    return C, S, V
 
 
 @unmanaged

@@ -255,3 +255,70 @@ def test_step_call_resolves_once_and_follows_new_containers():
     assert call((1.5, 1), a, b) == 6.5
     with np.testing.assert_raises(Exception):     # a wrong type still meets numba's type check
         call(("x", 1), a, b)
+
+
+def _face_codes_one_by_one(mid, bc_kind):
+    """The face codes face by face, as the set-up computed them before it took whole arrays."""
+    import numpy as np
+
+    from soilshock.mesh.grid2d import BOTTOM, FACE_FLOW, FACE_INTERFACE, FACE_NONE, LEFT, RIGHT, TOP
+    from soilshock.riemann import boundary as B
+
+    nx, ny = mid.shape
+    out = []
+    for shape, step, k_lo, k_hi in (((nx + 1, ny), (1, 0), LEFT, RIGHT), ((nx, ny + 1), (0, 1), BOTTOM, TOP)):
+        C, S, V = np.full(shape, FACE_NONE), np.zeros(shape, dtype=np.int64), np.full(shape, -1)
+        for i in range(shape[0]):
+            for j in range(shape[1]):
+                lo, hi = (i - step[0], j - step[1]), (i, j)
+                a = None if min(lo) < 0 else mid[lo]
+                b = None if hi[0] >= nx or hi[1] >= ny else mid[hi]
+                if a is None or b is None:
+                    cell, side, k = (b, -1, k_lo) if a is None else (a, 1, k_hi)
+                    if cell >= 0:
+                        C[i, j], S[i, j], V[i, j] = bc_kind[k], side, k
+                elif (a < 0) != (b < 0):
+                    C[i, j], S[i, j] = B.FREE, (1 if b < 0 else -1)
+                elif a >= 0:
+                    C[i, j] = FACE_FLOW if a == b else FACE_INTERFACE
+        out += [C, S, V]
+    return out
+
+
+def test_face_codes_equal_the_face_by_face_rule():
+    import numpy as np
+
+    from soilshock.mesh.grid2d import face_codes
+
+    rng = np.random.default_rng(7)
+    for _ in range(100):
+        mid = rng.integers(-1, 3, tuple(rng.integers(1, 7, 2)))
+        bc = rng.integers(0, 9, 4)
+        for got, want in zip(face_codes(mid, bc), _face_codes_one_by_one(mid, bc)):
+            assert np.array_equal(got, want) and got.flags.c_contiguous
+
+
+def test_cells_take_the_first_region_that_holds_their_centre():
+    """The 2D set-up's regions (whole arrays): overlapping regions, a void, the slide line's empty row,
+    and the errors of a cell in no region and of a region without a state."""
+    import numpy as np
+    import pytest
+
+    from soilshock.materials import preset
+    from soilshock.riemann import SideState
+    from soilshock.solver.godunov2d import Region2D, Simulation2D
+
+    sand, steel = preset("sand"), preset("steel")
+    a, b = SideState(1700.0, u=3.0), SideState(7850.0, u=-5.0)
+    regions = [Region2D(0.0, 0.5, 0.0, 0.5, b, material=steel), Region2D(0.25, 1.0, 0.25, 1.0, None, void=True),
+               Region2D(0.0, 1.0, 0.0, 1.0, a)]
+    sim = Simulation2D("planar", sand, (0.0, 1.0, 8), (0.0, 1.0, 8), regions, motion="surfaces")
+    xc = (np.arange(8) + 0.5) / 8
+    X, Y = np.meshgrid(xc, xc, indexing="ij")
+    want = np.where((X < 0.5) & (Y < 0.5), 1, np.where((X >= 0.25) & (Y >= 0.25), -1, 0))
+    assert np.array_equal(sim.mid, want)
+    assert np.all(sim.W[want == 1][:, 0] == 7850.0) and np.all(sim.W[want == 0][:, 0] == 1700.0)
+    with pytest.raises(ValueError, match=r"cell \(4, 0\) .* lies in no region"):
+        Simulation2D("planar", sand, (0.0, 1.0, 8), (0.0, 1.0, 8), [Region2D(0.0, 0.5, 0.0, 1.0, a)])
+    with pytest.raises(ValueError, match="a state is needed"):
+        Simulation2D("planar", sand, (0.0, 1.0, 8), (0.0, 1.0, 8), [Region2D(0.0, 1.0, 0.0, 1.0, None)])

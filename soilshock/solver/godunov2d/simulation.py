@@ -178,22 +178,31 @@ class Simulation2D(DeclaredFields, StepLoop):
         yc = 0.25 * (Y[:-1, :-1] + Y[1:, :-1] + Y[1:, 1:] + Y[:-1, 1:])
         if not self.regions:
             raise ValueError("regions: at least one initial region is needed")
-        for i in range(nx):
-            for j in range(ny):
-                if j == self.slide_j:
-                    self.mid[i, j] = -1  # the empty row of the slide line
-                    continue
-                reg = next((r for r in self.regions if r.x0 <= xc[i, j] < r.x1 and r.y0 <= yc[i, j] < r.y1), None)
-                if reg is None:
-                    raise ValueError(f"cell ({i}, {j}) at ({xc[i, j]:.6g}, {yc[i, j]:.6g}) lies in no region")
-                if reg.void:
-                    self.mid[i, j] = -1
-                    continue
+        # each cell takes the first region that holds its centre (whole arrays: a loop over the
+        # cells took 14 s of set-up at 10^6 cells)
+        UNSET = -2
+        rid = np.full((nx, ny), UNSET, dtype=np.int64)
+        if self.slide_j >= 0:
+            rid[:, self.slide_j] = -1  # the empty row of the slide line
+        for k, r in enumerate(self.regions):
+            inside = (rid == UNSET) & (r.x0 <= xc) & (xc < r.x1) & (r.y0 <= yc) & (yc < r.y1)
+            rid[inside] = k
+        stateless = np.array([not r.void and r.state is None for r in self.regions] + [False, False])
+        bad = np.argwhere((rid == UNSET) | stateless[rid])   # (index -1 and -2: the two Falses)
+        if len(bad):
+            i, j = (int(v) for v in bad[0])   # the first in the order of the cells (i, then j)
+            if rid[i, j] == UNSET:
+                raise ValueError(f"cell ({i}, {j}) at ({xc[i, j]:.6g}, {yc[i, j]:.6g}) lies in no region")
+            raise ValueError(f"region {self.regions[rid[i, j]]}: a state is needed unless void = True")
+        self.mid[rid == -1] = -1
+        for k, reg in enumerate(self.regions):
+            cells = rid == k
+            if reg.void:
+                self.mid[cells] = -1
+            elif cells.any():
                 mat = reg.material or self.material
-                if reg.state is None:
-                    raise ValueError(f"region {reg}: a state is needed unless void = True")
-                self.mid[i, j] = self.materials.index(mat)
-                self.W[i, j] = reg.cell_state(mat)
+                self.mid[cells] = self.materials.index(mat)
+                self.W[cells] = reg.cell_state(mat)
         default = Boundary("wall")
         sides = [self.boundaries.get(s, default) for s in SIDES]
         if self.nu == 1 and float(Y[:, 0].max()) <= 1e-14 * max(1.0, float(Y.max())):
