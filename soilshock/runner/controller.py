@@ -176,6 +176,8 @@ class RunResult:
         lines += [f"  note: {n}" for n in self.notes]
         files = []
         for key, p in self.paths.items():
+            if any(str(p) in f for f in files):   # (the first and last fields file of a run of one)
+                continue
             if key == "results":
                 k = len(self.snapshot_times)
                 files.append(f"{p} ({k} snapshot{'s' if k != 1 else ''})")
