@@ -174,10 +174,11 @@ class RunResult:
             lines.append(f"  L1 error against the exact solution (mean |error| over the cells): "
                          f"u {self.errors['u']:.4g} m/s, sigma {self.errors['sigma'] * 1e-6:.4g} MPa")
         lines += [f"  note: {n}" for n in self.notes]
-        files = []
+        files, seen = [], set()
         for key, p in self.paths.items():
-            if any(str(p) in f for f in files):   # (the first and last fields file of a run of one)
+            if str(p) in seen:   # (the first and the last fields file of a run of one snapshot)
                 continue
+            seen.add(str(p))
             if key == "results":
                 k = len(self.snapshot_times)
                 files.append(f"{p} ({k} snapshot{'s' if k != 1 else ''})")
