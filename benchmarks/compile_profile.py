@@ -1,29 +1,84 @@
 """Per-function numba compile times of one soilshock command with an empty kernel cache.
 
     python benchmarks/compile_profile.py run [CASE] [--set ...] --out DIR --quiet
+    python benchmarks/compile_profile.py --passes run ...   (also the compiler passes' own times)
+    python benchmarks/compile_profile.py --pytest tests/...   (a pytest run instead of a command)
 
-Prints the whole time, the top-level compile time and the compiles by cumulative time (a
-function's time includes the callees it compiled).  Nothing here runs in the tests.
+Prints the whole time and the process CPU time, the top-level compile time, the compiles by
+cumulative time (a function's time includes the callees it compiled) with each one's own time
+(without the compiles nested in it) and, with --passes, the own time of each compiler pass summed
+over the compiles (type inference, lowering -- which includes LLVM's optimisation and code
+generation of the function's module with its callees linked in --, inlining, ...).  Nothing here
+runs in the tests.
 """
 import os, sys, time, tempfile
+from collections import defaultdict
 os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp()
 from numba.core import event
 records = []
+passes = defaultdict(float)
+stack = []  # (kind, name, t0, nested time)
+
+
 class L(event.Listener):
-    def __init__(self): self.stack = []
-    def on_start(self, ev): self.stack.append((ev.data["dispatcher"].py_func.__qualname__, ev.data["dispatcher"].py_func.__module__, time.perf_counter()))
+    def on_start(self, ev):
+        if ev.kind == "numba:compile":
+            f = ev.data["dispatcher"].py_func
+            mod = f.__module__.split('.')
+            name = '.'.join(mod[-2:]) + ':' + f.__qualname__
+        else:
+            name = ev.data["name"]
+        stack.append((ev.kind, name, time.perf_counter(), [0.0, 0.0]))
+
     def on_end(self, ev):
-        name, mod, t0 = self.stack.pop()
-        records.append((time.perf_counter() - t0, len(self.stack), mod.split('.')[-2] + '.' + mod.split('.')[-1] + ':' + name))
-event.register("numba:compile", L())
-from soilshock.cli import main
+        kind, name, t0, nested = stack.pop()
+        dt = time.perf_counter() - t0
+        if stack:
+            stack[-1][3][0] += dt
+            if kind == "numba:compile":
+                stack[-1][3][1] += dt
+            else:
+                stack[-1][3][1] += nested[1]
+        if kind == "numba:compile":
+            own = dt - nested[1]
+            depth = sum(1 for s in stack if s[0] == "numba:compile")
+            records.append((dt, own, depth, name))
+        else:
+            own = dt - nested[0]
+            passes[name] += own
+            passes[name.split(" [")[0] + " (all)"] += own
+
+
+argv = sys.argv[1:]
+show_passes = "--passes" in argv
+argv = [a for a in argv if a != "--passes"]
+lst = L()
+event.register("numba:compile", lst)
+if show_passes:
+    event.register("numba:run_pass", lst)
+c0 = time.process_time()
 t0 = time.perf_counter()
 try:
-    main(sys.argv[1:])
+    if argv and argv[0] == "--pytest":
+        import pytest
+        pytest.main(argv[1:])
+    else:
+        from soilshock.cli import main
+        main(argv)
 except SystemExit:
     pass
 tot = time.perf_counter() - t0
-top = sum(r[0] for r in records if r[1] == 0)
-print(f"total {tot:.1f} s, compile (top level) {top:.1f} s, {len(records)} compiles")
-for r in sorted(records, reverse=True)[:25]:
-    print(f"{r[0]:7.2f} s  depth {r[1]}  {r[2]}")
+cpu = time.process_time() - c0
+top = sum(r[0] for r in records if r[2] == 0)
+own = sum(r[1] for r in records)
+print(f"total {tot:.1f} s (CPU {cpu:.1f} s), compile (top level) {top:.1f} s, {len(records)} compiles")
+print("cumulative    own   depth  function")
+for r in sorted(records, reverse=True)[:30]:
+    print(f"{r[0]:7.2f} s {r[1]:6.2f} s  {r[2]:3d}   {r[3]}")
+print("by own time:")
+for r in sorted(records, key=lambda r: -r[1])[:15]:
+    print(f"{r[1]:6.2f} s  {r[3]}")
+if show_passes:
+    print("compiler passes, own time summed:")
+    for name, t in sorted(passes.items(), key=lambda kv: -kv[1])[:25]:
+        print(f"{t:7.2f} s  {name}")
