@@ -26,6 +26,8 @@ class L(event.Listener):
             f = ev.data["dispatcher"].py_func
             mod = f.__module__.split('.')
             name = '.'.join(mod[-2:]) + ':' + f.__qualname__
+        elif ev.kind == "numba:llvm_lock":
+            name = "LLVM (llvm_lock held)"
         else:
             name = ev.data["name"]
         stack.append((ev.kind, name, time.perf_counter(), [0.0, 0.0]))
@@ -56,6 +58,7 @@ lst = L()
 event.register("numba:compile", lst)
 if show_passes:
     event.register("numba:run_pass", lst)
+    event.register("numba:llvm_lock", lst)
 c0 = time.process_time()
 t0 = time.perf_counter()
 try:
@@ -78,6 +81,15 @@ for r in sorted(records, reverse=True)[:30]:
 print("by own time:")
 for r in sorted(records, key=lambda r: -r[1])[:15]:
     print(f"{r[1]:6.2f} s  {r[3]}")
+counts = defaultdict(lambda: [0, 0.0])
+for r in records:
+    counts[r[3]][0] += 1
+    counts[r[3]][1] += r[1]
+again = {k: v for k, v in counts.items() if v[0] > 1}
+if again:
+    print("compiled more than once (specialisations): count, own time summed")
+    for k, (n, t) in sorted(again.items(), key=lambda kv: -kv[1][1]):
+        print(f"{n:3d}  {t:6.2f} s  {k}")
 if show_passes:
     print("compiler passes, own time summed:")
     for name, t in sorted(passes.items(), key=lambda kv: -kv[1])[:25]:

@@ -9,7 +9,9 @@ Builds the case's simulation (default: the paper's Table 1), runs ``--warmup`` s
 different N, divided by the cell-updates between them, is the instructions per cell-update of
 the steps, independent of the machine's load.  ``--ipc`` does that: it compiles once outside
 valgrind (so both runs load the kernels from the cache), runs both counts and prints
-instructions per cell-update.  Nothing here runs in the tests.
+instructions per cell-update.  Valgrind instruments only the N steps (``--instr-atstart=no``,
+switched on and off by benchmarks/cgctl.c, built with gcc on the fly): the start-up runs at
+near native speed.  Nothing here runs in the tests.
 """
 
 from __future__ import annotations
@@ -45,6 +47,11 @@ def main() -> None:
     a = ap.parse_args()
     if a.ipc:
         n1, n2 = (int(s) for s in a.steps.split(","))
+        tmp = tempfile.mkdtemp()
+        lib = os.path.join(tmp, "libcgctl.so")
+        subprocess.run(["gcc", "-O2", "-shared", "-fPIC", "-o", lib,
+                        os.path.join(os.path.dirname(os.path.abspath(__file__)), "cgctl.c")], check=True)
+        os.environ["SOILSHOCK_CGCTL"] = lib
         base = [sys.executable, __file__] + ([a.case] if a.case else []) + [f"--warmup={a.warmup}"]
         for s in a.set:
             base += ["--set", s]
@@ -53,9 +60,12 @@ def main() -> None:
         for n in (n1, n2):
             with tempfile.TemporaryDirectory() as d:
                 out = os.path.join(d, "cg.out")
-                r = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}"] + base
-                                   + ["--steps", str(n)], capture_output=True, text=True, check=True)
-                counts.append(int(re.search(r"Collected : (\d+)", r.stderr).group(1)))
+                r = subprocess.run(["valgrind", "--tool=callgrind", "--instr-atstart=no",
+                                    f"--callgrind-out-file={out}"] + base + ["--steps", str(n)],
+                                   capture_output=True, text=True, check=True)
+                dumps = [f for f in os.listdir(d) if f.startswith("cg.out")]
+                text = "".join(open(os.path.join(d, f)).read() for f in dumps)
+                counts.append(sum(int(x) for x in re.findall(r"^totals: (\d+)", text, re.M)))
                 upd = int(re.search(r"cell-updates (\d+)", r.stdout).group(1))
                 counts[-1] = (counts[-1], upd)
         (c1, u1), (c2, u2) = counts
@@ -66,7 +76,14 @@ def main() -> None:
     t_end = case.problem.time
     sim.run(t_end, max_steps=a.warmup)
     s0 = sim.step
+    cg = None
+    if os.environ.get("SOILSHOCK_CGCTL"):
+        import ctypes
+        cg = ctypes.CDLL(os.environ["SOILSHOCK_CGCTL"])
+        cg.cg_start()
     sim.run(t_end, max_steps=s0 + int(a.steps))
+    if cg is not None:
+        cg.cg_stop()
     print(f"steps {sim.step - s0} cell-updates {cells(sim) * (sim.step - s0)}")
 
 
