@@ -36,6 +36,8 @@ from pathlib import Path
 import numba
 from numba import njit
 from numba.core import config as _numba_config
+from numba.core import types as _types
+from numba.core.registry import CPUDispatcher
 
 #: the folders whose sources the compiled kernels are made of
 _KERNEL_SOURCES = ("kernel.py", "materials", "riemann", "mesh", "solver")
@@ -97,14 +99,33 @@ def _prune(root: str, current: str) -> None:
 CACHE_DIR = _choose_cache_dir()
 
 
+class Kernel(CPUDispatcher):
+    """numba's dispatcher, compiling for the plain types of its arguments when called from a kernel.
+
+    numba types a constant argument in a call from compiled code as a literal
+    (``f(x, -1)``, ``g(..., True)``, a tuple ``(a, -1, r, 0.0)``) and compiles
+    the callee once for every literal value (numba 0.68): the 2D slide line's
+    pair kernel was compiled 8 times, ~43 s of a first 2D run's compile.  Here
+    the callee is compiled once for the non-literal types (int64, bool, the
+    tuple of those), which the literal arguments convert to.  (Calls from
+    Python never see literals.)
+    """
+
+    def get_call_template(self, args, kws):
+        return super().get_call_template(tuple(_types.unliteral(a) for a in args),
+                                         {k: _types.unliteral(v) for k, v in kws.items()})
+
+
 def _jit(fn, **options):
     """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
-    setting is changed only while the function is decorated)."""
+    setting is changed only while the function is decorated), as a :class:`Kernel`."""
     saved = _numba_config.CACHE_DIR
     if CACHE_DIR is not None:
         _numba_config.CACHE_DIR = CACHE_DIR
     try:
-        return njit(cache=True, **options)(fn)
+        d = njit(cache=True, **options)(fn)
+        d.__class__ = Kernel  # (numba's decorator takes no dispatcher class; Kernel adds no state)
+        return d
     finally:
         _numba_config.CACHE_DIR = saved
 
