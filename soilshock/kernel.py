@@ -1,9 +1,22 @@
 """The numba decorators of soilshock's kernels (one place for their options, and for their cache).
 
 ``kernel``: an ordinary compiled function (``@njit(cache=True)``);
-``inline_kernel``: one numba inlines into its callers (``inline="always"``).
-Every kernel is cached in :data:`CACHE_DIR`, one folder per state of the
-kernel sources (see :func:`_choose_cache_dir` for why).
+``inline_kernel``: one LLVM inlines into its callers (numba's
+``forceinline``: LLVM's ``alwaysinline``).  It is compiled once, as a function
+of its own, and inlined where it is called when the caller's module is
+optimized.  (numba's own inlining, ``inline="always"``, copies the function's
+IR into every call site before typing: each copy is typed and lowered anew,
+with every kernel it inlines in turn; it made most of the compile time of a
+first run: default 1D case ~30 -> ~25 s, first 2D run ~58 -> ~42 s of user
+time, for the same step speed.)  Every kernel is a :class:`Kernel`, which
+compiles once per argument types, not once per literal value of a constant
+argument.  Every kernel is cached in :data:`CACHE_DIR`, one folder per state of
+the kernel sources (see :func:`_choose_cache_dir` for why).
+
+``forceinline`` is set on every kernel, True or False: numba passes a
+caller's setting on to the callees it compiles for it that do not set their
+own, and a big callee (a decay) inlined everywhere would be compiled into
+every caller.
 
 ``unmanaged``: a compiled function that allocates no arrays: the equations
 of state, strength and plastic return (they read parameter vectors) and the
@@ -132,17 +145,20 @@ def _jit(fn, **options):
 
 def kernel(fn):
     """Compile ``fn`` as an ordinary (reference-counted) kernel."""
-    return _jit(fn)
+    return _jit(fn, forceinline=False)
 
 
 def inline_kernel(fn):
-    """Compile ``fn`` as a kernel that numba inlines into every kernel that calls it."""
-    return _jit(fn, inline="always")
+    """Compile ``fn`` as a kernel that LLVM inlines into every kernel that calls it (see the module docstring).
+
+    Without reference counting, as ``unmanaged``: it allocates no arrays.
+    """
+    return _jit(fn, _nrt=False, forceinline=True)
 
 
 def unmanaged(fn):
     """Compile ``fn`` as a kernel without reference counting (see the module docstring)."""
-    return _jit(fn, _nrt=False)
+    return _jit(fn, _nrt=False, forceinline=False)
 
 
 def unmanaged_parallel(fn):
@@ -157,7 +173,7 @@ def unmanaged_parallel(fn):
     their own body (``c.a[i] = x`` in the loop does nothing), so the bodies
     here are calls.
     """
-    return _jit(fn, _nrt=False, parallel=True)
+    return _jit(fn, _nrt=False, parallel=True, forceinline=False)
 
 
 def unmanaged_inline(fn):
@@ -169,4 +185,4 @@ def unmanaged_inline(fn):
     a call more per evaluation (benchmarks/bench_riemann_kernels.py: 70 -> 108 ns for the
     linearized decay of sand at rest).  Called from Python, such a function compiles as usual.
     """
-    return _jit(fn, _nrt=False, inline="always")
+    return _jit(fn, _nrt=False, inline="always", forceinline=False)
