@@ -13,6 +13,15 @@ compiles once per argument types, not once per literal value of a constant
 argument.  Every kernel is cached in :data:`CACHE_DIR`, one folder per state of
 the kernel sources (see :func:`_choose_cache_dir` for why).
 
+numba compiles a function's whole tree of callees into its own machine code
+(it links in their modules and optimizes the whole): a kernel between a step
+and a decay is one more copy of the decay's code to optimize and generate.
+So the thin layers that only pick a kernel and call it (the decay and
+boundary dispatches, the 1D general decay) are ``unmanaged_inline``: numba
+inlines them, and the decays they call stay calls (default 1D case 28.4 ->
+24.6 s of user time for a first run).  No kernel has numba's C-callable
+wrapper (``no_cfunc_wrapper``: nothing takes their address).
+
 ``forceinline`` is set on every kernel, True or False: numba passes a
 caller's setting on to the callees it compiles for it that do not set their
 own, and a big callee (a decay) inlined everywhere would be compiled into
@@ -136,7 +145,7 @@ def _jit(fn, **options):
     if CACHE_DIR is not None:
         _numba_config.CACHE_DIR = CACHE_DIR
     try:
-        d = njit(cache=True, **options)(fn)
+        d = njit(cache=True, no_cfunc_wrapper=True, **options)(fn)
         d.__class__ = Kernel  # (numba's decorator takes no dispatcher class; Kernel adds no state)
         return d
     finally:
@@ -179,9 +188,12 @@ def unmanaged_parallel(fn):
 def unmanaged_inline(fn):
     """``unmanaged``, and inlined by numba (at its IR level) into every kernel that calls it.
 
-    For the loading curve of each EOS kind (``materials/eos/NAME.py``): each is its own
-    function, but the dispatch that picks one must compile as if their bodies were written in
-    it.  Left to LLVM, the calls from the dispatch were not inlined and the sand's curve cost
+    For a thin layer that picks a kernel and calls it (the decay dispatch, the boundary forms'
+    dispatch, the 1D general decay): retyped at each call site, which costs little, it saves a
+    function that would hold another copy of the code of the kernels it calls (module
+    docstring).  And for the loading curve of each EOS kind (``materials/eos/NAME.py``): each
+    is its own function, but the dispatch that picks one must compile as if their bodies were
+    written in it.  Left to LLVM, the calls from the dispatch were not inlined and the sand's curve cost
     a call more per evaluation (benchmarks/bench_riemann_kernels.py: 70 -> 108 ns for the
     linearized decay of sand at rest).  Called from Python, such a function compiles as usual.
     """

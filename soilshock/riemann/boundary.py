@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 
 
-from ..kernel import unmanaged
+from ..kernel import unmanaged, unmanaged_inline
 
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
@@ -65,7 +65,7 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
         head = q[Q.U] - side * math.sqrt(a2)
         tail = head
     else:
-        R, ok = density_at_stress(mat, rho, q[Q.S], rs, sigma_b, _max_density(mat, rho))
+        R, ok = density_at_stress(mat, rho, q[Q.S], rs, sigma_b, _max_density(mat, rho, 0.0))
         f = wave_function(mat, rho, q[Q.S], rs, R)[0]
         U = q[Q.U] - side * f
         head, tail = _wave_speeds(mat, q, R, U, -side)
@@ -112,7 +112,7 @@ def velocity_boundary(kind, q, mat, side, u_b, out):
         else:
             if target > 0.0:  # compression: R in (rho, rmax)
                 lo = rho
-                hi = _max_density(mat, rho)
+                hi = _max_density(mat, rho, 0.0)
                 d = rho * target / math.sqrt(a2)  # the acoustic compression (at least a few ulp)
                 R = rho + (d if d > 1e-14 * rho else 1e-14 * rho)
                 for _ in range(200):  # an upper bracket
@@ -170,7 +170,7 @@ def wall_boundary(kind, q, m, mat, side, out):
     out[Q.OUT_T] = 0.0
 
 
-@unmanaged
+@unmanaged_inline
 def boundary_decay(kind, bkind, q, work, mat, side, sigma_b, out):
     """Decay at a boundary face of kind ``bkind`` (WALL ... SYMMETRY) for the medium's state q.
 

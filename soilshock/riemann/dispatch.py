@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 
-from ..kernel import unmanaged
+from ..kernel import unmanaged, unmanaged_inline
 
 from .linearized import linearized
 from .nonlinear import nonlinear
@@ -15,7 +15,7 @@ NONLINEAR = 1
 KERNEL_SOLVERS = {"linearized": LINEARIZED, "nonlinear": NONLINEAR}
 
 
-@unmanaged
+@unmanaged_inline
 def decay(kind, ql, qr, matl, matr, out):
     """Run the decay kernel ``kind`` (LINEARIZED or NONLINEAR)."""
     if kind == NONLINEAR:

@@ -624,7 +624,7 @@ def _wave_speeds(mat, q, R, U, side):
     rho = q[Q.RHO]
     sig0, a20 = path_stress(mat, rho, q[Q.S], q[Q.RHO_STAR], rho)
     sig, a2 = path_stress(mat, rho, q[Q.S], q[Q.RHO_STAR], R)
-    return _speeds(q[Q.U], rho, sig0, a20, R, sig, a2, U, side)
+    return _speeds(q[Q.U], rho, sig0, a20, R, sig, a2, U, float(side))  # (float: one specialisation)
 
 
 @inline_kernel
