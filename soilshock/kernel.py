@@ -17,9 +17,11 @@ numba compiles a function's whole tree of callees into its own machine code
 (it links in their modules and optimizes the whole): a kernel between a step
 and a decay is one more copy of the decay's code to optimize and generate.
 So the thin layers that only pick a kernel and call it (the decay and
-boundary dispatches, the 1D general decay) are ``unmanaged_inline``: numba
-inlines them, and the decays they call stay calls (default 1D case 28.4 ->
-24.6 s of user time for a first run).  No kernel has numba's C-callable
+boundary dispatches) are ``unmanaged_inline``: numba inlines them, and the
+decays they call stay calls (with the two fixed specialisations below:
+default 1D case 28.4 -> 23.8 s, first 2D run 44.2 -> 39.9 s of user time for
+a first run).  (The 1D general decay inlined too compiled no faster, and its
+code in the sweep's loop made the linearized 1D step 2-3 % slower.)  No kernel has numba's C-callable
 wrapper (``no_cfunc_wrapper``: nothing takes their address).
 
 ``forceinline`` is set on every kernel, True or False: numba passes a
@@ -189,7 +191,7 @@ def unmanaged_inline(fn):
     """``unmanaged``, and inlined by numba (at its IR level) into every kernel that calls it.
 
     For a thin layer that picks a kernel and calls it (the decay dispatch, the boundary forms'
-    dispatch, the 1D general decay): retyped at each call site, which costs little, it saves a
+    dispatch): retyped at each call site, which costs little, it saves a
     function that would hold another copy of the code of the kernels it calls (module
     docstring).  And for the loading curve of each EOS kind (``materials/eos/NAME.py``): each
     is its own function, but the dispatch that picks one must compile as if their bodies were

@@ -38,7 +38,7 @@ import math
 
 from numba import prange
 
-from ...kernel import inline_kernel, unmanaged, unmanaged_inline, unmanaged_parallel
+from ...kernel import inline_kernel, unmanaged, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.geometry1d import cell_volume, swept_area
 from ...mesh.ghosts import NG
@@ -286,7 +286,7 @@ def _load_side(Wc, i, ds, q):
     q[Q.S] = Wc[i, Q.S] + ds
 
 
-@unmanaged_inline
+@unmanaged
 def _general_decay(f, nk, prm, mats, faces, cells, states, vectors, u_back):
     """Decay at face f by the solver nk into out (boundary forms at the end faces).
 
