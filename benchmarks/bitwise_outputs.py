@@ -43,7 +43,7 @@ def cases(quick: bool = False) -> dict[str, tuple[str | None, list[str]]]:
     for pred in ("linearized", "nonlinear"):
         out[f"fig3_{pred}"] = (str(EX / "explosion" / "sand_sphere.toml"), [f"solver.predictor={pred}"])
     out["fig4_100us"] = (str(EX / "rod_impact" / "fig4.toml"), ['problem.time="100 us"'] if not quick else
-                         ['problem.time="10 us"'])
+                         ['problem.time="10 us"', 'output.times=["2 us", "10 us"]'])
     out["plate"] = (str(EX / "plate" / "plate_on_sand.toml"), [] if not quick else
                     ['problem.time="30 us"', 'output.times=["25 us"]'])
     return out
