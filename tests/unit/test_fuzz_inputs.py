@@ -177,7 +177,10 @@ def check_command_line(argv: list[str], a_run: Path, tmp: Path) -> None:
         copy = tmp / "copy"
         shutil.copytree(a_run, copy, ignore=shutil.ignore_patterns(".soilshock.lock"))
         argv[1] = str(copy)
-    code, stdout, err = _quiet_main(argv)
+    import contextlib
+
+    with contextlib.chdir(tmp):   # what a fuzzed relative path writes stays in the test's folder
+        code, stdout, err = _quiet_main(argv)
     assert "Traceback" not in err + stdout, (argv, err)
     assert code in (0, 1, 2), (argv, code, err)
 
