@@ -39,7 +39,7 @@ from .tiling import Tiling
 
 #: the attributes of a Simulation2D a tile takes over as they are
 _ATTRS = ("geometry", "predictor", "cfl", "adaptive_tolerance", "motion", "threads", "face_velocity", "slide_y",
-          "nu", "mats", "kind", "t", "step", "dt_first", "x", "y")
+          "order", "slide_friction", "tension_cutoff", "nu", "mats", "kind", "t", "step", "dt_first", "x", "y")
 
 _NO_FAILURE = 1 << 62
 
@@ -120,6 +120,7 @@ class TileSimulation2D(Simulation2D):
         self.faces = D.Faces(**parts["faces"])
         nx = self.cell_data.W.shape[0] - 2 * NG
         self.work = self._make_work(nx)
+        self.states = self._make_states(nx, self.cell_data.W.shape[1] - 2 * NG)
         from ..mesh.grid2d import interior
 
         self.X, self.Y, self.VX, self.VY = (interior(a) for a in self.nodes_data)

@@ -101,6 +101,9 @@ class Grid2DProblem(Section):
         "and free surfaces with the other nodes redistributed along rows and columns")
     slide_y: Length | None = Field(None, description="a slide line along the grid row at this y (free slip "
                                    "between materials, flow across it in one material)")
+    slide_friction: float = Field(0.0, ge=0, description="Coulomb friction coefficient of the slide line between "
+                                  "two materials: |T| <= mu |Sigma|, limited by the softer side's shear strength "
+                                  "(0: free slip)")
     regions: list[RegionSpec] = Field(..., min_length=1, description="the initial state: [[problem.regions]]")
 
     @model_validator(mode="after")
@@ -202,17 +205,17 @@ def _layout_errors(case: "Case", prob: "Grid2DProblem", materials: list) -> list
 
 
 def check(case: "Case", errors: list) -> None:
-    """Each region's state in its material; the grid covered; Godunov's first-order scheme on it."""
+    """Each region's state in its material; the grid covered; Godunov's scheme (order 1 or 2) on it."""
     prob: Grid2DProblem = case.problem
     materials = []
     for k, reg in enumerate(prob.regions):
         materials.append(None if reg.void else case.checked_state(reg, ("problem", "regions", k), errors))
     solver = case.solver
-    for key in ("scheme", "order", "cells", "motion"):
+    for key in ("scheme", "cells", "motion"):
         if getattr(solver, key) != type(solver).model_fields[key].default:
-            errors.append(err(("solver", key), "not used by a grid2d problem (the scheme is Godunov's, "
-                              "first order; the grid and its motion are problem.cells and "
-                              "problem.motion)", getattr(solver, key)))
+            errors.append(err(("solver", key), "not used by a grid2d problem (the scheme is Godunov's; "
+                              "the grid and its motion are problem.cells and problem.motion)",
+                              getattr(solver, key)))
     if not errors:
         errors += _layout_errors(case, prob, materials)
 
@@ -247,7 +250,7 @@ def build(case: "Case") -> "Simulation2D":
     return Simulation2D(prob.geometry, first, (x0, x1, nx), (y0, y1, ny), regions, boundaries=sides,
                         predictor=case.solver.predictor, cfl=cfl_of(case),
                         adaptive_tolerance=case.solver.adaptive_tolerance, motion=prob.motion, slide_y=prob.slide_y,
-                        threads=case.solver.threads)
+                        slide_friction=prob.slide_friction, order=case.solver.order, threads=case.solver.threads)
 
 
 class GridTotals:

@@ -70,6 +70,9 @@ class RodImpact:
     rod_material: Material | None = None    # None: the preset "steel"
     sand_material: Material | None = None   # None: the preset "sand"
     threads: int | None = None   # threads of the 2D passes (None: every core; the results do not depend on it)
+    order: int = 1                 # 1: the paper's first-order scheme; 2: MUSCL-Hancock (godunov2d/muscl.py)
+    slide_friction: float = 0.0    # Coulomb friction of the rod's side on the soil along the slide line (0: free slip)
+    inverse: bool = False          # the "inverse experiment": the soil moves at -velocity onto the rod at rest
 
     @property
     def section_distance(self) -> float:
@@ -110,14 +113,15 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                          f"be wider than the rod (rod_radius {case.rod_radius:g} m, sand_radius "
                          f"{case.sand_radius:g} m)")
     x0 = -nx_rod * h
-    regions = [Region2D(x0 - 1, 0.0, -1.0, ny_rod * h, SideState(steel.reference_density, u=case.velocity), material=steel),
+    u_rod, u_soil = (0.0, -case.velocity) if case.inverse else (case.velocity, 0.0)
+    regions = [Region2D(x0 - 1, 0.0, -1.0, ny_rod * h, SideState(steel.reference_density, u=u_rod), material=steel),
                Region2D(x0 - 1, 0.0, ny_rod * h, 1.0, None, void=True),
-               Region2D(0.0, 1.0, -1.0, 1.0, SideState(sand.reference_density), material=sand)]
+               Region2D(0.0, 1.0, -1.0, 1.0, SideState(sand.reference_density, u=u_soil), material=sand)]
     return Simulation2D("axisymmetric", sand, (x0, nx_sand * h, nx_rod + nx_sand), (0.0, ny * h, ny), regions,
                         boundaries={"left": Boundary(case.rear), "right": Boundary("transmitting"),
                                     "top": Boundary("transmitting")},
                         predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
-                        motion="surfaces",
+                        motion="surfaces", order=case.order, slide_friction=case.slide_friction,
                         slide_y=ny_rod * h if case.slide else None, threads=case.threads)
 
 
@@ -152,13 +156,16 @@ def force_recorder(case: RodImpact, hist: ForceHistory, every: int = 1):
     i_contact = round(case.rod_length / case.cell)
     x_section = -case.section_distance
     rod = case.materials()[0].name
+    # the inverse experiment is the direct impact seen from the rod: its section is read at the point
+    # of the direct impact's reading (fixed in the soil's frame), its penetration relative to the soil
+    v_frame = case.velocity if case.inverse else 0.0
 
     def record(s):
         if s.step == 1 or s.step % every == 0:
             hist.t.append(s.t)
             hist.contact.append(contact_force(s))
-            hist.section.append(section_force(s, x_section, rod))
-            hist.penetration.append(float(s.X[i_contact, 0]))
+            hist.section.append(section_force(s, x_section - v_frame * s.t, rod))
+            hist.penetration.append(float(s.X[i_contact, 0]) + v_frame * s.t)
     return record
 
 
@@ -188,6 +195,7 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      predictor=case.solver.predictor, cfl=0.5 if case.solver.cfl is None else case.solver.cfl,
                      adaptive_tolerance=case.solver.adaptive_tolerance,
                      section=prob.section, slide=prob.slide_line, rear=prob.rear, threads=case.solver.threads,
+                     order=case.solver.order, slide_friction=prob.slide_friction, inverse=prob.inverse,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 
@@ -223,6 +231,12 @@ class RodImpactProblem(Section):
     slide_line: bool = Field(True, strict=True, description="a slide line along the rod's radius (free slip of "
                              "rod on soil, soil flowing across it ahead of the rod), so the rod can penetrate; "
                              "without it the grid folds at the rod's edge after about four cells")
+    slide_friction: float = Field(0.0, ge=0, description="Coulomb friction coefficient of the rod's side on the "
+                                  "soil along the slide line: |T| <= mu |Sigma|, limited by the softer side's "
+                                  "shear strength (0: free slip)")
+    inverse: bool = Field(False, strict=True, description="the inverse experiment: the soil moves at -velocity "
+                          "onto the rod at rest (the forces are the direct impact's by Galilean invariance; the "
+                          "section is read where the direct impact reads it, the penetration relative to the soil)")
     soil_depth: Length = Field(0.060, gt=0, description="depth of the soil along the axis")
     soil_radius: Length = Field(0.040, gt=0, description="radius of the soil")
     cell: Length = Field(1e-3, gt=0, description="cell size (square cells)")
@@ -257,7 +271,7 @@ class RodImpactProblem(Section):
 
 
 def check(case: "Case", errors: list) -> None:
-    """Two different materials; Godunov's first-order scheme; no grid, motion or sides of [solver], [boundaries]."""
+    """Two different materials; Godunov's scheme; no grid, motion or sides of [solver], [boundaries]."""
     prob: RodImpactProblem = case.problem
     mats = [case.resolve_material(getattr(prob, f"{role}_material"), ("problem", f"{role}_material"), errors)
             for role in ("rod", "soil")]
@@ -278,8 +292,6 @@ def check(case: "Case", errors: list) -> None:
         if getattr(case.boundaries, key) != getattr(default_ends, key):
             errors.append(err(("boundaries", key), "not used by a rod_impact problem (the rod's sides "
                               "are free, the soil's far sides transmitting)", NO_VALUE))
-    if solver.order != 1:
-        errors.append(err(("solver", "order"), "the 2D scheme is first order (order = 1)", solver.order))
 
 
 def _grid(prob: "RodImpactProblem") -> tuple[float, float, float, int, int]:
@@ -332,8 +344,13 @@ class RodForces:
 
     def header(self) -> dict:
         pb = self.problem
-        return {"velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
-                "section [m from the rod's end]": pb.section_distance}
+        out = {"velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
+               "section [m from the rod's end]": pb.section_distance}
+        for key, value, default in (("order", pb.order, 1), ("slide friction", pb.slide_friction, 0.0),
+                                    ("inverse experiment", pb.inverse, False)):
+            if value != default:  # (the header of a run of the defaults stays as it was)
+                out[key] = value
+        return out
 
     def notes(self) -> list[str]:
         from ..runner.trackers import format_time

@@ -80,3 +80,35 @@ def test_without_the_slide_line_the_grid_folds_at_the_rods_edge():
     hist = run_rod_impact(RodImpact(velocity=200.0, cell=2e-3, slide=False, predictor="linearized"), 80e-6)
     assert hist.stopped is not None and "smallest cell" in hist.stopped
     assert hist.penetration[-1] < 5.0 * 2e-3  # about four cells
+
+
+def test_the_inverse_experiment_is_the_direct_impact_seen_from_the_rod():
+    """The "inverse experiment" of the paper's ref. [18]: the soil moves at -V onto the rod at rest.
+
+    The equations are Galilean invariant, so the forces are the direct impact's.  The grids are
+    not: in the direct impact the soil's far sides and the nodes between them stand still in the
+    soil's frame (the soil hardly moves through its grid), in the inverse one they stand still in
+    the rod's, and the soil streams through its grid at V.  The two discrete solutions therefore
+    differ by the scheme's error (the numerical diffusion of a stream at V), which falls under
+    refinement: measured on 2 and 1 mm cells (docs/verification.md 8.4).  The first force, one decay
+    of the same two states in another frame, is the same to round-off.
+    """
+    out = {}
+    for cell in (2e-3, 1e-3):
+        for inverse in (False, True):
+            case = RodImpact(velocity=200.0, cell=cell, rod_length=0.2, sand_depth=0.05, sand_radius=0.03,
+                             predictor="linearized", inverse=inverse)
+            out[cell, inverse] = run_rod_impact(case, 12e-6)
+    for cell in (2e-3, 1e-3):
+        d, i = out[cell, False], out[cell, True]
+        assert d.stopped is None and i.stopped is None
+        assert i.contact[0] == pytest.approx(d.contact[0], rel=1e-12)
+        assert i.penetration[-1] == pytest.approx(d.penetration[-1], rel=0.05)
+    diffs = []
+    for cell in (2e-3, 1e-3):
+        d, i = out[cell, False], out[cell, True]
+        t = np.array(d.t)
+        ci = np.interp(t, i.t, i.contact)
+        late = t > 4e-6
+        diffs.append(float(np.max(np.abs(ci[late] - np.array(d.contact)[late]) / np.array(d.contact)[late])))
+    assert diffs[1] < 0.06 and diffs[1] < diffs[0], diffs

@@ -20,7 +20,8 @@ One step from t^n to t^n + dt (the paper's "predictor" and "corrector"):
    source -sigma_thth (A_{i+1/2} - A_{i-1/2}) (eq. 1.1 with erratum 4),
    transport of rho s and rho rho* with the mass flux (donor cell), the
    deviator rate of (1.2) from the face velocities U (no rotation in 1D: the
-   Jaumann rate is the material rate), return to Y(p), compaction memory
+   Jaumann rate is the material rate), return to Y(p), the principal tension
+   cut-off (core.plasticity.principal_tension_cutoff_1d), compaction memory
    rho* = max(rho*, rho).
 
 The kernels take their data as the named containers of :mod:`.data`
@@ -50,7 +51,7 @@ from ...riemann.linearized import acoustic_contact, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, NFACE, acoustic_sample, sample_decay
 from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
 from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state, separated
-from ..core.plasticity import radial_return_1d
+from ..core.plasticity import principal_tension_cutoff_1d, radial_return_1d
 from ..core.predictor import acoustic_is_taken, decay_solver
 from ..core.radial import divergence_free_velocity
 from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
@@ -456,7 +457,8 @@ def _cell_step(i, prm, mat, cells, left, right):
     Mass and momentum with the hoop source -sigma_thth (A_r - A_l) (1.1,
     erratum 4); donor-cell transport of M s_rr, M s_tt, M rho*; the deviator
     rate (1.2) from the contact velocities the cell sees (U_R of its left face,
-    U of its right one); return to Y(p); compaction memory rho* >= rho.
+    U of its right one); return to Y(p); the principal tension cut-off if
+    prm.principal_cutoff; compaction memory rho* >= rho.
     Returns (status, the stable step of the new state, and the new cell:
     rho, u, s_rr, rho*, s_tt, p, a, M, P); writes nothing (:func:`_store_cell`).
     """
@@ -495,6 +497,8 @@ def _cell_step(i, prm, mat, cells, left, right):
         s_tt = 0.0
     else:
         srr, s_tt, _ = radial_return_1d(mat, nu, p, MS * inv_M, MT * inv_M)
+        if prm.principal_cutoff != 0:  # no principal tension beyond the cut-off (models.md 6)
+            srr, s_tt, _ = principal_tension_cutoff_1d(nu, p, mat[L.P_CUT], srr, s_tt)
     u = P1 * inv_M
     if rho < VOID_FRACTION * mat[L.RHO0]:
         # a nearly empty cell (a void opening in an Euler grid): its velocity is the

@@ -37,6 +37,9 @@ CELLS_PER_THREAD = 20_000
 #: first-order face velocities (StepParams.divergence_free)
 FACE_VELOCITIES = {"cell": 0, "divergence_free": 1}
 
+#: where a material's tension cut-off acts (StepParams.principal_cutoff)
+TENSION_CUTOFFS = {"faces": 0, "principal": 1}
+
 
 def check_run_options(geometry: str, cfl: float, left: Boundary, right: Boundary) -> int:
     """Checks shared by the 1D schemes; returns the geometry index nu."""
@@ -95,6 +98,10 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
     #: u r^nu = const, limited; kernels.divergence_free_velocity) or "cell" (the cell values, as the
     #: scheme was before: it leaves compacted soil beside an expanding cavity unloaded, verification.md 6)
     face_velocity: str = "divergence_free"
+    #: where a material's tension cut-off acts: on every principal stress in the corrector
+    #: ("principal", core.plasticity.principal_tension_cutoff), or on the pressure and at the faces only
+    #: ("faces", the scheme before issue 11, whose lateral stress s_tt - p could pull)
+    tension_cutoff: str = "principal"
 
     FIELDS = D.FIELDS
     FIELDS_VERSION = D.FIELDS_VERSION
@@ -104,6 +111,8 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
             raise ValueError(f"order must be 1 or 2, got {self.order!r}")
         if self.face_velocity not in FACE_VELOCITIES:
             raise ValueError(f"face_velocity must be one of {', '.join(FACE_VELOCITIES)}, got {self.face_velocity!r}")
+        if self.tension_cutoff not in TENSION_CUTOFFS:
+            raise ValueError(f"tension_cutoff must be one of {', '.join(TENSION_CUTOFFS)}, got {self.tension_cutoff!r}")
         if self.predictor not in PREDICTORS:
             raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
         self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
@@ -187,7 +196,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         self.bc_value[1] = self.right.kernel_value(self.t + 0.5 * dt)
         self._dt_next = None
         prm = D.StepParams(dt, self.cfl, self.nu, self.kind, self.adaptive_tolerance, self.order, self.bc_kind,
-                           self.bc_value, FACE_VELOCITIES[self.face_velocity])
+                           self.bc_value, FACE_VELOCITIES[self.face_velocity], TENSION_CUTOFFS[self.tension_cutoff])
         chunks = self._chunks()
         if chunks is None:
             status = godunov_step(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)

@@ -3,6 +3,7 @@
 * :mod:`.data`       -- the cell, conserved and face-record layouts, the named containers, the
   checkpoint fields;
 * :mod:`.faces`      -- one face: geometry, decay in its frame, fluxes;
+* :mod:`.muscl`      -- the second-order face states (MUSCL-Hancock, ``order = 2``);
 * :mod:`.slideline`  -- the slide line (non-matching nodes along a grid row);
 * :mod:`.motion`     -- the node motion of a grid whose material surfaces follow the material;
 * :mod:`.kernels`    -- the step (faces, corrector, nodes), the time step, set-up helpers;

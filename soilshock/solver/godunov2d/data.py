@@ -15,6 +15,8 @@ Containers (numba passes each NamedTuple of arrays as one argument):
 * :class:`Nodes`  -- positions and velocities of the nodes;
 * :class:`Cells`  -- material, state W, conserved sums, cached p and a;
 * :class:`Faces`  -- the codes of the i- and j-faces and their records;
+* :class:`FaceStates` -- the second-order face states of each cell at each of its four faces
+  (muscl.py; allocated at order 2 only);
 * :class:`Work`   -- decay work vectors, status, the slide line's and the node motion's work arrays.
 """
 
@@ -67,6 +69,9 @@ class StepParams(NamedTuple):
     bc_kind: np.ndarray    # (4,) int64 kinds of the sides LEFT, RIGHT, BOTTOM, TOP
     bc_value: np.ndarray   # (4,) value of each side: normal stress [Pa] (pressure: -p(t)) or velocity [m/s]
     divergence_free: int = 1  # axisymmetric: the faces see u_y along the divergence-free radial flow; 0: the cell u
+    order: int = 1         # 1: the faces see the cells (the paper); 2: the face states of muscl.py (MUSCL-Hancock)
+    principal_cutoff: int = 1  # 1: no principal stress above -p_cut in the corrector; 0: the cut-off at faces only
+    friction: float = 0.0  # Coulomb friction coefficient of the slide line between two materials (0: free slip)
 
 
 class Nodes(NamedTuple):
@@ -92,6 +97,25 @@ class Faces(NamedTuple):
     SJ: np.ndarray
     VJ: np.ndarray
     FJ: np.ndarray   # (nx + 2 NG, ny + 1 + 2 NG, NF)
+
+
+class FaceStates(NamedTuple):
+    """The second-order face states (muscl.py), in the layout of a cell (W: NW slots, A: p and a).
+
+    ``IL[i, j]`` is the state of cell (i - 1, j) at the i-face (i, j) (its right face), ``IR[i, j]``
+    that of cell (i, j) at the same face (its left face); ``JL[i, j]`` the state of cell
+    (i, j - 1) at the j-face (i, j) (its top face), ``JR[i, j]`` that of cell (i, j) (its bottom
+    face).  Shaped like FI and FJ at order 2; one dummy row at order 1.
+    """
+
+    IL: np.ndarray
+    AIL: np.ndarray
+    IR: np.ndarray
+    AIR: np.ndarray
+    JL: np.ndarray
+    AJL: np.ndarray
+    JR: np.ndarray
+    AJR: np.ndarray
 
 
 class Work(NamedTuple):

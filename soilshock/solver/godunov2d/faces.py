@@ -12,8 +12,10 @@ gradient (:func:`radial_shift`).  Through a face of mean area A moving with w:
 mass F_m = A rho_f (u_nf - w), momentum F_m u_f - A (sigma_f n + tau_f t).
 
 A face is described to :func:`face_flux` by a :class:`Face` (its code, the
-medium's side at a boundary, its cells, its frame and motion); the record it
-fills is the face's row of FI or FJ (layout data.F_*).
+medium's side at a boundary, its cells, its frame and motion) and the
+sources of its two side states (the cells at first order, their face states
+of muscl.py at second order); the record it fills is the face's row of FI or
+FJ (layout data.F_*).
 """
 
 from __future__ import annotations
@@ -84,15 +86,19 @@ def _load(q, rho, un, ut, snn, snt, rs):
 
 
 @unmanaged
-def face_flux(prm, mats, cells, face, rec, scratch):
+def face_flux(prm, mats, cells, face, src, rec, scratch):
     """Decay, fluxes and contact at one face into its record ``rec`` (a row of FI or FJ).
 
     At a boundary (face.code >= 0) ``face.side`` says where the medium lies
     (+1 below/left of the face, -1 above/right, as in riemann/boundary.py) and
     the other cell is not read.  face.dsl, face.dsr shift the sides' normal
     stresses to the face (the equilibrium reconstruction, :func:`radial_shift`).
-    ``scratch`` rows: ql, qr, out, sampled face values.  Returns False if the
-    decay failed.
+    ``src`` = (W_l, A_l, i_l, j_l, W_r, A_r, i_r, j_r): where the two side
+    states are read (a state in the layout of a cell and its p and a): the
+    cells themselves at first order, their face states at second order
+    (muscl.py).  The materials and the donor of the transported deviator and
+    memory are the cells'.  ``scratch`` rows: ql, qr, out, sampled face
+    values.  Returns False if the decay failed.
     """
     kind = prm.kind
     bkind = face.code
@@ -112,17 +118,26 @@ def face_flux(prm, mats, cells, face, rec, scratch):
     qr = scratch[1, :Q.NQ]
     out = scratch[2]
     res = scratch[3]
+    Wl, Al, sil, sjl, Wr, Ar, sir, sjr = src
     if bkind >= 0:
         if side > 0:
             ir = il
             jr = jl
+            Wr = Wl
+            Ar = Al
+            sir = sil
+            sjr = sjl
         else:
             il = ir
             jl = jr
+            Wl = Wr
+            Al = Ar
+            sil = sir
+            sjl = sjr
     tx = -ny_
     ty = nx_
-    rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, il, jl, nx_, ny_, tx, ty, face.dul)
-    rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, ir, jr, nx_, ny_, tx, ty, face.dur)
+    rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(Wl, Al, sil, sjl, nx_, ny_, tx, ty, face.dul)
+    rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(Wr, Ar, sir, sjr, nx_, ny_, tx, ty, face.dur)
     ml = mid[il, jl]
     mr = mid[ir, jr]
     sigl_cell = snl - pl
@@ -256,16 +271,19 @@ def radial_velocity_increment(Y, cells, cell, across, away, y_face):
 
 
 @inline_kernel
-def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
+def _face(prm, mats, nodes, cells, codes, rec, pair, geom, src, scratch):
     """One face by its code: geometry into its record, then the decay and fluxes (none between voids).
 
     ``codes`` = (code, side, value index) of the face (data.Faces), ``pair`` =
     (il, jl, ir, jr) its cells, ``geom`` = (n_x, n_y, length, area, w) of
-    :func:`face_geometry`.
+    :func:`face_geometry` and the radius of the face's middle, ``src`` the
+    sources of its side states (:func:`face_flux`).  At second order the
+    equilibrium shift and the divergence-free increments are not applied:
+    the face states' slopes carry both (as in 1D, models.md 13.10).
     """
     code, side, vi = codes
     il, jl, ir, jr = pair
-    nx_, ny_, ln, area, w = geom
+    nx_, ny_, ln, area, w, y_face = geom
     rec[F_NX] = nx_
     rec[F_NY] = ny_
     rec[F_LEN] = ln
@@ -277,11 +295,12 @@ def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
     bvalue = prm.bc_value[vi] if vi >= 0 else 0.0
     nu = prm.nu
     W = cells.W
-    dsl = radial_shift(nu, nodes.X, nodes.Y, W, il, jl, ny_, y_face) if code < 0 or side > 0 else 0.0
-    dsr = radial_shift(nu, nodes.X, nodes.Y, W, ir, jr, ny_, y_face) if code < 0 or side < 0 else 0.0
+    first = prm.order == 1
+    dsl = radial_shift(nu, nodes.X, nodes.Y, W, il, jl, ny_, y_face) if first and (code < 0 or side > 0) else 0.0
+    dsr = radial_shift(nu, nodes.X, nodes.Y, W, ir, jr, ny_, y_face) if first and (code < 0 or side < 0) else 0.0
     dul = 0.0
     dur = 0.0
-    if nu == 1 and prm.divergence_free != 0 and (code < 0 or code == BC_FREE or code == BC_STRESS):
+    if first and nu == 1 and prm.divergence_free != 0 and (code < 0 or code == BC_FREE or code == BC_STRESS):
         # interior faces, contacts and free or loaded surfaces (not walls, the axis, transmitting or
         # velocity sides): each side's u_y along the divergence-free radial flow
         if code < 0 or side > 0:
@@ -289,16 +308,17 @@ def _face(prm, mats, nodes, cells, codes, rec, pair, geom, y_face, scratch):
         if code < 0 or side < 0:
             dur = radial_velocity_increment(nodes.Y, cells, (ir, jr), (il, jl), (2 * ir - il, 2 * jr - jl), y_face)
     return face_flux(prm, mats, cells, Face(code, side, bvalue, il, jl, ir, jr, nx_, ny_, ln, area, w, dsl, dsr,
-                                            dul, dur), rec, scratch)
+                                            dul, dur), src, rec, scratch)
 
 
 @inline_kernel
-def i_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
+def i_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
     """The i-face (i, j), from node (i, j) to (i, j+1), n towards +i: its half-step geometry, then _face.
 
     ``moving`` False: the face on the current grid, at rest (the decays the
     node velocities come from).  Ghosted indices; at a side of the grid the
     ghost cell beyond it is named but not read (the face's boundary form).
+    ``states``: the face states of the second order (data.FaceStates; read at order 2 only).
     """
     X = nodes.X
     Y = nodes.Y
@@ -306,13 +326,18 @@ def i_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
         vxa, vya, vxb, vyb = nodes.VX[i, j], nodes.VY[i, j], nodes.VX[i, j + 1], nodes.VY[i, j + 1]
     else:
         vxa, vya, vxb, vyb = 0.0, 0.0, 0.0, 0.0
-    geom = face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1], vxa, vya, vxb, vyb)
+    nx_, ny_, ln, area, w = face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i, j + 1], Y[i, j + 1], vxa, vya,
+                                          vxb, vyb)
+    if prm.order == 2:
+        src = (states.IL, states.AIL, i, j, states.IR, states.AIR, i, j)
+    else:
+        src = (cells.W, cells.aux, i - 1, j, cells.W, cells.aux, i, j)
     return _face(prm, mats, nodes, cells, (faces.CI[i, j], faces.SI[i, j], faces.VI[i, j]), faces.FI[i, j],
-                 (i - 1, j, i, j), geom, 0.5 * (Y[i, j] + Y[i, j + 1]), scratch)
+                 (i - 1, j, i, j), (nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1])), src, scratch)
 
 
 @inline_kernel
-def j_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
+def j_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
     """The j-face (i, j), from node (i, j) to (i+1, j), n towards +j (see i_face)."""
     X = nodes.X
     Y = nodes.Y
@@ -322,9 +347,13 @@ def j_face(prm, mats, nodes, cells, faces, i, j, moving, scratch):
         vxa, vya, vxb, vyb = 0.0, 0.0, 0.0, 0.0
     nx_, ny_, ln, area, w = face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j], vxa, vya,
                                           vxb, vyb)
+    if prm.order == 2:
+        src = (states.JL, states.AJL, i, j, states.JR, states.AJR, i, j)
+    else:
+        src = (cells.W, cells.aux, i, j - 1, cells.W, cells.aux, i, j)
     # a -> b runs along +i: its clockwise normal points to -j
     return _face(prm, mats, nodes, cells, (faces.CJ[i, j], faces.SJ[i, j], faces.VJ[i, j]), faces.FJ[i, j],
-                 (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w), 0.5 * (Y[i, j] + Y[i + 1, j]), scratch)
+                 (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j])), src, scratch)
 
 
 @inline_kernel

@@ -32,11 +32,12 @@ from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import fill_ghost_cells, fill_ghost_nodes, polygon_volume
 from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state
-from ..core.plasticity import radial_return
+from ..core.plasticity import principal_tension_cutoff, radial_return
 from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
 from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_ULX, F_ULY, F_URX, F_URY, RHO,
                    RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
 from .faces import i_face, j_face
+from .muscl import reconstruct_column
 from .slideline import slide_line
 
 
@@ -108,15 +109,17 @@ def stable_dt(cfl, nu, nodes, cells, work):
 
 
 @unmanaged
-def _correct_row(prm, mats, nodes, cells, faces, i):
+def _correct_row(prm, mats, nodes, cells, faces, states, i):
     """The corrector of the cells (i, j) of one grid column: (status, the failing j, or -1).
 
     Conservative update of mass and momentum with the hoop source -sigma_thth
     A_xy (axisymmetric: (1.1), balanced by the face areas); donor-cell
     transport of M s_ij and M rho*; the deviator rate (1.2) with the Jaumann
     rotation, the velocity gradients from the contact velocities by Green's
-    theorem; return to Y(p); compaction memory rho* = max(rho*, rho).  Reads
-    only the face records and the column's own cells: the columns are
+    theorem; return to Y(p) and the principal tension cut-off
+    (prm.principal_cutoff); compaction memory rho* = max(rho*, rho).  Reads
+    only the face records and the column's own cells (at order 2 also their
+    face states, for the hoop source at the half step): the columns are
     independent (and corrected in parallel).
     """
     dt = prm.dt
@@ -214,7 +217,12 @@ def _correct_row(prm, mats, nodes, cells, faces, i):
         Px = cons[i, j, 1] + dt * dPx
         Py = cons[i, j, 2] + dt * dPy
         if nu == 1:  # hoop source of (1.1), balanced by the face areas
-            Py -= dt * (W[i, j, STT] - p_old) * A_h
+            if prm.order == 2:  # at the half step: the mean of the bottom and top face states' (muscl.py)
+                sig_tt = 0.5 * ((states.JR[i, j, STT] - states.AJR[i, j, AUX_P])
+                                + (states.JL[i, j + 1, STT] - states.AJL[i, j + 1, AUX_P]))
+            else:
+                sig_tt = W[i, j, STT] - p_old
+            Py -= dt * sig_tt * A_h
         exx = gxx / A_h
         eyy = gyy / A_h
         exy = 0.5 * (gxy + gyx) / A_h
@@ -241,6 +249,8 @@ def _correct_row(prm, mats, nodes, cells, faces, i):
         else:
             nsxx, nsyy, nstt, nsxy, _ = radial_return(mat, p, MSxx * inv_M, MSyy * inv_M, MStt * inv_M,
                                                      MSxy * inv_M)
+            if prm.principal_cutoff != 0:  # no principal tension beyond the cut-off (models.md 6)
+                nsxx, nsyy, nstt, nsxy, _ = principal_tension_cutoff(p, mat[L.P_CUT], nsxx, nsyy, nstt, nsxy)
         ux = Px * inv_M
         uy = Py * inv_M
         if rho < VOID_FRACTION * mat[L.RHO0]:  # a nearly empty cell: see godunov1d
@@ -273,27 +283,27 @@ def _correct_row(prm, mats, nodes, cells, faces, i):
 
 
 @unmanaged
-def _i_face_column(prm, mats, nodes, cells, faces, i, scratch):
+def _i_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     """The i-faces (i, j) of one grid line, j = 0 .. ny - 1: the first failing j, or -1."""
     ny = cells.W.shape[1] - 2 * NG
     for j in range(NG, NG + ny):
-        if not i_face(prm, mats, nodes, cells, faces, i, j, True, scratch):
+        if not i_face(prm, mats, nodes, cells, faces, states, i, j, True, scratch):
             return j
     return -1
 
 
 @unmanaged
-def _j_face_column(prm, mats, nodes, cells, faces, i, scratch):
+def _j_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     """The j-faces (i, j) of one grid column, j = 0 .. ny: the first failing j, or -1."""
     ny = cells.W.shape[1] - 2 * NG
     for j in range(NG, NG + ny + 1):
-        if not j_face(prm, mats, nodes, cells, faces, i, j, True, scratch):
+        if not j_face(prm, mats, nodes, cells, faces, states, i, j, True, scratch):
             return j
     return -1
 
 
 @unmanaged_parallel
-def godunov2d_step(prm, mats, nodes, cells, faces, work):
+def godunov2d_step(prm, mats, nodes, cells, faces, states, work):
     """Advance the 2D state by one step of length prm.dt (arrays updated in place).
 
     Nodes move by dt (VX, VY); the cells' W, cons, aux are updated (mid < 0:
@@ -310,6 +320,10 @@ def godunov2d_step(prm, mats, nodes, cells, faces, work):
     the face records, so the result is the same bit for bit for any number
     of threads.  A failure is the one of the lowest column (as in a serial
     sweep); the columns are all done before it is reported.
+
+    ``states``: at order 2 (prm.order) the face states of muscl.py, which the
+    simulation fills before the node motion (:func:`reconstruct`); the faces
+    read them instead of the cells.
     """
     dt = prm.dt
     X = nodes.X
@@ -325,7 +339,7 @@ def godunov2d_step(prm, mats, nodes, cells, faces, work):
     fill_ghosts(prm, nodes, cells, work)
     # i-faces: from node (i, j) to (i, j+1); n points to +i
     for i in prange(NG, NG + nx + 1):
-        jfail[i] = _i_face_column(prm, mats, nodes, cells, faces, i, rs[i])
+        jfail[i] = _i_face_column(prm, mats, nodes, cells, faces, states, i, rs[i])
     for i in range(NG, NG + nx + 1):
         if jfail[i] >= 0:
             diag[0] = ERR_DECAY
@@ -334,21 +348,21 @@ def godunov2d_step(prm, mats, nodes, cells, faces, work):
             return ERR_DECAY
     # j-faces: from node (i, j) to (i+1, j); n points to +j
     for i in prange(NG, NG + nx):
-        jfail[i] = _j_face_column(prm, mats, nodes, cells, faces, i, rs[i])
+        jfail[i] = _j_face_column(prm, mats, nodes, cells, faces, states, i, rs[i])
     for i in range(NG, NG + nx):
         if jfail[i] >= 0:
             diag[0] = ERR_DECAY
             diag[1] = nx + 1 + i - NG
             diag[2] = jfail[i] - NG
             return ERR_DECAY
-    if prm.js >= 0 and not slide_line(prm, mats, nodes, cells, faces, work, True):
+    if prm.js >= 0 and not slide_line(prm, mats, nodes, cells, faces, states, work, True):
         diag[0] = ERR_DECAY
         diag[1] = nx + 1
         diag[2] = prm.js - NG
         return ERR_DECAY
     # corrector
     for i in prange(NG, NG + nx):
-        rows[i], jfail[i] = _correct_row(prm, mats, nodes, cells, faces, i)
+        rows[i], jfail[i] = _correct_row(prm, mats, nodes, cells, faces, states, i)
     for i in range(NG, NG + nx):
         if rows[i] != OK:
             diag[0] = rows[i]
@@ -361,6 +375,18 @@ def godunov2d_step(prm, mats, nodes, cells, faces, work):
             Y[i, j] += dt * VY[i, j]
     diag[0] = OK
     return OK
+
+
+@unmanaged_parallel
+def reconstruct(prm, mats, nodes, cells, states, work):
+    """Order 2: the ghost layers, then the face states of every cell for a step of prm.dt (muscl.py).
+
+    The columns in parallel (each writes only its own cells' face states).
+    """
+    fill_ghosts(prm, nodes, cells, work)
+    nx = cells.W.shape[0] - 2 * NG
+    for i in prange(NG, NG + nx):
+        reconstruct_column(prm, mats, nodes, cells, states, i)
 
 
 @unmanaged

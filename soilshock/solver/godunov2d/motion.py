@@ -30,7 +30,7 @@ def _moves_through(kind):
 
 
 @unmanaged
-def surface_node_velocities(prm, mats, nodes, cells, faces, work):
+def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
     """Node velocities (into nodes.VX, nodes.VY) of a grid whose material surfaces move with the material.
 
     ``prm.dt`` must be 1.0 (the decays are taken on the current grid, at
@@ -45,7 +45,10 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, work):
     redistributed along their rows (unless another Lagrangian face holds
     them); the lower row's move normally with their faces' contact
     velocities, the upper row's with the lower row's polyline (the simulation
-    keeps them on it).  work.cnt and work.cnty are work arrays (the anchors of
+    keeps them on it).  At second order the decays are those of the step's
+    face states (``states``, muscl.py: the contact velocities at the half
+    step, as the 1D Lagrangian faces move with their order-2 decays).
+    work.cnt and work.cnty are work arrays (the anchors of
     the rows and of the columns).  Returns False if a decay failed.
     """
     X = nodes.X
@@ -76,7 +79,7 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, work):
         for j in range(j0, j0 + ny):
             if not _lagrangian(CI[i, j]):
                 continue
-            if not i_face(prm, mats, nodes, cells, faces, i, j, False, scratch):
+            if not i_face(prm, mats, nodes, cells, faces, states, i, j, False, scratch):
                 return False
             vx = 0.5 * (FI[i, j, F_ULX] + FI[i, j, F_URX])
             vy = 0.5 * (FI[i, j, F_ULY] + FI[i, j, F_URY])
@@ -89,7 +92,7 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, work):
             slide = CJ[i, j] == FACE_SLIDE
             if not (_lagrangian(CJ[i, j]) or slide):
                 continue
-            if not j_face(prm, mats, nodes, cells, faces, i, j, False, scratch):
+            if not j_face(prm, mats, nodes, cells, faces, states, i, j, False, scratch):
                 return False
             if slide:  # its geometry, for slide_line below
                 continue
@@ -99,7 +102,7 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, work):
                 VX[ii, j] += vx
                 VY[ii, j] += vy
                 cnt[ii, j] += 1.0
-    if js >= 0 and not slide_line(prm, mats, nodes, cells, faces, work, False):
+    if js >= 0 and not slide_line(prm, mats, nodes, cells, faces, states, work, False):
         return False
     for i in range(i0, i0 + nx + 1):
         for j in range(j0, j0 + ny + 1):

@@ -8,8 +8,9 @@ predictors; the nodes fixed (``motion = "euler"``), moving with the material
 surfaces and redistributed between them (``"surfaces"``), or prescribed as a
 velocity field; a slide line along one grid row (``slide_y``).  Case files
 are the problem types' (problems/grid2d.py, rod_impact.py), outputs the
-runner's trackers, checkpoints the declared fields (data.FIELDS); not yet:
-second order (docs/models.md, section 15).
+runner's trackers, checkpoints the declared fields (data.FIELDS); first
+order (the paper's scheme) or second (``order = 2``: MUSCL-Hancock face
+states, muscl.py; docs/models.md, section 15).
 """
 
 from __future__ import annotations
@@ -34,13 +35,16 @@ from ..core.status import FACE_CODES, status_message
 from ..core.steploop import StepLoop
 from ..core.threads import use_threads
 from . import data as D
-from .kernels import conservative_from_primitive, godunov2d_step, refresh_aux, stable_dt
+from .kernels import conservative_from_primitive, godunov2d_step, reconstruct, refresh_aux, stable_dt
 from .motion import surface_node_velocities
 
 #: first-order face velocities (StepParams.divergence_free), as Simulation1D's
 FACE_VELOCITIES = {"cell": 0, "divergence_free": 1}
 
 GEOMETRIES_2D = {"planar": 0, "axisymmetric": 1}
+
+#: where a material's tension cut-off acts (StepParams.principal_cutoff)
+TENSION_CUTOFFS = {"faces": 0, "principal": 1}
 
 
 @dataclass
@@ -107,6 +111,12 @@ class Simulation2D(DeclaredFields, StepLoop):
                                              # "cell": the cell values, the scheme before issue 15)
     slide_y: float | None = None   # a slide line along the node row at this y (slideline.py; with
                                    # motion "surfaces" or a node_velocity, whose two rows may then differ)
+    order: int = 1   # 1: the paper's scheme; 2: MUSCL-Hancock face states (muscl.py)
+    slide_friction: float = 0.0   # Coulomb friction coefficient on the slide line between two materials
+                                  # (0: free slip; slideline.py)
+    tension_cutoff: str = "principal"   # a material's tension cut-off on every principal stress in the corrector
+                                        # ("principal"), or on the pressure and at the faces only ("faces",
+                                        # before issue 11: the lateral stress of 2D sand pulled)
 
     FIELDS = D.FIELDS
     FIELDS_VERSION = D.FIELDS_VERSION
@@ -126,6 +136,12 @@ class Simulation2D(DeclaredFields, StepLoop):
             raise ValueError(f"threads must be a whole number >= 1 (None: every core), got {self.threads!r}")
         if self.face_velocity not in FACE_VELOCITIES:
             raise ValueError(f"face_velocity must be one of {', '.join(FACE_VELOCITIES)}, got {self.face_velocity!r}")
+        if self.tension_cutoff not in TENSION_CUTOFFS:
+            raise ValueError(f"tension_cutoff must be one of {', '.join(TENSION_CUTOFFS)}, got {self.tension_cutoff!r}")
+        if self.order not in (1, 2):
+            raise ValueError(f"order must be 1 or 2, got {self.order!r}")
+        if not (self.slide_friction >= 0.0 and np.isfinite(self.slide_friction)):
+            raise ValueError(f"slide_friction must be a finite number >= 0, got {self.slide_friction!r}")
         if self.motion not in ("euler", "surfaces"):
             raise ValueError(f"motion must be 'euler' or 'surfaces', got {self.motion!r}")
         self.nu = GEOMETRIES_2D[self.geometry]
@@ -227,6 +243,7 @@ class Simulation2D(DeclaredFields, StepLoop):
                              CJ=ghosted(CJ, FACE_NONE), SJ=ghosted(SJ), VJ=ghosted(VJ, -1),
                              FJ=np.zeros((nx + 2 * NG, ny + 1 + 2 * NG, D.NF)))
         self.work = self._make_work(nx)
+        self.states = self._make_states(nx, ny)
         self.X, self.Y, self.VX, self.VY = (interior(a) for a in self.nodes_data)
         self.mid, self.W, self.cons, self.aux = (interior(a) for a in self.cell_data)
         self.CI, self.SI, self.VI, self.FI, self.CJ, self.SJ, self.VJ, self.FJ = (interior(a) for a in self.faces)
@@ -248,6 +265,15 @@ class Simulation2D(DeclaredFields, StepLoop):
                       rows_scratch=np.zeros((nx + 1 + 2 * NG, 4, Q.NOUT)),
                       rows_dt=np.zeros(nx + 2 * NG))
 
+    def _make_states(self, nx: int, ny: int) -> D.FaceStates:
+        """The face states of the second order for a grid of nx by ny cells (one dummy row at order 1)."""
+        si, sj = ((nx + 1 + 2 * NG, ny + 2 * NG), (nx + 2 * NG, ny + 1 + 2 * NG)) if self.order == 2 else ((1, 1),
+                                                                                                          (1, 1))
+        return D.FaceStates(IL=np.zeros(si + (D.NW,)), AIL=np.zeros(si + (NAUX,)),
+                            IR=np.zeros(si + (D.NW,)), AIR=np.zeros(si + (NAUX,)),
+                            JL=np.zeros(sj + (D.NW,)), AJL=np.zeros(sj + (NAUX,)),
+                            JR=np.zeros(sj + (D.NW,)), AJR=np.zeros(sj + (NAUX,)))
+
     def _use_threads(self) -> None:
         """The threads of the parallel passes (core/threads.py: --threads, ``threads``, or all cores)."""
         use_threads(self.threads)
@@ -255,7 +281,8 @@ class Simulation2D(DeclaredFields, StepLoop):
     def _params(self, dt: float) -> D.StepParams:
         js = self.slide_j + NG if self.slide_j >= 0 else -1
         return D.StepParams(dt, self.nu, self.kind, self.adaptive_tolerance, js, self.bc_kind, self.bc_value,
-                            FACE_VELOCITIES[self.face_velocity])
+                            FACE_VELOCITIES[self.face_velocity], self.order, TENSION_CUTOFFS[self.tension_cutoff],
+                            float(self.slide_friction))
 
     def from_primitive(self) -> None:
         """Recompute the conserved sums, the cached p and a and the ghosts from W (set by hand)."""
@@ -285,16 +312,21 @@ class Simulation2D(DeclaredFields, StepLoop):
         if self.slide_j >= 0:  # the upper row of the slide line back onto the lower one (drift of O(dt^2))
             js = self.slide_j
             self.Y[:, js + 1] = np.interp(self.X[:, js + 1], self.X[:, js], self.Y[:, js])
+        self._use_threads()
+        if self.order == 2:
+            # the face states first (the nodes' half-step positions with the velocities they have: a
+            # fixed or prescribed grid's, or the last step's), so that the material surfaces move with
+            # the decays of the second order, as the 1D Lagrangian faces do
+            reconstruct(self._params(dt), self.mats, self.nodes_data, self.cell_data, self.states, self.work)
         if self.motion == "surfaces" and self.node_velocity is None:
             # (the decays on the current grid: a step of length 1 at rest)
             ok = surface_node_velocities(self._params(1.0), self.mats, self.nodes_data, self.cell_data,
-                                         self.faces, self.work)
+                                         self.faces, self.states, self.work)
             if not self._motion_done(ok):
                 raise SimulationError(f"a surface decay failed at step {self.step + 1}, t = {self.t:.6g} s",
                                       step=self.step + 1, time=self.t, index=-1)
-        self._use_threads()
         status = godunov2d_step(self._params(dt), self.mats, self.nodes_data, self.cell_data, self.faces,
-                                self.work)
+                                self.states, self.work)
         self.t += dt
         self.step += 1
         status, i, j = self._step_done(status)

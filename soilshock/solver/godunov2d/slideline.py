@@ -10,9 +10,12 @@ face that overlap, in the lower face's frame; each pair's fluxes enter both
 faces' records, so the exchange is conservative.  A pair of the same
 material is an interior face of the flow (face_flux: mass crosses it, shear
 included): the soil ahead of a rod flows out across the line around the
-rod's corner.  A pair of two materials is a contact that slips freely (no
-mass crosses; T = 0, each side keeps its tangential velocity: a rod sliding
-in soil without friction).  Against void, or where a face has no partner, a
+rod's corner.  A pair of two materials is a contact that slips (no mass
+crosses): freely (T = 0, each side keeps its tangential velocity: a rod
+sliding in soil without friction), or with Coulomb friction of coefficient
+prm.friction (|T| <= mu |Sigma| on a compressed contact, limited by the shear
+strength Y/sqrt(3) of the softer side; sticking, with the welded decay's V and
+T of (2.14), where that T can be carried).  Against void, or where a face has no partner, a
 free surface.  (docs/models.md, section 15.)
 """
 
@@ -27,6 +30,7 @@ from ...riemann import state as Q
 from ...riemann.boundary import boundary_decay
 from ...riemann.dispatch import decay
 from ..core.boundaries import BC_FREE
+from ...materials.strength import yield_stress
 from ..core.predictor import decay_solver
 from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
                    F_URX, F_URY)
@@ -34,14 +38,17 @@ from .faces import Face, _face_frame, _load, face_flux, radial_shift, radial_vel
 
 
 @unmanaged
-def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
+def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
     """One overlapping pair (a, b, fa, fb): lower face a (fraction fa of it), upper face b (fraction fb).
 
     Returns False if its decay failed.
     a < 0: an upper face without partner, b < 0: a lower one (free surfaces).
     The pair's mass flux is added to F_MASS and its donor terms (mass flux
     times the donor's s_xx, s_yy, s_xy, s_tt, rho*) to F_DONOR of both
-    records; slide_line turns those into donor values at the end.
+    records; slide_line turns those into donor values at the end.  At second
+    order the sides are the cells' face states at the line (data.FaceStates:
+    the lower cell's top face, the upper cell's bottom face), without the
+    equilibrium shift and the divergence-free increments.
     """
     a, b, fa, fb = pair
     nk = decay_solver(prm.kind)
@@ -80,9 +87,15 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
         area = fb * FJ[b, js + 1, F_AREA]
         ln = fb * FJ[b, js + 1, F_LEN]
     # each side's u_y along the divergence-free radial flow (faces.radial_velocity_increment)
+    first = prm.order == 1
+    if first:
+        src = (W, aux, a, js - 1, W, aux, b, js + 1)
+    else:
+        src = (states.JL, states.AJL, a, js, states.JR, states.AJR, b, js + 1)
+    Wl, Al, sil, sjl, Wr, Ar, sir, sjr = src
     dul = 0.0
     dur = 0.0
-    if nu == 1 and prm.divergence_free != 0:
+    if first and nu == 1 and prm.divergence_free != 0:
         if ma >= 0:
             dul = radial_velocity_increment(Y, cells, (a, js - 1), (b, js + 1), (a, js - 2), ya)
         if mb >= 0:
@@ -92,13 +105,13 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
         w = 0.0
         if moving:
             w = 0.5 * ((VX[a, js] + VX[a + 1, js]) * nx_ + (VY[a, js] + VY[a + 1, js]) * ny_)
-        dsl = radial_shift(nu, X, Y, W, a, js - 1, ny_, ya)
-        dsr = radial_shift(nu, X, Y, W, b, js + 1, ny_, ya)
+        dsl = radial_shift(nu, X, Y, W, a, js - 1, ny_, ya) if first else 0.0
+        dsr = radial_shift(nu, X, Y, W, b, js + 1, ny_, ya) if first else 0.0
         frec = work.frec[0, 0]
         frec[F_NX] = nx_
         frec[F_NY] = ny_
         if not face_flux(prm, mats, cells, Face(FACE_FLOW, 0, 0.0, a, js - 1, b, js + 1, nx_, ny_, ln, area, w,
-                                                dsl, dsr, dul, dur), frec, scratch):
+                                                dsl, dsr, dul, dur), src, frec, scratch):
             return False
         fm = frec[F_MASS]
         for fi, fj, wgt, lo in ((a, js, fa, True), (b, js + 1, fb, False)):
@@ -112,12 +125,15 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
             FJ[fi, fj, F_SIGMA] += wgt * frec[F_SIGMA]
             FJ[fi, fj, F_TAU] += wgt * frec[F_TAU]
         return True
+    pl = 0.0
+    pr = 0.0
     if ma >= 0:
-        rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(W, aux, a, js - 1, nx_, ny_, tx, ty, dul)
-        _load(ql, rl, unl, utl, snl + radial_shift(nu, X, Y, W, a, js - 1, ny_, ya), stl, rsl)
+        rl, unl, utl, snl, stl, rsl, pl, al = _face_frame(Wl, Al, sil, sjl, nx_, ny_, tx, ty, dul)
+        _load(ql, rl, unl, utl, snl + (radial_shift(nu, X, Y, W, a, js - 1, ny_, ya) if first else 0.0), stl, rsl)
     if mb >= 0:
-        rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(W, aux, b, js + 1, nx_, ny_, tx, ty, dur)
-        _load(qr, rr, unr, utr, snr + radial_shift(nu, X, Y, W, b, js + 1, ny_, ya), str_, rsr)
+        rr, unr, utr, snr, str_, rsr, pr, ar = _face_frame(Wr, Ar, sir, sjr, nx_, ny_, tx, ty, dur)
+        _load(qr, rr, unr, utr, snr + (radial_shift(nu, X, Y, W, b, js + 1, ny_, ya) if first else 0.0), str_,
+              rsr)
     if ma >= 0 and mb >= 0:
         decay(nk, ql, qr, mats[ma], mats[mb], out)
     elif ma >= 0:
@@ -132,10 +148,26 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
     v_lo = out[Q.OUT_V]
     v_up = v_lo
     T = out[Q.OUT_T]
-    if ma >= 0 and mb >= 0:  # free slip between two materials
-        T = 0.0
-        v_lo = ql[Q.V]
-        v_up = qr[Q.V]
+    if ma >= 0 and mb >= 0:  # slip between two materials: free, or Coulomb friction
+        mu_f = prm.friction
+        T_lim = 0.0
+        if mu_f > 0.0 and sig < 0.0:
+            # |T| <= mu |Sigma| on a compressed contact, and no more than the softer side can carry
+            # in shear (Mises: Y(p) / sqrt(3), each side at its own pressure)
+            T_lim = mu_f * (-sig)
+            for Ys in (yield_stress(mats[ma], pl), yield_stress(mats[mb], pr)):
+                if Ys / math.sqrt(3.0) < T_lim:
+                    T_lim = Ys / math.sqrt(3.0)
+        if mu_f > 0.0 and abs(T) <= T_lim:
+            # sticking: the welded decay's shear stress (2.14) stops the relative sliding and the
+            # friction can carry it; both sides move with its V
+            v_lo = v_up = out[Q.OUT_V]
+        else:
+            # sliding: the friction opposes the relative slip (the sign of the welded T), each side
+            # keeps its tangential velocity (mu = 0: free slip, T = 0)
+            T = math.copysign(T_lim, T) if T_lim > 0.0 else 0.0
+            v_lo = ql[Q.V]
+            v_up = qr[Q.V]
     px = -area * (sig * nx_ + T * tx)
     py = -area * (sig * ny_ + T * ty)
     if ma >= 0:
@@ -156,7 +188,7 @@ def _slide_pair(prm, mats, nodes, cells, faces, work, moving, pair):
 
 
 @unmanaged
-def slide_line(prm, mats, nodes, cells, faces, work, moving):
+def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
     """The decays and fluxes of the slide line between node rows prm.js and prm.js + 1 into FJ.
 
     The records of the two face rows hold their geometry already (faces._face);
@@ -164,7 +196,7 @@ def slide_line(prm, mats, nodes, cells, faces, work, moving):
     face the pairs cover, and of each lower face the pairs of one material
     cover (where mass crosses); work.frec (1, 1, NF) is a work record.
     ``moving`` False: on the current grid (the decays the node velocities come
-    from).  Returns False if a decay failed.
+    from).  ``states``: the face states of the second order.  Returns False if a decay failed.
     """
     js = prm.js
     X = nodes.X
@@ -198,7 +230,7 @@ def slide_line(prm, mats, nodes, cells, faces, work, moving):
             if ov > 0.0 and xb1 > xb0:
                 fa = ov / la
                 fb = ov / (xb1 - xb0)
-                if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, (a, b, fa, fb)):
+                if not _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, (a, b, fa, fb)):
                     return False
                 cover[0, a] += fa
                 cover[1, b] += fb
@@ -211,12 +243,12 @@ def slide_line(prm, mats, nodes, cells, faces, work, moving):
     for a in range(i0, i1):
         rest = 1.0 - cover[0, a]
         if rest > 1e-12 and mid[a, js - 1] >= 0:
-            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, (a, -1, rest, 0.0)):
+            if not _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, (a, -1, rest, 0.0)):
                 return False
     for b in range(i0, i1):
         rest = 1.0 - cover[1, b]
         if rest > 1e-12 and mid[b, js + 1] >= 0:
-            if not _slide_pair(prm, mats, nodes, cells, faces, work, moving, (-1, b, 0.0, rest)):
+            if not _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, (-1, b, 0.0, rest)):
                 return False
     for i in range(i0, i1):
         for jr in (js, js + 1):
