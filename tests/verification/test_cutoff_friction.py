@@ -45,7 +45,7 @@ def test_the_cut_off_projects_the_principal_deviator_keeping_its_trace_and_axes(
 
 def _sand_plane_wave(cutoff, order):
     n = 200
-    s1 = Simulation1D("planar", [Block(SAND, 0.0, 0.2, n, [Region(0, 0.2, SideState(1760.0))])],
+    s1 = Simulation1D("planar", [Block(SAND, 0.0, 0.2, n, [Region(0, 0.2, SideState(1760.0))], motion="redistribute")],
                       Boundary("velocity", velocities=(100.0,)), Boundary("wall"), predictor="nonlinear",
                       order=order, tension_cutoff=cutoff)
     s2 = Simulation2D("planar", SAND, (0.0, 0.2, n), (0.0, 0.002, 2), [Region2D(-1, 1, -1, 1, SideState(1760.0))],
@@ -68,18 +68,20 @@ def test_a_plane_wave_in_sand_is_the_1d_run_again_with_the_principal_cut_off(ord
     leaves the 1D one."""
     s1, s2 = _sand_plane_wave("principal", order)
     scale = np.max(np.abs(s1.W[:, 3]))
+    # measured: 2.4e-13 (order 1) and 9.3e-11 (order 2: round-off through the limiter's switches) of s_xx
     for row in range(2):
-        assert np.max(np.abs(s2.W[:, row, G2.SXX] - s1.W[:, 3])) <= 1e-10 * scale
-        assert np.max(np.abs(s2.W[:, row, G2.UX] - s1.W[:, 1])) <= 1e-10 * 100.0
-        assert np.max(np.abs(s2.W[:, row, G2.RHO] - s1.W[:, 0])) <= 1e-12 * 1760.0
+        assert np.max(np.abs(s2.W[:, row, G2.SXX] - s1.W[:, 3])) <= 1e-9 * scale
+        assert np.max(np.abs(s2.W[:, row, G2.UX] - s1.W[:, 1])) <= 1e-9 * 100.0
+        assert np.max(np.abs(s2.W[:, row, G2.RHO] - s1.W[:, 0])) <= 1e-11 * 1760.0
     assert np.max(np.abs(s2.W[:, :, G2.UY])) < 1e-9
     for sig in (s2.W[:, :, G2.SYY] - s2.aux[:, :, G2.AUX_P], s2.W[:, :, G2.STT] - s2.aux[:, :, G2.AUX_P],
                 s1.stt - s1.aux[:, 0]):
         assert sig.max() <= 1e-9 * scale
     assert s1.rf[0] > 0.004 and s1.W[:, 1].max() > 90.0   # the piston did drive the sand
+    # the cut-off at the faces only (measured: 2.6e-4 and 2.6e-5 of s_xx; laterally 0.05-0.12 MPa of tension)
     f1, f2 = _sand_plane_wave("faces", order)
-    assert np.max(np.abs(f2.W[:, :, G2.UY])) > 1e-3 or np.max(np.abs(f2.W[:, 0, G2.SXX] - f1.W[:, 3])) > 1e-4 * scale
-    assert (f1.stt - f1.aux[:, 0]).max() > 0.01e6   # the old 1D state pulls laterally
+    assert np.max(np.abs(f2.W[:, 0, G2.SXX] - f1.W[:, 3])) > 1e-5 * scale
+    assert (f1.stt - f1.aux[:, 0]).max() > 0.02e6 and (f2.W[:, :, G2.SYY] - f2.aux[:, :, G2.AUX_P]).max() > 0.02e6
 
 
 def _block_on_sand(mu, v0=10.0):

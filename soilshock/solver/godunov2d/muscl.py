@@ -41,9 +41,10 @@ The 2D form of godunov1d.kernels.muscl_hancock (docs/models.md 13.10 and
 4. **Falls back** to first order (all four face states the cell's) if a face
    density would leave (0, rho_max).
 
-The compaction memory rho* and the hoop deviator s_thth are piecewise
-constant in space, as in 1D; the face states carry s_thth advanced by its
-rate over the half step.  The faces then take their decays between these
+The compaction memory rho* is piecewise constant, as in 1D, and so is the
+hoop deviator s_thth in what the faces see (the return); the face states
+also carry s_thth reconstructed and advanced like s_yy, for the hoop source
+of the corrector.  The faces then take their decays between these
 states (faces.py) without the equilibrium shift and the divergence-free
 velocity increments of first order (the slopes carry both).  The corrector
 takes the axisymmetric hoop source -sigma_thth A_xy at the half step too:
@@ -195,8 +196,8 @@ def reconstruct_column(prm, mats, nodes, cells, states, i):
         sxy = W[i, j, SXY]
         stt = W[i, j, STT]
         # directional derivatives (per unit length along the line of the neighbours' centres)
-        di_rho = di_ux = di_uy = di_sxx = di_syy = di_sxy = 0.0
-        dj_rho = dj_ux = dj_uy = dj_sxx = dj_syy = dj_sxy = 0.0
+        di_rho = di_ux = di_uy = di_sxx = di_syy = di_sxy = di_stt = 0.0
+        dj_rho = dj_ux = dj_uy = dj_sxx = dj_syy = dj_sxy = dj_stt = 0.0
         xm, ym = _centre(X, Y, i - 1, j)
         xp, yp = _centre(X, Y, i + 1, j)
         lim = math.sqrt((xc - xm) ** 2 + (yc - ym) ** 2)
@@ -226,6 +227,7 @@ def reconstruct_column(prm, mats, nodes, cells, states, i):
             di_sxx = _slope(W, SXX, i, j, i - 1, j, i + 1, j, lim, lip)
             di_syy = _slope(W, SYY, i, j, i - 1, j, i + 1, j, lim, lip)
             di_sxy = _slope(W, SXY, i, j, i - 1, j, i + 1, j, lim, lip)
+            di_stt = _slope(W, STT, i, j, i - 1, j, i + 1, j, lim, lip)
         if along_j and not flat:
             dj_rho = _slope(W, RHO, i, j, i, j - 1, i, j + 1, ljm, ljp)
             dj_ux = _slope(W, UX, i, j, i, j - 1, i, j + 1, ljm, ljp)
@@ -233,6 +235,7 @@ def reconstruct_column(prm, mats, nodes, cells, states, i):
             dj_sxx = _slope(W, SXX, i, j, i, j - 1, i, j + 1, ljm, ljp)
             dj_syy = _slope(W, SYY, i, j, i, j - 1, i, j + 1, ljm, ljp)
             dj_sxy = _slope(W, SXY, i, j, i, j - 1, i, j + 1, ljm, ljp)
+            dj_stt = _slope(W, STT, i, j, i, j - 1, i, j + 1, ljm, ljp)
         # the Cartesian gradient: g . e_i = d_i, g . e_j = d_j
         det = eix * ejy - eiy * ejx
         gx_rho = (di_rho * ejy - dj_rho * eiy) / det
@@ -247,6 +250,8 @@ def reconstruct_column(prm, mats, nodes, cells, states, i):
         gy_syy = (eix * dj_syy - ejx * di_syy) / det
         gx_sxy = (di_sxy * ejy - dj_sxy * eiy) / det
         gy_sxy = (eix * dj_sxy - ejx * di_sxy) / det
+        gx_stt = (di_stt * ejy - dj_stt * eiy) / det
+        gy_stt = (eix * dj_stt - ejx * di_stt) / det
         if separated(mat, aux[i, j, AUX_P], rho, W[i, j, RHO_STAR]):
             mu = 0.0
             c2 = 0.0
@@ -266,7 +271,7 @@ def reconstruct_column(prm, mats, nodes, cells, states, i):
         sxx_t = -(ux * gx_sxx + uy * gy_sxx) + 2.0 * mu * (gx_ux - theta / 3.0) + 2.0 * spin * sxy
         syy_t = -(ux * gx_syy + uy * gy_syy) + 2.0 * mu * (gy_uy - theta / 3.0) - 2.0 * spin * sxy
         sxy_t = -(ux * gx_sxy + uy * gy_sxy) + mu * (gy_ux + gx_uy) + spin * (syy - sxx)
-        stt_t = 2.0 * mu * ((nu * uy / yc if nu > 0 else 0.0) - theta / 3.0)   # (not reconstructed: no advection)
+        stt_t = -(ux * gx_stt + uy * gy_stt) + 2.0 * mu * ((nu * uy / yc if nu > 0 else 0.0) - theta / 3.0)
         # the four faces' midpoints at the half step, from the centre: left, right, bottom, top
         xa = X[i, j] + h * VX[i, j]
         ya = Y[i, j] + h * VY[i, j]
@@ -315,7 +320,7 @@ def reconstruct_column(prm, mats, nodes, cells, states, i):
                 state = (rho + gx_rho * dx + gy_rho * dy + h * rho_t, ux + gx_ux * dx + gy_ux * dy + h * ux_t,
                          uy + gx_uy * dx + gy_uy * dy + h * uy_t, sxx + gx_sxx * dx + gy_sxx * dy + h * sxx_t,
                          syy + gx_syy * dx + gy_syy * dy + h * syy_t, sxy + gx_sxy * dx + gy_sxy * dy + h * sxy_t,
-                         stt + h * stt_t)
+                         stt + gx_stt * dx + gy_stt * dy + h * stt_t)
             else:
                 state = (rho, ux, uy, sxx, syy, sxy, stt)
             _store(S, A, (fi, fj), mat, state, cell, nx_)

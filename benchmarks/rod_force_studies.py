@@ -1,0 +1,82 @@
+"""Rod impact (Fig. 4) studies of issue 11: the forces by cell, order, tension cut-off, friction, frame.
+
+    python benchmarks/rod_force_studies.py [--cells 2,1] [--time 50] [--only NAME,...] [--out FILE.json]
+
+Each study is the rod_impact problem at 200 m/s (the defaults of soilshock.problems.rod_impact:
+400 mm of rod, 60 x 40 mm of sand) with one thing changed; printed and written as JSON: the
+contact and section forces at 10, 25, 50 (and 100) us, the penetration, the wall time.  Nothing
+here runs in the test suite (a 1 mm run to 50 us takes minutes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from soilshock.problems.rod_impact import RodImpact, force_recorder
+from soilshock.problems.rod_impact import rod_impact_simulation
+
+TIMES = (10e-6, 25e-6, 50e-6, 100e-6)
+
+
+def run(cell_mm: float, t_end: float, **kw) -> dict:
+    cutoff = kw.pop("tension_cutoff", None)
+    case = RodImpact(cell=cell_mm * 1e-3, **kw)
+    sim = rod_impact_simulation(case)
+    if cutoff is not None:
+        sim.tension_cutoff = cutoff
+    from soilshock.problems.rod_impact import ForceHistory
+
+    hist = ForceHistory()
+    t0 = time.perf_counter()
+    sim.run(t_end, stop_times=[t for t in TIMES if t < t_end], on_step=force_recorder(case, hist))
+    wall = time.perf_counter() - t0
+    t = np.array(hist.t)
+    out = {"cell_mm": cell_mm, "wall_s": wall, "steps": sim.step, "penetration_mm": 1e3 * hist.penetration[-1]}
+    for tt in TIMES:
+        if tt <= t_end * (1 + 1e-12):
+            k = int(np.argmin(np.abs(t - tt)))
+            out[f"contact_{tt * 1e6:.0f}us_kN"] = hist.contact[k] / 1e3
+            out[f"section_{tt * 1e6:.0f}us_kN"] = hist.section[k] / 1e3
+    out["contact_first_kN"] = hist.contact[0] / 1e3
+    return out
+
+
+STUDIES = {
+    "order1": {},
+    "order2": {"order": 2},
+    "order1_faces_cutoff": {"tension_cutoff": "faces"},
+    "mu0.2": {"slide_friction": 0.2},
+    "mu0.4": {"slide_friction": 0.4},
+    "inverse": {"inverse": True},
+}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cells", default="2,1")
+    ap.add_argument("--time", type=float, default=50.0, help="end time [us]")
+    ap.add_argument("--only", default="")
+    ap.add_argument("--predictor", default="nonlinear")
+    ap.add_argument("--out", default="")
+    args = ap.parse_args()
+    only = set(filter(None, args.only.split(",")))
+    results = []
+    for cell in (float(c) for c in args.cells.split(",")):
+        for name, kw in STUDIES.items():
+            if only and name not in only:
+                continue
+            r = run(cell, args.time * 1e-6, predictor=args.predictor, **dict(kw))
+            r["study"] = name
+            results.append(r)
+            print(json.dumps(r), flush=True)
+            if args.out:
+                with open(args.out, "w") as f:
+                    json.dump(results, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
