@@ -156,6 +156,10 @@ class SolverOptions(Section):
         "a block has a Lagrangian end (an interface between materials, a free, pressure or velocity end), "
         "else 'euler' (the resolved case records the choice)")
     order: Literal[1, 2] = Field(1, description="order in space and time: 1 (the paper) or 2 (MUSCL-Hancock)")
+    tension_cutoff: Literal["faces", "principal"] = Field(
+        "faces", description="Godunov's scheme: where a material's tension cut-off acts: on the pressure and at "
+        "the faces ('faces', the scheme of before: a lateral principal stress can pull), or also on every "
+        "principal stress of the cells ('principal': no principal tension beyond the cut-off)")
     viscosity: float = Field(0.0, ge=0, description="cross scheme: quadratic artificial viscosity "
                              "coefficient c_q (0: none, as in the paper)")
     linear_viscosity: float = Field(0.0, ge=0, description="cross scheme: linear artificial viscosity "

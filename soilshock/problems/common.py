@@ -50,7 +50,8 @@ def simulation_1d(case: "Case", blocks: list, geometry: str):
         return CrossSimulation1D(geometry, blocks, left, right, cfl=cfl, viscosity=opts.viscosity,
                                  linear_viscosity=opts.linear_viscosity)
     return Simulation1D(geometry, blocks, left, right, predictor=opts.predictor, cfl=cfl,
-                        adaptive_tolerance=opts.adaptive_tolerance, order=opts.order)
+                        adaptive_tolerance=opts.adaptive_tolerance, order=opts.order,
+                        tension_cutoff=opts.tension_cutoff)
 
 
 # --------------------------------------------------------------------------

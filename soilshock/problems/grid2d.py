@@ -250,7 +250,8 @@ def build(case: "Case") -> "Simulation2D":
     return Simulation2D(prob.geometry, first, (x0, x1, nx), (y0, y1, ny), regions, boundaries=sides,
                         predictor=case.solver.predictor, cfl=cfl_of(case),
                         adaptive_tolerance=case.solver.adaptive_tolerance, motion=prob.motion, slide_y=prob.slide_y,
-                        slide_friction=prob.slide_friction, order=case.solver.order, threads=case.solver.threads)
+                        slide_friction=prob.slide_friction, order=case.solver.order,
+                        tension_cutoff=case.solver.tension_cutoff, threads=case.solver.threads)
 
 
 class GridTotals:

@@ -73,6 +73,7 @@ class RodImpact:
     order: int = 1                 # 1: the paper's first-order scheme; 2: MUSCL-Hancock (godunov2d/muscl.py)
     slide_friction: float = 0.0    # Coulomb friction of the rod's side on the soil along the slide line (0: free slip)
     inverse: bool = False          # the "inverse experiment": the soil moves at -velocity onto the rod at rest
+    tension_cutoff: str = "faces"  # "principal": no principal tension in the soil beyond its cut-off (Simulation2D)
 
     @property
     def section_distance(self) -> float:
@@ -122,6 +123,7 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                                     "top": Boundary("transmitting")},
                         predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
                         motion="surfaces", order=case.order, slide_friction=case.slide_friction,
+                        tension_cutoff=case.tension_cutoff,
                         slide_y=ny_rod * h if case.slide else None, threads=case.threads)
 
 
@@ -196,6 +198,7 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      adaptive_tolerance=case.solver.adaptive_tolerance,
                      section=prob.section, slide=prob.slide_line, rear=prob.rear, threads=case.solver.threads,
                      order=case.solver.order, slide_friction=prob.slide_friction, inverse=prob.inverse,
+                     tension_cutoff=case.solver.tension_cutoff,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 
@@ -347,7 +350,8 @@ class RodForces:
         out = {"velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
                "section [m from the rod's end]": pb.section_distance}
         for key, value, default in (("order", pb.order, 1), ("slide friction", pb.slide_friction, 0.0),
-                                    ("inverse experiment", pb.inverse, False)):
+                                    ("inverse experiment", pb.inverse, False),
+                                    ("tension cut-off", pb.tension_cutoff, "faces")):
             if value != default:  # (the header of a run of the defaults stays as it was)
                 out[key] = value
         return out

@@ -84,36 +84,50 @@ def test_a_plane_wave_in_sand_is_the_1d_run_again_with_the_principal_cut_off(ord
     assert (f1.stt - f1.aux[:, 0]).max() > 0.02e6 and (f2.W[:, :, G2.SYY] - f2.aux[:, :, G2.AUX_P]).max() > 0.02e6
 
 
-def _block_on_sand(mu, v0=10.0):
+def _block_on_sand(mu, v0=10.0, top="wall"):
     """A steel layer 2 mm thick sliding at v0 over sand 10 mm deep, both at the pressure P of sand at
-    1800 kg/m^3 (hydrostatic), the load P on the steel's top; transmitting sides (uniform along x)."""
+    1800 kg/m^3 (hydrostatic, held by walls above and below: no grid motion along x, which a loaded
+    Lagrangian top dragged along by the steel would bring); transmitting sides (uniform along x)."""
     p = SAND.pressure(1800.0)
     rho_s = brentq(lambda r: STEEL.pressure(r) - p, 7000.0, 8500.0, xtol=1e-12)
     regions = [Region2D(-1, 1, -1, 0.0, SideState(1800.0), material=SAND),
                Region2D(-1, 1, 0.0, 1, SideState(rho_s, u=v0), material=STEEL)]
     sim = Simulation2D("planar", SAND, (0.0, 0.004, 4), (-0.010, 0.002, 12), regions,
                        boundaries={"left": Boundary("transmitting"), "right": Boundary("transmitting"),
-                                   "bottom": Boundary("wall"), "top": Boundary("pressure", times=(0.0,),
-                                                                                pressures=(p,))},
+                                   "bottom": Boundary("wall"), "top": Boundary(top)},
                        predictor="nonlinear", motion="surfaces", slide_y=0.0, slide_friction=mu)
     return sim, p, rho_s
 
 
-@pytest.mark.parametrize("mu", [0.2, 2.0])
-def test_a_block_sliding_on_sand_decelerates_as_the_friction_predicts(mu):
+@pytest.mark.parametrize("mu, t_end", [(0.2, 60e-6), (2.0, 40e-6)])
+def test_a_block_sliding_on_sand_decelerates_as_the_friction_predicts(mu, t_end):
     """Coulomb friction: the steel's mean velocity falls at T / (rho_s H), T = mu P (mu = 0.2), or the
-    sand's shear strength Y(P)/sqrt(3) where mu P exceeds it (mu = 2); mu = 0 keeps v0."""
-    v0, t_end, H = 10.0, 60e-6, 0.002
+    sand's shear strength Y(P)/sqrt(3) where mu P exceeds it (mu = 2).
+
+    Measured: 8.29176 against 8.29200 m/s at mu = 0.2 (1.4e-4 of the loss), 5.17 against 5.15 at
+    mu = 2 (the sand's pressure at the contact, and so its strength, moves by 0.3 % as the shear wave
+    it carries goes down).  At mu = 2 the run ends at 40 us: the shear wave comes back from the wall
+    below at about 44 us, the sand at the contact takes the steel's velocity and the contact sticks.
+    """
+    v0, H = 10.0, 0.002
     sim, p, rho_s = _block_on_sand(mu, v0)
     steel = sim.mid == sim.materials.index(STEEL)
     sim.run(t_end)
-    T = min(mu * p, float(SAND.yield_stress(p)) / math.sqrt(3.0))
+    strength = float(SAND.yield_stress(p)) / math.sqrt(3.0)
+    T = min(mu * p, strength)
     mean_u = float(np.sum(sim.cons[:, :, 1][steel]) / np.sum(sim.cons[:, :, 0][steel]))
     expected = v0 - T * t_end / (rho_s * H)
     assert expected < v0 - 0.5  # the friction is measurable
     assert mean_u == pytest.approx(expected, abs=0.01 * (v0 - expected)), (mean_u, expected)
     js = sim.slide_j
-    assert np.allclose(np.abs(sim.FJ[:, js, G2.F_TAU]), T, rtol=1e-6)   # still sliding: |T| = its limit
+    tau = np.abs(sim.FJ[:, js, G2.F_TAU])
+    sig = np.abs(sim.FJ[:, js, G2.F_SIGMA])
+    assert np.all(sim.W[:, js + 1, G2.UX] > sim.W[:, js - 1, G2.UX] + 0.1)   # still sliding
+    if mu * p < strength:   # the Coulomb law itself, on the contact's own normal stress
+        np.testing.assert_allclose(tau, mu * sig, rtol=1e-12)
+    else:                   # the softer side's strength
+        assert np.all(tau < 0.9 * mu * sig)
+        np.testing.assert_allclose(tau, strength, rtol=0.01)
 
 
 def test_without_friction_the_block_keeps_its_velocity():

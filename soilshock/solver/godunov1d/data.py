@@ -52,7 +52,7 @@ class StepParams(NamedTuple):
     bc_kind: np.ndarray  # (2,) int64 boundary kinds
     bc_value: np.ndarray  # (2,) value of each end: normal stress [Pa] (pressure: -p(t)) or velocity [m/s]
     divergence_free: int = 1  # order 1: the faces see u along the divergence-free flow (kernels.py); 0: the cell u
-    principal_cutoff: int = 1  # 1: no principal stress above -p_cut in the corrector; 0: the cut-off at faces only
+    principal_cutoff: int = 0  # 1: no principal stress above -p_cut in the corrector; 0: the cut-off at faces only (as before issue 11)
 
 
 class Faces(NamedTuple):

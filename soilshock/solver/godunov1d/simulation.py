@@ -100,8 +100,9 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
     face_velocity: str = "divergence_free"
     #: where a material's tension cut-off acts: on every principal stress in the corrector
     #: ("principal", core.plasticity.principal_tension_cutoff), or on the pressure and at the faces only
-    #: ("faces", the scheme before issue 11, whose lateral stress s_tt - p could pull)
-    tension_cutoff: str = "principal"
+    #: ("faces", the default: the scheme before issue 11, whose lateral stress s_tt - p can pull;
+    #: results stay bit for bit those of before)
+    tension_cutoff: str = "faces"
 
     FIELDS = D.FIELDS
     FIELDS_VERSION = D.FIELDS_VERSION

@@ -70,7 +70,7 @@ class StepParams(NamedTuple):
     bc_value: np.ndarray   # (4,) value of each side: normal stress [Pa] (pressure: -p(t)) or velocity [m/s]
     divergence_free: int = 1  # axisymmetric: the faces see u_y along the divergence-free radial flow; 0: the cell u
     order: int = 1         # 1: the faces see the cells (the paper); 2: the face states of muscl.py (MUSCL-Hancock)
-    principal_cutoff: int = 1  # 1: no principal stress above -p_cut in the corrector; 0: the cut-off at faces only
+    principal_cutoff: int = 0  # 1: no principal stress above -p_cut in the corrector; 0: the cut-off at faces only (as before issue 11)
     friction: float = 0.0  # Coulomb friction coefficient of the slide line between two materials (0: free slip)
 
 

@@ -114,9 +114,9 @@ class Simulation2D(DeclaredFields, StepLoop):
     order: int = 1   # 1: the paper's scheme; 2: MUSCL-Hancock face states (muscl.py)
     slide_friction: float = 0.0   # Coulomb friction coefficient on the slide line between two materials
                                   # (0: free slip; slideline.py)
-    tension_cutoff: str = "principal"   # a material's tension cut-off on every principal stress in the corrector
-                                        # ("principal"), or on the pressure and at the faces only ("faces",
-                                        # before issue 11: the lateral stress of 2D sand pulled)
+    tension_cutoff: str = "faces"   # a material's tension cut-off on every principal stress in the corrector
+                                    # ("principal"), or on the pressure and at the faces only ("faces", the
+                                    # default, the scheme before issue 11: the lateral stress of 2D sand pulls)
 
     FIELDS = D.FIELDS
     FIELDS_VERSION = D.FIELDS_VERSION
