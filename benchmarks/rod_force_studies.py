@@ -23,11 +23,8 @@ TIMES = (10e-6, 25e-6, 50e-6, 100e-6)
 
 
 def run(cell_mm: float, t_end: float, **kw) -> dict:
-    cutoff = kw.pop("tension_cutoff", None)
     case = RodImpact(cell=cell_mm * 1e-3, **kw)
     sim = rod_impact_simulation(case)
-    if cutoff is not None:
-        sim.tension_cutoff = cutoff
     from soilshock.problems.rod_impact import ForceHistory
 
     hist = ForceHistory()
@@ -48,9 +45,12 @@ def run(cell_mm: float, t_end: float, **kw) -> dict:
 STUDIES = {
     "order1": {},
     "order2": {"order": 2},
-    "order1_faces_cutoff": {"tension_cutoff": "faces"},
+    "order1_principal_cutoff": {"tension_cutoff": "principal"},
+    "order2_principal_cutoff": {"order": 2, "tension_cutoff": "principal"},
     "mu0.2": {"slide_friction": 0.2},
     "mu0.4": {"slide_friction": 0.4},
+    "order2_mu0.2": {"order": 2, "slide_friction": 0.2},
+    "order2_mu0.4": {"order": 2, "slide_friction": 0.4},
     "inverse": {"inverse": True},
 }
 

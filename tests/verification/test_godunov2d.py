@@ -124,13 +124,14 @@ def _interior_motion(Lx, Ly, y0=0.0):
 
 
 @pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
-def test_a_state_at_rest_stays_at_rest_on_a_skewed_moving_grid(geometry):
+@pytest.mark.parametrize("order", [1, 2])
+def test_a_state_at_rest_stays_at_rest_on_a_skewed_moving_grid(geometry, order):
     """Geometric conservation and the well-balanced hoop source: uniform p > 0, u = 0."""
     st = SideState(1100.0)
     y0 = 0.0 if geometry == "axisymmetric" else 0.5
     sim = Simulation2D(geometry, TABLE1, (0, 1, 12), (y0, y0 + 1, 10), [Region2D(-9, 9, -9, 9, st)],
                        nodes=_skewed_nodes(12, 10, 1.0, 1.0, y0), node_velocity=_interior_motion(1.0, 1.0, y0),
-                       predictor="linearized")
+                       order=order, predictor="linearized")
     p = TABLE1.pressure(1100.0)
     assert p > 1e6
     sim.run(1e-3)
@@ -140,11 +141,12 @@ def test_a_state_at_rest_stays_at_rest_on_a_skewed_moving_grid(geometry):
     assert np.max(np.abs(sim.W[:, :, G2.SXX:G2.STT + 1])) < 1e-6 * p
 
 
-def test_a_uniform_stream_along_the_axis_stays_uniform():
+@pytest.mark.parametrize("order", [1, 2])
+def test_a_uniform_stream_along_the_axis_stays_uniform(order):
     st = SideState(1000.0, u=40.0)
     sim = Simulation2D("axisymmetric", TABLE1, (0, 1, 16), (0, 0.5, 8), [Region2D(-9, 9, -9, 9, st)],
                        boundaries={"left": Boundary("transmitting"), "right": Boundary("transmitting"),
-                                   "top": Boundary("wall")}, predictor="nonlinear")
+                                   "top": Boundary("wall")}, order=order, predictor="nonlinear")
     sim.run(3e-4)
     assert np.allclose(sim.W[:, :, G2.UX], 40.0, rtol=1e-12, atol=0)
     assert np.allclose(sim.W[:, :, G2.RHO], 1000.0, rtol=1e-13, atol=0)
@@ -152,12 +154,13 @@ def test_a_uniform_stream_along_the_axis_stays_uniform():
 
 
 @pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
-def test_mass_is_conserved_between_walls_on_a_moving_grid(geometry):
+@pytest.mark.parametrize("order", [1, 2])
+def test_mass_is_conserved_between_walls_on_a_moving_grid(geometry, order):
     y0 = 0.0 if geometry == "axisymmetric" else 0.5
     sim = Simulation2D(geometry, TABLE1, (0, 1, 14), (y0, y0 + 1, 12),
                        [Region2D(-9, 0.4, -9, 9, HIGH), Region2D(0.4, 9, -9, 9, LOW)],
                        nodes=_skewed_nodes(14, 12, 1.0, 1.0, y0), node_velocity=_interior_motion(1.0, 1.0, y0),
-                       predictor="adaptive")
+                       order=order, predictor="adaptive")
     m0 = sim.totals()[0]
     sim.run(3e-4)
     assert sim.totals()[0] == pytest.approx(m0, rel=1e-13)
@@ -180,7 +183,8 @@ def test_bad_input_is_named():
 
 @pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
 @pytest.mark.parametrize("rear", ["side", "void"])
-def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor, rear):
+@pytest.mark.parametrize("order", [1, 2])
+def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor, rear, order):
     """A steel rod striking the Table 1 medium, along x: motion = "surfaces" against 1D "redistribute".
 
     The interface nodes move with the contact, the rod's rear (a free domain
@@ -194,14 +198,15 @@ def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor,
     rod, soil = SideState(7800.0, u=100.0), SideState(1000.0)
     s1 = Simulation1D("planar", [Block(steel, -0.2, 0.0, 40, [Region(-0.2, 0, rod)], motion="redistribute"),
                                  Block(TABLE1, 0.0, 0.4, 80, [Region(0, 0.4, soil)], motion="redistribute")],
-                      Boundary("free"), Boundary("wall"), predictor=predictor)
+                      Boundary("free"), Boundary("wall"), order=order, predictor=predictor)
     if rear == "side":
         x0, skip, regions, left = -0.2, 0, [], Boundary("free")
     else:
         x0, skip, regions, left = -0.25, 10, [Region2D(-1, -0.2, -1, 1, None, void=True)], Boundary("wall")
     regions += [Region2D(-0.2, 0, -1, 1, rod, material=steel), Region2D(0, 1, -1, 1, soil)]
     s2 = Simulation2D("planar", TABLE1, (x0, 0.4, 120 + skip), (0.0, 0.01, 2), regions,
-                      boundaries={"left": left, "right": Boundary("wall")}, predictor=predictor, motion="surfaces")
+                      boundaries={"left": left, "right": Boundary("wall")}, order=order, predictor=predictor,
+                      motion="surfaces")
     rod_cells = s2.mid == s2.materials.index(steel)
     m_rod = s2.cons[:, :, 0][rod_cells].sum()
     while s1.t < 0.12e-3:
@@ -283,7 +288,8 @@ def test_a_problem_along_a_slide_line_in_one_material_is_the_plain_grid_to_the_l
     assert a.W[:, :, G2.UX].max() > 50.0
 
 
-def test_a_block_slides_freely_along_a_slide_line_between_two_materials():
+@pytest.mark.parametrize("order", [1, 2])
+def test_a_block_slides_freely_along_a_slide_line_between_two_materials(order):
     """A steel block at 50 m/s slides over sand at rest (free slip): after it has moved more than half
     a cell along the line, the steel still moves at 50 m/s and the sand is at rest, to round-off;
     mass and momentum are those of the start."""
@@ -292,7 +298,8 @@ def test_a_block_slides_freely_along_a_slide_line_between_two_materials():
                Region2D(-1, 1, 0.0, 1, SideState(1760.0), "x", material=sand)]
     s = Simulation2D("planar", sand, (0.0, 0.1, 20), (-0.02, 0.02, 8), regions,
                      boundaries={"left": Boundary("free"), "right": Boundary("free"), "bottom": Boundary("wall"),
-                                 "top": Boundary("wall")}, predictor="nonlinear", motion="surfaces", slide_y=0.0)
+                                 "top": Boundary("wall")}, order=order, predictor="nonlinear", motion="surfaces",
+                     slide_y=0.0)
     m0, px0, _ = s.totals()
     for _ in range(300):
         s.advance(s.stable_dt())
@@ -305,7 +312,8 @@ def test_a_block_slides_freely_along_a_slide_line_between_two_materials():
     assert m1 == pytest.approx(m0, rel=1e-14) and px1 == pytest.approx(px0, rel=1e-13)
 
 
-def test_mass_and_momentum_cross_a_sliding_slide_line_conservatively():
+@pytest.mark.parametrize("order", [1, 2])
+def test_mass_and_momentum_cross_a_sliding_slide_line_conservatively(order):
     """Sand over sand, the lower layer moving at 30 m/s: across the line the layers exchange mass and
     momentum through faces that no longer match (the shear decay (2.14) drags the upper layer along).
     Between free sides and slip walls the totals of mass and of x-momentum stay those of the start."""
@@ -314,7 +322,8 @@ def test_mass_and_momentum_cross_a_sliding_slide_line_conservatively():
                Region2D(-1, 1, 0.0, 1, SideState(1800.0, u=-10.0), "x")]
     s = Simulation2D("planar", sand, (0.0, 0.1, 25), (-0.02, 0.02, 8), regions,
                      boundaries={"left": Boundary("free"), "right": Boundary("free"), "bottom": Boundary("wall"),
-                                 "top": Boundary("wall")}, predictor="nonlinear", motion="surfaces", slide_y=0.0)
+                                 "top": Boundary("wall")}, order=order, predictor="nonlinear", motion="surfaces",
+                     slide_y=0.0)
     m0, px0, _ = s.totals()
     for _ in range(200):
         s.advance(s.stable_dt())
@@ -329,7 +338,8 @@ def test_mass_and_momentum_cross_a_sliding_slide_line_conservatively():
 
 
 @pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
-def test_a_uniform_state_stays_uniform_across_a_sliding_slide_line(geometry):
+@pytest.mark.parametrize("order", [1, 2])
+def test_a_uniform_state_stays_uniform_across_a_sliding_slide_line(geometry, order):
     """Geometric conservation across faces that do not match: the lower row of the line slides by
     more than half a cell under the upper one (and the lower block shears with it). A stream at
     (30, -20) m/s crossing the line (planar), and a state at rest under pressure (axisymmetric:
@@ -341,7 +351,7 @@ def test_a_uniform_state_stays_uniform_across_a_sliding_slide_line(geometry):
                                                      else ("left", "right", "top"))}
     sim = Simulation2D(geometry, TABLE1, (0, 1, 12), (y0, y0 + 1, 10), [Region2D(-9, 9, -9, 9, st, "x")],
                        boundaries=sides, node_velocity=lambda X, Y: (np.zeros_like(X), np.zeros_like(Y)),
-                       predictor="nonlinear", slide_y=y0 + 0.5)
+                       order=order, predictor="nonlinear", slide_y=y0 + 0.5)
     js = sim.slide_j
     sim.VX[1:-1, :js + 1] = 23.0 * np.linspace(0.0, 1.0, js + 1)[None, :]  # the lower block shears and slides
     sim.run(2e-3)
