@@ -185,6 +185,8 @@ def _plate_without_slide_line(folder: Path) -> Path:
 @pytest.mark.parametrize("case, sets, tiles", [
     (ROD, ROD_CASE, None),                 # a slide line: whole rows, 1 x 2 (the y redistribution across tiles)
     ("plate", PLATE_CASE, "2x1"),          # columns: the x redistribution across tiles
+    (ROD, ROD_CASE + ["--set", "solver.order=2", "--set", "problem.slide_friction=0.3", "--set",
+                      'solver.tension_cutoff="principal"'], None),   # the face states, friction, the cut-off
 ])
 def test_two_ranks_give_the_serial_run_bit_for_bit(tmp_path, case, sets, tiles):
     """fields_NNNN.h5 (every node and cell), the history (forces: the serial sums of the gathered faces;

@@ -68,11 +68,13 @@ def test_a_plane_wave_in_sand_is_the_1d_run_again_with_the_principal_cut_off(ord
     leaves the 1D one."""
     s1, s2 = _sand_plane_wave("principal", order)
     scale = np.max(np.abs(s1.W[:, 3]))
-    # measured: 2.4e-13 (order 1) and 9.3e-11 (order 2: round-off through the limiter's switches) of s_xx
+    # measured: s_xx 2.4e-13, u 5.5e-14, rho 2.9e-13 (order 1); 9.3e-11, 4.8e-11, 6.6e-12 (order 2: the
+    # round-off of the two cut-offs' arithmetic -- 2D eigenvalues, 1D components -- through the limiter)
+    tol, tol_rho = (1e-12, 1e-12) if order == 1 else (3e-10, 3e-11)
     for row in range(2):
-        assert np.max(np.abs(s2.W[:, row, G2.SXX] - s1.W[:, 3])) <= 1e-9 * scale
-        assert np.max(np.abs(s2.W[:, row, G2.UX] - s1.W[:, 1])) <= 1e-9 * 100.0
-        assert np.max(np.abs(s2.W[:, row, G2.RHO] - s1.W[:, 0])) <= 1e-11 * 1760.0
+        assert np.max(np.abs(s2.W[:, row, G2.SXX] - s1.W[:, 3])) <= tol * scale
+        assert np.max(np.abs(s2.W[:, row, G2.UX] - s1.W[:, 1])) <= tol * 100.0
+        assert np.max(np.abs(s2.W[:, row, G2.RHO] - s1.W[:, 0])) <= tol_rho * 1760.0
     assert np.max(np.abs(s2.W[:, :, G2.UY])) < 1e-9
     for sig in (s2.W[:, :, G2.SYY] - s2.aux[:, :, G2.AUX_P], s2.W[:, :, G2.STT] - s2.aux[:, :, G2.AUX_P],
                 s1.stt - s1.aux[:, 0]):
@@ -84,7 +86,7 @@ def test_a_plane_wave_in_sand_is_the_1d_run_again_with_the_principal_cut_off(ord
     assert (f1.stt - f1.aux[:, 0]).max() > 0.02e6 and (f2.W[:, :, G2.SYY] - f2.aux[:, :, G2.AUX_P]).max() > 0.02e6
 
 
-def _block_on_sand(mu, v0=10.0, top="wall"):
+def _block_on_sand(mu, v0=10.0, top="wall", order=1):
     """A steel layer 2 mm thick sliding at v0 over sand 10 mm deep, both at the pressure P of sand at
     1800 kg/m^3 (hydrostatic, held by walls above and below: no grid motion along x, which a loaded
     Lagrangian top dragged along by the steel would bring); transmitting sides (uniform along x)."""
@@ -95,12 +97,13 @@ def _block_on_sand(mu, v0=10.0, top="wall"):
     sim = Simulation2D("planar", SAND, (0.0, 0.004, 4), (-0.010, 0.002, 12), regions,
                        boundaries={"left": Boundary("transmitting"), "right": Boundary("transmitting"),
                                    "bottom": Boundary("wall"), "top": Boundary(top)},
-                       predictor="nonlinear", motion="surfaces", slide_y=0.0, slide_friction=mu)
+                       predictor="nonlinear", motion="surfaces", slide_y=0.0, slide_friction=mu, order=order)
     return sim, p, rho_s
 
 
+@pytest.mark.parametrize("order", [1, 2])
 @pytest.mark.parametrize("mu, t_end", [(0.2, 60e-6), (2.0, 40e-6)])
-def test_a_block_sliding_on_sand_decelerates_as_the_friction_predicts(mu, t_end):
+def test_a_block_sliding_on_sand_decelerates_as_the_friction_predicts(mu, t_end, order):
     """Coulomb friction: the steel's mean velocity falls at T / (rho_s H), T = mu P (mu = 0.2), or the
     sand's shear strength Y(P)/sqrt(3) where mu P exceeds it (mu = 2).
 
@@ -110,7 +113,7 @@ def test_a_block_sliding_on_sand_decelerates_as_the_friction_predicts(mu, t_end)
     below at about 44 us, the sand at the contact takes the steel's velocity and the contact sticks.
     """
     v0, H = 10.0, 0.002
-    sim, p, rho_s = _block_on_sand(mu, v0)
+    sim, p, rho_s = _block_on_sand(mu, v0, order=order)
     steel = sim.mid == sim.materials.index(STEEL)
     sim.run(t_end)
     strength = float(SAND.yield_stress(p)) / math.sqrt(3.0)
