@@ -28,8 +28,17 @@ def run(cell_mm: float, t_end: float, **kw) -> dict:
     from soilshock.problems.rod_impact import ForceHistory
 
     hist = ForceHistory()
+    record = force_recorder(case, hist)
+    profiles = {}
+
+    def on_step(s):
+        record(s)
+        for tt in TIMES:
+            if abs(s.t - tt) <= 1e-12 * tt:
+                profiles[f"{tt * 1e6:.0f}us"] = end_face_profile(s)
+
     t0 = time.perf_counter()
-    sim.run(t_end, stop_times=[t for t in TIMES if t < t_end], on_step=force_recorder(case, hist))
+    sim.run(t_end, stop_times=[t for t in TIMES if t < t_end], on_step=on_step)
     wall = time.perf_counter() - t0
     t = np.array(hist.t)
     out = {"cell_mm": cell_mm, "wall_s": wall, "steps": sim.step, "penetration_mm": 1e3 * hist.penetration[-1]}
@@ -39,7 +48,22 @@ def run(cell_mm: float, t_end: float, **kw) -> dict:
             out[f"contact_{tt * 1e6:.0f}us_kN"] = hist.contact[k] / 1e3
             out[f"section_{tt * 1e6:.0f}us_kN"] = hist.section[k] / 1e3
     out["contact_first_kN"] = hist.contact[0] / 1e3
+    out["end_face"] = profiles
     return out
+
+
+def end_face_profile(sim) -> dict:
+    """The contact pressure -Sigma on the rod's end face by radius, and its force inside r = R/2 and beyond."""
+    from soilshock.solver import godunov2d as G2
+
+    inter = sim.CI == G2.FACE_INTERFACE
+    ii, jj = np.nonzero(inter)
+    p = -sim.FI[ii, jj, G2.F_SIGMA]
+    force = 2.0 * np.pi * p * sim.FI[ii, jj, G2.F_AREA]
+    r = 0.5 * (sim.Y[ii, jj] + sim.Y[ii, jj + 1])
+    half = 0.5 * float(sim.Y[ii, jj + 1].max())
+    return {"r_mm": [round(float(v) * 1e3, 3) for v in r], "p_MPa": [round(float(v) / 1e6, 2) for v in p],
+            "inner_half_kN": float(force[r < half].sum() / 1e3), "outer_kN": float(force[r >= half].sum() / 1e3)}
 
 
 STUDIES = {
@@ -72,7 +96,7 @@ def main() -> None:
             r = run(cell, args.time * 1e-6, predictor=args.predictor, **dict(kw))
             r["study"] = name
             results.append(r)
-            print(json.dumps(r), flush=True)
+            print(json.dumps({k: v for k, v in r.items() if k != "end_face"}), flush=True)
             if args.out:
                 with open(args.out, "w") as f:
                     json.dump(results, f, indent=1)

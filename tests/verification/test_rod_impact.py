@@ -90,7 +90,7 @@ def test_the_inverse_experiment_is_the_direct_impact_seen_from_the_rod():
     soil's frame (the soil hardly moves through its grid), in the inverse one they stand still in
     the rod's, and the soil streams through its grid at V.  The two discrete solutions therefore
     differ by the scheme's error (the numerical diffusion of a stream at V), which falls under
-    refinement: measured on 2 and 1 mm cells (docs/verification.md 8.4).  The first force, one decay
+    refinement: measured on 2 and 1 mm cells (docs/verification.md 8.5).  The first force, one decay
     of the same two states in another frame, is the same to round-off.
     """
     out = {}
