@@ -124,6 +124,8 @@ class Grid2DProblem(Section):
             if not any(abs(r - self.slide_y) <= 1e-9 * max(1.0, abs(r)) for r in rows):
                 errors.append(err(("slide_y",), f"must be an inner grid row: y0 + k (y1 - y0) / {self.cells[1]}",
                                    self.slide_y))
+        if self.slide_friction > 0 and self.slide_y is None:
+            errors.append(err(("slide_friction",), "acts on the slide line: needs slide_y", self.slide_friction))
         if errors:
             raise_errors(errors)
         return self

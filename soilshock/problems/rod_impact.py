@@ -264,6 +264,9 @@ class RodImpactProblem(Section):
             errors.append(err(("section",), f"{self.section_distance:g} m from the rod's end must lie inside the "
                                f"modelled rod, two cells from its rear at least (rod_length {self.rod_length:g} m)",
                                self.section if self.section is not None else "five diameters (the default)"))
+        if self.slide_friction > 0 and not self.slide_line:
+            errors.append(err(("slide_friction",), "acts on the slide line: needs slide_line = true",
+                              self.slide_friction))
         if errors:
             raise_errors(errors)
         return self

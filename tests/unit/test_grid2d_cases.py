@@ -110,6 +110,9 @@ def test_the_plate_example_runs_and_restarts_bit_for_bit(tmp_path):
     ("problem.slide_y='33.5 mm'", "problem.slide_y", "inner grid row"),
     ("problem.cells=[0, 5]", "problem.cells[0]", "whole number"),
     ("solver.cells=50", "solver.cells", "not used by a grid2d"),
+    ("problem.slide_friction=-0.2", "problem.slide_friction", "greater than or equal to 0"),
+    ('problem.slide_friction="lots"', "problem.slide_friction", "number"),
+    ('solver.tension_cutoff="pull"', "solver.tension_cutoff", "faces"),
     ("problem.regions=[{x = [-1, 1], y = [-1, 1], material = 'sand', density = '1760 m/s'}]",
      "problem.regions[0].density", "density"),
 ])

@@ -138,3 +138,36 @@ def test_without_friction_the_block_keeps_its_velocity():
     steel = sim.mid == sim.materials.index(STEEL)
     sim.run(60e-6)
     assert np.max(np.abs(sim.W[:, :, G2.UX][steel] - 10.0)) < 1e-9
+
+
+def test_bad_friction_and_cut_off_input_is_named():
+    """Case files and the Python set-up refuse them naming the key."""
+    from pathlib import Path
+
+    from soilshock.io.case import CaseError, load_case
+
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    plate = examples / "plate" / "plate_on_sand.toml"
+    text = "\n".join(ln for ln in plate.read_text().splitlines() if not ln.startswith("slide_y"))
+    for case, override, words in (
+            (plate, "problem.slide_friction=-0.1", "problem.slide_friction"),
+            (examples / "rod_impact" / "fig4.toml", "problem.slide_line=false", "needs slide_line = true"),
+            (examples / "rod_impact" / "fig4.toml", 'solver.tension_cutoff="pull"', "solver.tension_cutoff")):
+        extra = ["problem.slide_friction=0.3"] if "slide_line" in override else []
+        with pytest.raises(CaseError, match=words.replace(".", r"\.")):
+            load_case(case, [override] + extra)
+    with pytest.raises(CaseError, match="needs slide_y"):
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as d:
+            path = Path(d) / "plate.toml"
+            path.write_text(text)
+            load_case(path, ["problem.slide_friction=0.3"])
+    region = [Region2D(-1, 1, -1, 1, SideState(1800.0))]
+    for kw, name in (({"slide_friction": float("nan")}, "slide_friction"), ({"slide_friction": -1.0}, "slide_friction"),
+                     ({"tension_cutoff": "pull"}, "tension_cutoff"), ({"order": 3}, "order")):
+        with pytest.raises(ValueError, match=name):
+            Simulation2D("planar", SAND, (0, 1, 4), (0, 1, 4), region, **kw)
+    with pytest.raises(ValueError, match="tension_cutoff"):
+        Simulation1D("planar", [Block(SAND, 0.0, 1.0, 4, [Region(0, 1, SideState(1800.0))])], Boundary("wall"),
+                     Boundary("wall"), tension_cutoff="pull")
