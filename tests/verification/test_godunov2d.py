@@ -465,14 +465,16 @@ def test_a_piston_side_drives_the_exact_state_and_balances_mass_and_momentum(dir
     assert acc["impulse"] == pytest.approx(-exact.Sigma * width * t_end, rel=3e-3)
 
 
-def test_the_parallel_passes_give_the_same_result_bit_for_bit_for_any_number_of_threads():
+@pytest.mark.parametrize("extra", [[], ["solver.order=2", "problem.slide_friction=0.3",
+                                          'solver.tension_cutoff="principal"']])
+def test_the_parallel_passes_give_the_same_result_bit_for_bit_for_any_number_of_threads(extra):
     """The face passes and the corrector run over the columns on numba's threads: a plate striking sand
     (contacts, free surfaces, the slide line, moving nodes) on one thread and on two is the same run."""
     from soilshock.io.case import load_case
     from soilshock.problems.registry import simulation_from_case
     from soilshock.solver.core.threads import max_threads
 
-    case = load_case(EXAMPLES / "plate" / "plate_on_sand.toml", ["problem.cells=[31,40]"])
+    case = load_case(EXAMPLES / "plate" / "plate_on_sand.toml", ["problem.cells=[31,40]"] + extra)
     runs = []
     for threads in (1, max(2, max_threads())):
         sim = simulation_from_case(case)
