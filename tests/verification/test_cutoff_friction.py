@@ -165,7 +165,8 @@ def test_bad_friction_and_cut_off_input_is_named():
             load_case(path, ["problem.slide_friction=0.3"])
     region = [Region2D(-1, 1, -1, 1, SideState(1800.0))]
     for kw, name in (({"slide_friction": float("nan")}, "slide_friction"), ({"slide_friction": -1.0}, "slide_friction"),
-                     ({"tension_cutoff": "pull"}, "tension_cutoff"), ({"order": 3}, "order")):
+                     ({"tension_cutoff": "pull"}, "tension_cutoff"), ({"order": 3}, "order"),
+                     ({"slide_friction": 0.2}, "slide_friction.*slide_y")):
         with pytest.raises(ValueError, match=name):
             Simulation2D("planar", SAND, (0, 1, 4), (0, 1, 4), region, **kw)
     with pytest.raises(ValueError, match="tension_cutoff"):

@@ -142,6 +142,8 @@ class Simulation2D(DeclaredFields, StepLoop):
             raise ValueError(f"order must be 1 or 2, got {self.order!r}")
         if not (self.slide_friction >= 0.0 and np.isfinite(self.slide_friction)):
             raise ValueError(f"slide_friction must be a finite number >= 0, got {self.slide_friction!r}")
+        if self.slide_friction > 0 and self.slide_y is None:
+            raise ValueError(f"slide_friction = {self.slide_friction!r} acts on a slide line: give slide_y too")
         if self.motion not in ("euler", "surfaces"):
             raise ValueError(f"motion must be 'euler' or 'surfaces', got {self.motion!r}")
         self.nu = GEOMETRIES_2D[self.geometry]
