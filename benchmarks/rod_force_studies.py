@@ -3,9 +3,11 @@
     python benchmarks/rod_force_studies.py [--cells 2,1] [--time 50] [--only NAME,...] [--out FILE.json]
 
 Each study is the rod_impact problem at 200 m/s (the defaults of soilshock.problems.rod_impact:
-400 mm of rod, 60 x 40 mm of sand) with one thing changed; printed and written as JSON: the
-contact and section forces at 10, 25, 50 (and 100) us, the penetration, the wall time.  Nothing
-here runs in the test suite (a 1 mm run to 50 us takes minutes).
+400 mm of rod, 60 x 40 mm of sand) with one thing changed (the order, the principal tension
+cut-off, the slide line's friction, the inverse experiment); printed and written as JSON: the
+contact and section forces at 10, 25, 50 (and 100) us, the penetration, the wall time, and in the
+JSON the end face's contact pressure by radius at those times.  Nothing here runs in the test
+suite (a 0.5 mm run to 100 us takes minutes).  Results: docs/verification.md 8.2-8.4.
 """
 
 from __future__ import annotations
