@@ -27,28 +27,28 @@ HIGH = SideState.from_stress(TABLE1, 1360.0, -100e6)
 LOW = SideState(1000.0)
 
 
-def _table1_pair(predictor, n=100, rows=2, along="x"):
+def _table1_pair(predictor, n=100, rows=2, along="x", geometry="planar", order=1):
+    """Table 1 between walls in 1D (planar) and on a band of rows in 2D along x or y (along x also
+    axisymmetric: a band next to the axis)."""
     s1 = Simulation1D("planar", [Block(TABLE1, -1.0, 1.0, n, [Region(-1, 0, HIGH), Region(0, 1, LOW)])],
-                      Boundary("wall"), Boundary("wall"), predictor=predictor)
+                      Boundary("wall"), Boundary("wall"), predictor=predictor, order=order)
     band = (0.0, 0.01 * rows, rows)
     if along == "x":
-        s2 = Simulation2D("planar", TABLE1, (-1.0, 1.0, n), band,
+        s2 = Simulation2D(geometry, TABLE1, (-1.0, 1.0, n), band,
                           [Region2D(-1, 0, -1, 1, HIGH, "x"), Region2D(0, 1, -1, 1, LOW, "x")],
-                          predictor=predictor)
+                          predictor=predictor, order=order)
     else:
-        s2 = Simulation2D("planar", TABLE1, band, (-1.0, 1.0, n),
+        s2 = Simulation2D(geometry, TABLE1, band, (-1.0, 1.0, n),
                           [Region2D(-1, 1, -1, 0, HIGH, "y"), Region2D(-1, 1, 0, 1, LOW, "y")],
-                          predictor=predictor)
+                          predictor=predictor, order=order)
     return s1, s2
 
 
-@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
-@pytest.mark.parametrize("along", ["x", "y"])
-def test_a_plane_problem_in_2d_is_the_1d_scheme_to_round_off(predictor, along):
-    """Table 1 between walls, stepped with the 1D steps: every row equals the 1D solution."""
-    s1, s2 = _table1_pair(predictor, along=along)
-    for _ in range(120):
-        dt = min(s1.stable_dt(), s2.stable_dt())  # the 2D limit: its cells are as small across
+def _assert_every_row_is_the_1d_run(s1, s2, along, steps=120):
+    """Step both with the same dt (the 2D limit: its cells are as small across), then every row of
+    the 2D run equals the 1D one to round-off, and nothing moves across."""
+    for _ in range(steps):
+        dt = min(s1.stable_dt(), s2.stable_dt())
         s1.advance(dt)
         s2.advance(dt)
     normal, across = (G2.UX, G2.UY) if along == "x" else (G2.UY, G2.UX)
@@ -61,6 +61,13 @@ def test_a_plane_problem_in_2d_is_the_1d_scheme_to_round_off(predictor, along):
         assert np.max(np.abs(W[:, G2.STT] - s1.stt)) <= 1e-12 * 1e8
         assert np.max(np.abs(W[:, across])) < 1e-9
     assert s1.W[:, 1].max() > 50.0  # the waves did run
+
+
+@pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
+@pytest.mark.parametrize("along", ["x", "y"])
+def test_a_plane_problem_in_2d_is_the_1d_scheme_to_round_off(predictor, along):
+    """Table 1 between walls, stepped with the 1D steps: every row equals the 1D solution."""
+    _assert_every_row_is_the_1d_run(*_table1_pair(predictor, along=along), along)
 
 
 @pytest.mark.parametrize("face_velocity", ["divergence_free", "cell"])

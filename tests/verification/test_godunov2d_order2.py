@@ -20,25 +20,12 @@ from soilshock.riemann import SideState, solve
 from soilshock.solver import godunov2d as G2
 from soilshock.solver import Block, Boundary, Region, Region2D, Simulation1D, Simulation2D
 
+from .test_godunov2d import _assert_every_row_is_the_1d_run, _table1_pair
+
 TABLE1 = preset("table1")
 HIGH = SideState.from_stress(TABLE1, 1360.0, -100e6)
 LOW = SideState(1000.0)
 EXACT = solve(HIGH, LOW, TABLE1, TABLE1, "exact")
-
-
-def _table1_pair(predictor, along="x", geometry="planar", n=100, rows=2):
-    s1 = Simulation1D("planar", [Block(TABLE1, -1.0, 1.0, n, [Region(-1, 0, HIGH), Region(0, 1, LOW)])],
-                      Boundary("wall"), Boundary("wall"), predictor=predictor, order=2)
-    band = (0.0, 0.01 * rows, rows)
-    if along == "x":
-        s2 = Simulation2D(geometry, TABLE1, (-1.0, 1.0, n), band,
-                          [Region2D(-1, 0, -1, 1, HIGH, "x"), Region2D(0, 1, -1, 1, LOW, "x")],
-                          predictor=predictor, order=2)
-    else:
-        s2 = Simulation2D("planar", TABLE1, band, (-1.0, 1.0, n),
-                          [Region2D(-1, 1, -1, 0, HIGH, "y"), Region2D(-1, 1, 0, 1, LOW, "y")],
-                          predictor=predictor, order=2)
-    return s1, s2
 
 
 @pytest.mark.parametrize("predictor", ["linearized", "nonlinear"])
@@ -47,21 +34,7 @@ def test_a_plane_problem_at_order_2_is_the_1d_order_2_scheme_to_round_off(predic
     """Table 1 between walls along x or y (planar), and along the axis (axisymmetric: a band next
     to the axis, the wave along x): every row equals the 1D planar order-2 run, slopes, half step,
     the face states' EOS and return, the flattening in the shock and all."""
-    s1, s2 = _table1_pair(predictor, along, geometry)
-    for _ in range(120):
-        dt = min(s1.stable_dt(), s2.stable_dt())
-        s1.advance(dt)
-        s2.advance(dt)
-    normal, across = (G2.UX, G2.UY) if along == "x" else (G2.UY, G2.UX)
-    s_normal = G2.SXX if along == "x" else G2.SYY
-    for row in range(2):
-        W = s2.W[:, row] if along == "x" else s2.W[row, :]
-        assert np.max(np.abs(W[:, G2.RHO] - s1.W[:, 0])) <= 1e-13 * 1360.0
-        assert np.max(np.abs(W[:, normal] - s1.W[:, 1])) <= 1e-11 * 100.0
-        assert np.max(np.abs(W[:, s_normal] - s1.W[:, 3])) <= 1e-12 * 1e8
-        assert np.max(np.abs(W[:, G2.STT] - s1.stt)) <= 1e-12 * 1e8
-        assert np.max(np.abs(W[:, across])) < 1e-9
-    assert s1.W[:, 1].max() > 50.0  # the waves did run
+    _assert_every_row_is_the_1d_run(*_table1_pair(predictor, along=along, geometry=geometry, order=2), along)
 
 
 def test_table1_along_the_axis_at_order_2_converges_to_the_exact_solution_and_beats_order_1():
