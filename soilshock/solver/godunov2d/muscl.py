@@ -83,6 +83,20 @@ def _centre(X, Y, i, j):
 
 
 @inline_kernel
+def _line(X, Y, xc, yc, im, jm, ip, jp):
+    """The line through the centres of cells (im, jm) and (ip, jp) past the centre (xc, yc) of the
+    cell between them: the distances to the two centres and the line's unit vector."""
+    xm, ym = _centre(X, Y, im, jm)
+    xp, yp = _centre(X, Y, ip, jp)
+    lm = math.sqrt((xc - xm) ** 2 + (yc - ym) ** 2)
+    lp = math.sqrt((xp - xc) ** 2 + (yp - yc) ** 2)
+    ex = xp - xm
+    ey = yp - ym
+    ln = math.sqrt(ex * ex + ey * ey)
+    return lm, lp, ex / ln, ey / ln
+
+
+@inline_kernel
 def _strong_shock(W, aux, i, j, im, jm, ip, jp, ex, ey):
     """Is cell (i, j) inside a strong compressive shock along the unit direction (ex, ey)?
 
@@ -198,24 +212,8 @@ def reconstruct_column(prm, mats, nodes, cells, states, i):
         # directional derivatives (per unit length along the line of the neighbours' centres)
         di_rho = di_ux = di_uy = di_sxx = di_syy = di_sxy = di_stt = 0.0
         dj_rho = dj_ux = dj_uy = dj_sxx = dj_syy = dj_sxy = dj_stt = 0.0
-        xm, ym = _centre(X, Y, i - 1, j)
-        xp, yp = _centre(X, Y, i + 1, j)
-        lim = math.sqrt((xc - xm) ** 2 + (yc - ym) ** 2)
-        lip = math.sqrt((xp - xc) ** 2 + (yp - yc) ** 2)
-        eix = xp - xm
-        eiy = yp - ym
-        ln = math.sqrt(eix * eix + eiy * eiy)
-        eix /= ln
-        eiy /= ln
-        xm, ym = _centre(X, Y, i, j - 1)
-        xp, yp = _centre(X, Y, i, j + 1)
-        ljm = math.sqrt((xc - xm) ** 2 + (yc - ym) ** 2)
-        ljp = math.sqrt((xp - xc) ** 2 + (yp - yc) ** 2)
-        ejx = xp - xm
-        ejy = yp - ym
-        ln = math.sqrt(ejx * ejx + ejy * ejy)
-        ejx /= ln
-        ejy /= ln
+        lim, lip, eix, eiy = _line(X, Y, xc, yc, i - 1, j, i + 1, j)
+        ljm, ljp, ejx, ejy = _line(X, Y, xc, yc, i, j - 1, i, j + 1)
         along_i = mid[i - 1, j] == m and mid[i + 1, j] == m
         along_j = mid[i, j - 1] == m and mid[i, j + 1] == m
         flat = ((along_i and _strong_shock(W, aux, i, j, i - 1, j, i + 1, j, eix, eiy))
