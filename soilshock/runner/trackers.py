@@ -111,6 +111,14 @@ class Cadence:
     def due(self, step: int, now: float) -> bool:
         return bool((self.steps and step % self.steps == 0) or (self.seconds and now - self.last >= self.seconds))
 
+    def take(self, step: int) -> bool:
+        """Is it due now?  If so, the next interval starts now."""
+        now = time.monotonic()
+        if not self.due(step, now):
+            return False
+        self.reset(now)
+        return True
+
 
 class Tracker:
     """Base of the output plug-ins: every hook does nothing (see the module docstring)."""
@@ -666,11 +674,8 @@ class Gauges(Tracker):
         rec.advect(sim)
         if rec.due(sim.step):
             rec.record(sim)
-            now = time.monotonic()
-            check = self.flush_cadence.due(sim.step, now)
-            self.flush(check_space=check)  # every row goes to the file at once: a kill keeps it
-            if check:
-                self.flush_cadence.reset(now)
+            # every row goes to the file at once (a kill keeps it); the free space checked now and then
+            self.flush(check_space=self.flush_cadence.take(sim.step))
 
     def flush(self, check_space: bool = True) -> int:
         from ..io.space import ensure_space, guard
@@ -759,11 +764,8 @@ class History(Tracker):
         if self.file is not None and n > self.written:
             append_rows(self.file, rec.rows, self.written, n)
             self.written = n
-            now = time.monotonic()
-            check = self.flush_cadence.due(sim.step, now)
-            self.flush(check_space=check)  # every row goes to the file at once: a kill keeps it
-            if check:
-                self.flush_cadence.reset(now)
+            # every row goes to the file at once (a kill keeps it); the free space checked now and then
+            self.flush(check_space=self.flush_cadence.take(sim.step))
 
     def flush(self, check_space: bool = True) -> None:
         from ..io.space import ensure_space, guard
