@@ -45,12 +45,14 @@ def report(runs: dict) -> str:
     R0 = nl.R0
     lines = [f"{'front at':>9s} {'t nl [ms]':>9s} {'p_contact nl':>13s} {'lin':>9s} {'diff':>7s} "
              f"{'U nl':>8s} {'lin':>8s} {'diff':>7s} {'peak p nl':>10s} {'lin':>9s}  [MPa, m/s]"]
+    fronts = []   # (k, the time the nonlinear run's front reaches k R0), for both tables
     for k in (1, 2, 3, 4, 6, 10):
-        r = k * R0
         try:
-            t = nl.at_front(r, "t")
+            fronts.append((k, nl.at_front(k * R0, "t")))
         except ValueError:
             continue
+    for k, t in fronts:
+        r = k * R0
         pn, un = nl.at_front(r), nl.at_front(r, "contact_velocity")
         pl = float(np.interp(t, lin.t, lin.contact_pressure))
         ul = float(np.interp(t, lin.t, lin.contact_velocity))
@@ -59,12 +61,7 @@ def report(runs: dict) -> str:
                      f"{lin.peak_at(r) / 1e6:9.2f}")
     lines.append(f"{'front at':>9s} {'soil cell next to the contact: p nl':>36s} {'lin':>9s} {'-sigma_rr nl':>13s} "
                  f"{'lin':>9s} {'contact nl':>11s} {'lin':>9s}  [MPa]")
-    for k in (1, 2, 3, 4, 6, 10):
-        r = k * R0
-        try:
-            t = nl.at_front(r, "t")
-        except ValueError:
-            continue
+    for k, t in fronts:
         at = [float(np.interp(t, h.t, getattr(h, q))) for q in ("cell_pressure", "cell_stress", "contact_pressure")
               for h in (nl, lin)]
         lines.append(f"{k:7d}R0 {at[0] / 1e6:36.2f} {at[1] / 1e6:9.2f} {-at[2] / 1e6:13.2f} {-at[3] / 1e6:9.2f} "
