@@ -474,8 +474,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="no progress bar, no summary: print nothing but errors")
     r.add_argument("--stop-after", metavar="N", help="stop after N steps and write a checkpoint "
                    "(continue with `soilshock restart`)")
-    r.add_argument("--threads", metavar="N", help="threads of a 2D run's face passes and corrector (default: "
-                   "solver.threads, else every core); the results are the same for any number")
+    r.add_argument("--threads", metavar="N", help="threads of a step (2D face passes and corrector, the 1D sweep "
+                   "on large grids; default: solver.threads, else every core); the results are the same for any number")
     r.add_argument("--tiles", metavar="TXxTY", help="under mpiexec: the tiles of a 2D grid, along x times along "
                    "y (default: chosen for the ranks; a slide line takes whole rows, 1xN)")
     add_set(r)
@@ -485,7 +485,7 @@ def build_parser() -> argparse.ArgumentParser:
     rs.add_argument("output", metavar="OUT", help="output folder of the run (or its results.h5)")
     rs.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     rs.add_argument("--stop-after", metavar="N", help="stop after N more steps and write a checkpoint")
-    rs.add_argument("--threads", metavar="N", help="threads of a 2D run (as for run)")
+    rs.add_argument("--threads", metavar="N", help="threads of a step (as for run)")
     rs.add_argument("--tiles", metavar="TXxTY", help="under mpiexec: the tiles (as for run; any number of ranks "
                     "restarts any checkpoint)")
     rs.set_defaults(func=cmd_restart)

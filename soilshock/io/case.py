@@ -166,10 +166,10 @@ class SolverOptions(Section):
                                     "coefficient c_l (0: none)")
     end_time: Time | None = Field(None, gt=0, description="end of the run (default: problem.time)")
     max_steps: int = Field(100_000_000, ge=1, strict=True, description="stop after this many steps")
-    threads: int | None = Field(None, ge=1, le=4096, strict=True, description="threads of the 2D face passes "
-                                "and corrector (default: every core; `soilshock run --threads N` overrides it); "
-                                "the results are the same bit for bit for any number. A 1D step is one sweep "
-                                "on one core")
+    threads: int | None = Field(None, ge=1, le=4096, strict=True, description="threads of a step: the 2D face passes "
+                                "and corrector, the 1D sweep in chunks on large grids (20000 cells a thread; "
+                                "smaller 1D grids sweep on one core) (default: every core; `soilshock run "
+                                "--threads N` overrides it); the results are the same bit for bit for any number")
 
 
 def _one_or_list(v: Any) -> Any:
