@@ -85,7 +85,7 @@ def _load(q, rho, un, ut, snn, snt, rs):
     q[Q.RHO_STAR] = rs
 
 
-@unmanaged
+@inline_kernel
 def face_flux(prm, mats, cells, face, src, rec, scratch):
     """Decay, fluxes and contact at one face into its record ``rec`` (a row of FI or FJ).
 
