@@ -110,6 +110,9 @@ def tile_parts(g: Simulation2D, tiling: Tiling, rank: int) -> dict:
 class TileSimulation2D(Simulation2D):
     """A Simulation2D on one tile's kernel box (see the module docstring); built by :meth:`from_parts`."""
 
+    #: the overlap cells change after the step (exchange_step): the CFL step is found afresh after it
+    _fused_dt = False
+
     @classmethod
     def from_parts(cls, parts: dict, comm, tiling: Tiling, rank: int) -> "TileSimulation2D":
         self = object.__new__(cls)

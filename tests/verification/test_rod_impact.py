@@ -112,3 +112,25 @@ def test_the_inverse_experiment_is_the_direct_impact_seen_from_the_rod():
         late = t > 4e-6
         diffs.append(float(np.max(np.abs(ci[late] - np.array(d.contact)[late]) / np.array(d.contact)[late])))
     assert diffs[1] < 0.06 and diffs[1] < diffs[0], diffs
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_the_step_finds_the_next_cfl_step_of_a_fresh_pass_to_the_last_bit(order):
+    """The corrector finds the next step's CFL step (kernels._correct_row) instead of a pass of its own
+    over the grid: on the rod impact (moving surfaces, a slide line, two materials) it is, every step,
+    the step a fresh pass over the new state finds (kernels.stable_dt), and a state changed by hand
+    (refresh) is not given the old one."""
+    from soilshock.solver.godunov2d.kernels import stable_dt
+
+    sim = rod_impact_simulation(RodImpact(velocity=200.0, cell=2e-3, order=order))
+    for _ in range(40):
+        dt = sim.stable_dt()
+        fresh = stable_dt(sim.cfl, sim.nu, sim.nodes_data, sim.cell_data, sim.work)
+        assert dt == fresh
+        sim.advance(dt)
+    assert sim._dt_step == sim.step
+    before = sim.stable_dt()
+    sim.W[:, :, 1] += 300.0  # every cell faster: a smaller CFL step
+    sim.refresh()
+    assert sim._dt_step is None
+    assert sim.stable_dt() < before

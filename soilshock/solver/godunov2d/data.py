@@ -72,6 +72,7 @@ class StepParams(NamedTuple):
     order: int = 1         # 1: the faces see the cells (the paper); 2: the face states of muscl.py (MUSCL-Hancock)
     principal_cutoff: int = 0  # 1: no principal stress above -p_cut in the corrector; 0: the cut-off at faces only (as before issue 11)
     friction: float = 0.0  # Coulomb friction coefficient of the slide line between two materials (0: free slip)
+    cfl: float = 0.0       # > 0: the corrector also finds each column's CFL step of the next step (kernels.stable_dt)
 
 
 class Nodes(NamedTuple):

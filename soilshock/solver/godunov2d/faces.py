@@ -30,8 +30,9 @@ from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume
 from ...riemann import state as Q
 from ...riemann.boundary import boundary_decay
 from ...riemann.dispatch import decay
-from ...riemann.linearized import acoustic, tension_limit
+from ...riemann.linearized import acoustic_contact, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
+from ...riemann.shear import shear_decay, shear_impedance
 from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
 from ..core.cellstate import AUX_A, AUX_P
 from ..core.predictor import acoustic_is_taken, decay_solver
@@ -149,10 +150,17 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
     material_surface = (bkind >= 0 and bkind != BC_TRANSMIT) or bkind == FACE_INTERFACE
     fast = False
     if bkind < 0:
-        U, sig, V, T, RL, RR, UR, flag = acoustic(
-            rl, unl, utl, sigl, stl, al * al, mats[ml, L.SHEAR_MODULUS],
-            rr, unr, utr, sigr, str_, ar * ar, mats[mr, L.SHEAR_MODULUS],
-            tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]), mats[ml, L.RHO_MAX], mats[mr, L.RHO_MAX])
+        # the acoustic decay (riemann.linearized.acoustic) from the cached speeds: its densities next to
+        # the contact are not needed here (acoustic_sample gives the one on the face's ray), and
+        # rho sqrt(a^2) is rho a to the last bit (sqrt(x^2) = |x| in binary floating point)
+        U, sig, UR, flag = acoustic_contact(unl, sigl, rl * al, unr, sigr, rr * ar,
+                                            tension_limit(mats[ml, L.P_CUT], mats[mr, L.P_CUT]))
+        if flag == Q.FLAG_SEPARATED:
+            V = utl
+            T = 0.0
+        else:
+            V, T = shear_decay(shear_impedance(mats[ml, L.SHEAR_MODULUS], rl),
+                               shear_impedance(mats[mr, L.SHEAR_MODULUS], rr), utl, utr, stl, str_)
         fast = acoustic_is_taken(kind, prm.tol, (rl, unl, sigl_cell, rsl, al), (rr, unr, sigr_cell, rsr, ar),
                                  sigl, sigr, sig, flag)
     if not fast:
@@ -190,13 +198,11 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
             rho_f = res[FACE_RHO]
             un_f = res[FACE_U]
             sig_f = res[FACE_SIGMA]
-        # the shear waves (2.14) run at u -/+ b about the contact
-        bl = math.sqrt(mats[ml, L.SHEAR_MODULUS] / rl)
-        br = math.sqrt(mats[mr, L.SHEAR_MODULUS] / rr)
+        # the shear waves (2.14) run at u -/+ b about the contact (b of the side the ray is on)
         if w <= U:
-            ut_f, tau_f = (utl, stl) if w < U - bl else (V, T)
+            ut_f, tau_f = (utl, stl) if w < U - math.sqrt(mats[ml, L.SHEAR_MODULUS] / rl) else (V, T)
         else:
-            ut_f, tau_f = (utr, str_) if w > UR + br else (V, T)
+            ut_f, tau_f = (utr, str_) if w > UR + math.sqrt(mats[mr, L.SHEAR_MODULUS] / rr) else (V, T)
         fm = area * rho_f * (un_f - w)
     uxf = un_f * nx_ + ut_f * tx
     uyf = un_f * ny_ + ut_f * ty

@@ -27,7 +27,7 @@ import math
 
 from numba import prange
 
-from ...kernel import unmanaged, unmanaged_parallel
+from ...kernel import inline_kernel, unmanaged, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import fill_ghost_cells, fill_ghost_nodes, polygon_volume
@@ -48,6 +48,24 @@ def fill_ghosts(prm, nodes, cells, work):
     fill_ghost_cells(prm.bc_kind, prm.bc_value, cells.mid, cells.W, cells.aux, work.flips)
 
 
+@inline_kernel
+def _cell_dt(cfl, xs, ys, vx, vy, ux, uy, a):
+    """The CFL step of one cell: its corners xs, ys, their velocities vx, vy, its u and a (stable_dt)."""
+    s = 0.0
+    for k in range(4):
+        k1 = (k + 1) % 4
+        ex = xs[k1] - xs[k]
+        ey = ys[k1] - ys[k]
+        ln = math.sqrt(ex * ex + ey * ey)
+        if ln > 0.0:
+            nxk = ey / ln
+            nyk = -ex / ln
+            wn = 0.5 * ((vx[k] + vx[k1]) * nxk + (vy[k] + vy[k1]) * nyk)
+            s += ln * (abs(ux * nxk + uy * nyk - wn) + a)
+    A = polygon_volume(0, xs[0], ys[0], xs[1], ys[1], xs[2], ys[2], xs[3], ys[3])
+    return cfl * 2.0 * A / s if s > 0.0 else 1e300
+
+
 @unmanaged
 def _column_dt(cfl, nu, nodes, cells, i):
     """The CFL step of the cells (i, j) of one grid column (see :func:`stable_dt`)."""
@@ -63,28 +81,23 @@ def _column_dt(cfl, nu, nodes, cells, i):
     for j in range(NG, NG + ny):
         if mid[i, j] < 0:
             continue
-        ux = W[i, j, UX]
-        uy = W[i, j, UY]
-        a = aux[i, j, AUX_A]
-        xs = (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1])
-        ys = (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1])
-        vx = (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1])
-        vy = (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1])
-        s = 0.0
-        for k in range(4):
-            k1 = (k + 1) % 4
-            ex = xs[k1] - xs[k]
-            ey = ys[k1] - ys[k]
-            ln = math.sqrt(ex * ex + ey * ey)
-            if ln > 0.0:
-                nxk = ey / ln
-                nyk = -ex / ln
-                wn = 0.5 * ((vx[k] + vx[k1]) * nxk + (vy[k] + vy[k1]) * nyk)
-                s += ln * (abs(ux * nxk + uy * nyk - wn) + a)
-        A = polygon_volume(0, xs[0], ys[0], xs[1], ys[1], xs[2], ys[2], xs[3], ys[3])
-        d = cfl * 2.0 * A / s if s > 0.0 else 1e300
+        d = _cell_dt(cfl, (X[i, j], X[i + 1, j], X[i + 1, j + 1], X[i, j + 1]),
+                     (Y[i, j], Y[i + 1, j], Y[i + 1, j + 1], Y[i, j + 1]),
+                     (VX[i, j], VX[i + 1, j], VX[i + 1, j + 1], VX[i, j + 1]),
+                     (VY[i, j], VY[i + 1, j], VY[i + 1, j + 1], VY[i, j + 1]), W[i, j, UX], W[i, j, UY],
+                     aux[i, j, AUX_A])
         if d < dt:
             dt = d
+    return dt
+
+
+@unmanaged
+def smallest_column_dt(dts, nx):
+    """The smallest of the columns' CFL steps dts[NG .. NG + nx - 1] (in order: the same for any threads)."""
+    dt = 1e300
+    for i in range(NG, NG + nx):
+        if dts[i] < dt:
+            dt = dts[i]
     return dt
 
 
@@ -101,16 +114,12 @@ def stable_dt(cfl, nu, nodes, cells, work):
     dts = work.rows_dt
     for i in prange(NG, NG + nx):
         dts[i] = _column_dt(cfl, nu, nodes, cells, i)
-    dt = 1e300
-    for i in range(NG, NG + nx):
-        if dts[i] < dt:
-            dt = dts[i]
-    return dt
+    return smallest_column_dt(dts, nx)
 
 
 @unmanaged
 def _correct_row(prm, mats, nodes, cells, faces, states, i):
-    """The corrector of the cells (i, j) of one grid column: (status, the failing j, or -1).
+    """The corrector of the cells (i, j) of one grid column: (status, the failing j or -1, the column's next dt).
 
     Conservative update of mass and momentum with the hoop source -sigma_thth
     A_xy (axisymmetric: (1.1), balanced by the face areas); donor-cell
@@ -120,7 +129,11 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
     (prm.principal_cutoff); compaction memory rho* = max(rho*, rho).  Reads
     only the face records and the column's own cells (at order 2 also their
     face states, for the hoop source at the half step): the columns are
-    independent (and corrected in parallel).
+    independent (and corrected in parallel).  With prm.cfl > 0 it also
+    gives the column's CFL step for the next step, from the new state and
+    node positions and the node velocities of this step: what stable_dt
+    would find before the next step, to the last bit (a pass over the
+    grid less: 14 % of a linearized planar step); else 1e300.
     """
     dt = prm.dt
     nu = prm.nu
@@ -135,6 +148,8 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
     FI = faces.FI
     FJ = faces.FJ
     ny = W.shape[1] - 2 * NG
+    cfl = prm.cfl
+    dt_next = 1e300
     cur = -1
     mat = mats[0]
     for j in range(NG, NG + ny):
@@ -240,10 +255,10 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         MStt = cons[i, j, 6] + dt * dS3 + dtM0 * mu2 * (ett - theta / 3.0)
         MR = cons[i, j, 7] + dt * dR
         if not (V1 > 0.0):
-            return ERR_TANGLED, j
+            return ERR_TANGLED, j, dt_next
         st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, V1, MR)
         if st != OK:
-            return st, j
+            return st, j, dt_next
         if sep:  # fractured: no shear strength
             nsxx = nsyy = nstt = nsxy = 0.0
         else:
@@ -260,7 +275,7 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
             Py = M1 * uy
         if not (math.isfinite(ux) and math.isfinite(uy) and math.isfinite(nsxx) and math.isfinite(nsyy)
                 and math.isfinite(nsxy) and math.isfinite(p)):
-            return ERR_NAN, j
+            return ERR_NAN, j, dt_next
         W[i, j, RHO] = rho
         W[i, j, UX] = ux
         W[i, j, UY] = uy
@@ -270,7 +285,14 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         W[i, j, STT] = nstt
         W[i, j, RHO_STAR] = rs
         aux[i, j, AUX_P] = p
-        aux[i, j, AUX_A] = math.sqrt(a2)
+        a_new = math.sqrt(a2)
+        aux[i, j, AUX_A] = a_new
+        if cfl > 0.0:  # the nodes where the step moves them (X += dt VX, below), with the same velocities
+            d = _cell_dt(cfl, (xs0[0] + dt * vxs[0], xs0[1] + dt * vxs[1], xs0[2] + dt * vxs[2], xs0[3] + dt * vxs[3]),
+                         (ys0[0] + dt * vys[0], ys0[1] + dt * vys[1], ys0[2] + dt * vys[2], ys0[3] + dt * vys[3]),
+                         vxs, vys, ux, uy, a_new)
+            if d < dt_next:
+                dt_next = d
         cons[i, j, 0] = M1
         cons[i, j, 1] = Px
         cons[i, j, 2] = Py
@@ -279,7 +301,7 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         cons[i, j, 5] = M1 * nsxy
         cons[i, j, 6] = M1 * nstt
         cons[i, j, 7] = M1 * rs
-    return OK, -1
+    return OK, -1, dt_next
 
 
 @unmanaged
@@ -361,8 +383,9 @@ def godunov2d_step(prm, mats, nodes, cells, faces, states, work):
         diag[2] = prm.js - NG
         return ERR_DECAY
     # corrector
+    dts = work.rows_dt
     for i in prange(NG, NG + nx):
-        rows[i], jfail[i] = _correct_row(prm, mats, nodes, cells, faces, states, i)
+        rows[i], jfail[i], dts[i] = _correct_row(prm, mats, nodes, cells, faces, states, i)
     for i in range(NG, NG + nx):
         if rows[i] != OK:
             diag[0] = rows[i]

@@ -35,7 +35,8 @@ from ..core.status import FACE_CODES, status_message
 from ..core.steploop import StepLoop
 from ..core.threads import use_threads
 from . import data as D
-from .kernels import conservative_from_primitive, godunov2d_step, reconstruct, refresh_aux, stable_dt
+from .kernels import (conservative_from_primitive, godunov2d_step, reconstruct, refresh_aux, smallest_column_dt,
+                      stable_dt)
 from .motion import surface_node_velocities
 
 #: first-order face velocities (StepParams.divergence_free), as Simulation1D's
@@ -122,6 +123,7 @@ class Simulation2D(DeclaredFields, StepLoop):
     FIELDS_VERSION = D.FIELDS_VERSION
 
     def __post_init__(self):
+        self._dt_step = None  # the step whose kernel found the CFL step in work.rows_dt (stable_dt)
         if self.geometry not in GEOMETRIES_2D:
             raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES_2D)}, got {self.geometry!r}")
         if self.predictor not in PREDICTORS:
@@ -289,11 +291,11 @@ class Simulation2D(DeclaredFields, StepLoop):
         """The threads of the parallel passes (core/threads.py: --threads, ``threads``, or all cores)."""
         use_threads(self.threads)
 
-    def _params(self, dt: float) -> D.StepParams:
+    def _params(self, dt: float, cfl: float = 0.0) -> D.StepParams:
         js = self.slide_j + NG if self.slide_j >= 0 else -1
         return D.StepParams(dt, self.nu, self.kind, self.adaptive_tolerance, js, self.bc_kind, self.bc_value,
                             FACE_VELOCITIES[self.face_velocity], self.order, TENSION_CUTOFFS[self.tension_cutoff],
-                            float(self.slide_friction))
+                            float(self.slide_friction), float(cfl))
 
     def from_primitive(self) -> None:
         """Recompute the conserved sums, the cached p and a and the ghosts from W (set by hand)."""
@@ -302,6 +304,7 @@ class Simulation2D(DeclaredFields, StepLoop):
 
     def refresh(self) -> None:
         """Recompute the cached per-cell p and a (and the ghosts) from W (after changing W by hand)."""
+        self._dt_step = None
         refresh_aux(self._params(0.0), self.mats, self.nodes_data, self.cell_data, self.work)
 
     @property
@@ -312,7 +315,15 @@ class Simulation2D(DeclaredFields, StepLoop):
     def cells(self) -> int:
         return self.shape[0] * self.shape[1]
 
+    #: the step kernel finds the next step's CFL step as it corrects the cells (kernels._correct_row); an
+    #: MPI tile's cells change after the step (the halo exchange), so it finds it afresh (parallel/tile.py)
+    _fused_dt = True
+    _dt_step = None
+
     def stable_dt(self) -> float:
+        """The CFL step of the current state: the one the last step found, unless the state changed since."""
+        if self._fused_dt and self._dt_step is not None and self._dt_step == self.step:
+            return smallest_column_dt(self.work.rows_dt, self.shape[0])
         self._use_threads()
         return stable_dt(self.cfl, self.nu, self.nodes_data, self.cell_data, self.work)
 
@@ -336,10 +347,13 @@ class Simulation2D(DeclaredFields, StepLoop):
             if not self._motion_done(ok):
                 raise SimulationError(f"a surface decay failed at step {self.step + 1}, t = {self.t:.6g} s",
                                       step=self.step + 1, time=self.t, index=-1)
-        status = godunov2d_step(self._params(dt), self.mats, self.nodes_data, self.cell_data, self.faces,
-                                self.states, self.work)
+        self._dt_step = None
+        status = godunov2d_step(self._params(dt, self.cfl if self._fused_dt else 0.0), self.mats, self.nodes_data,
+                                self.cell_data, self.faces, self.states, self.work)
         self.t += dt
         self.step += 1
+        if status == 0 and self._fused_dt:
+            self._dt_step = self.step
         status, i, j = self._step_done(status)
         if status != 0:
             what = "face" if status in FACE_CODES else "cell"
