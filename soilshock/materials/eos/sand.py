@@ -10,7 +10,10 @@ Three pieces in eps = 1 - rho0/rho:
 The paper's alpha, beta, gamma_c, gamma_p and the grain density are recorded, not used (their
 formulas are not published).  docs/models.md, section 4.6 and "The sand: what is reconstructed".
 
-Slots: P1 = M [Pa], P2 = n [-], P3 = A [m/s], P4 = B [-], P5 = rho1, P6 = rho4 [kg/m^3]; RHO_MAX.
+Slots: P1 = M [Pa], P2 = n [-], P3 = A [m/s], P4 = B [-], P5 = rho1, P6 = rho4 [kg/m^3]; RHO_MAX;
+P7, P8 = p and dp/drho of the power law at rho1 (the bridge's left end: computed once, by the
+kernel itself, when the material is packed -- a power less at every point on the bridge, where
+the compacted sand of an impact spends most of its time).
 """
 
 from __future__ import annotations
@@ -87,6 +90,8 @@ class SandEOS(EOSKind):
         out[L.P1], out[L.P2] = self.power_modulus, self.power_exponent
         out[L.P3], out[L.P4] = self.hugoniot_c0, self.hugoniot_slope
         out[L.P5], out[L.P6] = self.compaction_density, self.hugoniot_density
+        out[L.P7], out[L.P8] = power_eps(float(self.power_modulus), float(self.power_exponent),
+                                         float(material.reference_density), float(self.compaction_density))
         rho_max = limit_density(material.reference_density, self.hugoniot_slope)
         if rho_max is not None:
             out[L.RHO_MAX] = rho_max
@@ -123,6 +128,7 @@ def loading(mat, rho):
         return power_eps(M, n, rho0, rho)
     if rho >= rho4:
         return shock_adiabat(rho0, A, B, rho)
-    p1, m1 = power_eps(M, n, rho0, rho1)
+    p1 = mat[L.P7]  # power_eps(M, n, rho0, rho1), packed
+    m1 = mat[L.P8]
     p4, m4 = shock_adiabat(rho0, A, B, rho4)
     return hermite(rho1, rho4, p1, m1, p4, m4, rho)
