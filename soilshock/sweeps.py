@@ -18,10 +18,13 @@ The sweep folder holds ``sweep.json`` (what was swept), one folder per case (the
 ``run.log``, ``sweep-case.json``), and the summary of chosen scalars: ``summary.csv``,
 ``summary.nc`` (an :class:`xarray.Dataset` with one dimension per swept key) and
 ``summary.png``.  The scalars of a case come from its output files (:func:`case_scalars`):
-the peak and the final value of every history column of a 2D run (``peak_contact_force``,
-``final_penetration``, ``peak_force_bottom`` ...), the peak pressure and peak speed at every
-gauge (``peak_p_NAME``, ``peak_speed_NAME``), the L1 errors of a Riemann run against the exact
-solution (``l1_error_u`` ...), and of every run ``end_time`` and ``wall_time``.
+the peak, the final value and the late mean (:func:`late_mean`: the time mean over the second
+half of the run) of every history column of a 2D run (``peak_contact_force``,
+``final_penetration``, ``late_mean_contact_force``, ``peak_force_bottom`` ...), the scalars its
+problem type declares (``ProblemType.scalars``, e.g. ``peak_contact_force_2d`` of a rod impact),
+the peak pressure and peak speed at every gauge (``peak_p_NAME``, ``peak_speed_NAME``), the L1
+errors of a Riemann run against the exact solution (``l1_error_u`` ...), and of every run
+``end_time`` and ``wall_time``.
 """
 
 from __future__ import annotations
@@ -43,7 +46,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 __all__ = ["SweepInputError", "SweepPlan", "SweepCase", "split_values", "plan_sweep", "available_scalars",
-           "case_scalars", "run_sweep", "CASE_MARKER", "SUMMARY_NAME"]
+           "case_scalars", "late_mean", "run_sweep", "CASE_MARKER", "SUMMARY_NAME"]
 
 CASE_MARKER = "sweep-case.json"
 SWEEP_NAME = "sweep.json"
@@ -250,6 +253,10 @@ def available_scalars(case) -> dict[str, tuple[str, str]]:
     for col, units in _HISTORY.get(kind, {}).items():
         out[f"peak_{col}"] = (units, f"largest {col.replace('_', ' ')} of the history")
         out[f"final_{col}"] = (units, f"{col.replace('_', ' ')} at the end of the history")
+        out[f"late_mean_{col}"] = (units, f"time mean of the {col.replace('_', ' ')} over the second half of "
+                                          f"the history (t_end / 2 to t_end)")
+    for name, scalar in _problem_scalars(case).items():
+        out[name] = (scalar.units, scalar.description)
     for g in case.output.gauges:
         out[f"peak_p_{_safe(g.name)}"] = ("Pa", f"peak pressure at gauge {g.name}")
         out[f"peak_speed_{_safe(g.name)}"] = ("m/s", f"peak speed at gauge {g.name}")
@@ -266,6 +273,41 @@ def _peak(values: np.ndarray) -> float:
     return float(finite.max()) if finite.size else math.nan
 
 
+def late_mean(t, values) -> float:
+    """The time mean of a history over the second half of its time, t_end / 2 to t_end.
+
+    The trapezoidal rule on the recorded points, the value at t_end / 2 interpolated
+    linearly; the points may be unevenly spaced (a 2D history has a row per step).
+    Why the second half: a run's early transient (a rod impact's first decay and the
+    release from the rod's edge, over by about 25 us at the paper's sizes:
+    docs/verification.md 8.6) is left out, and the window scales with the run. NaN
+    for fewer than two finite points or a history that does not start before
+    t_end / 2.
+    """
+    t = np.asarray(t, dtype=float)
+    v = np.asarray(values, dtype=float)
+    keep = np.isfinite(t) & np.isfinite(v)
+    t, v = t[keep], v[keep]
+    if t.size < 2:
+        return math.nan
+    t_end = float(t[-1])
+    t_start = 0.5 * t_end
+    if t[0] > t_start or t_end <= t_start:
+        return math.nan
+    inside = t > t_start
+    tw = np.concatenate(([t_start], t[inside]))
+    vw = np.concatenate(([np.interp(t_start, t, v)], v[inside]))
+    return float(np.sum(0.5 * (vw[1:] + vw[:-1]) * np.diff(tw)) / (t_end - t_start))
+
+
+def _problem_scalars(case) -> dict:
+    """The scalars the case's problem type declares (``ProblemType.scalars``): name -> RunScalar."""
+    from .problems.registry import problem_type
+
+    declare = problem_type(case).scalars
+    return declare(case) if declare is not None else {}
+
+
 def case_scalars(folder: str | Path) -> dict[str, float]:
     """The scalars of a run's output folder (see :func:`available_scalars`), read from its files."""
     from .io.dataset import open_run
@@ -274,11 +316,18 @@ def case_scalars(folder: str | Path) -> dict[str, float]:
     out: dict[str, float] = {}
     if "history" in tree.children:
         hist = tree["history"].to_dataset()
+        t = np.asarray(hist.time.values, dtype=float)
         for name, var in hist.data_vars.items():
             v = np.asarray(var.values, dtype=float)
             out[f"peak_{name}"] = _peak(v)
             out[f"final_{name}"] = float(v[-1]) if v.size else math.nan
+            out[f"late_mean_{name}"] = late_mean(t, v)
         out["end_time"] = float(hist.time.values[-1]) if hist.sizes["time"] else 0.0
+        if "case" in tree.attrs:  # the resolved case, written with the history
+            from .io.case import load_case
+
+            for name, scalar in _problem_scalars(load_case(json.loads(tree.attrs["case"]))).items():
+                out[name] = float(scalar.value(hist))
     if "snapshots" in tree.children:
         snaps = tree["snapshots"].to_dataset()
         out["end_time"] = float(snaps.time.values[-1]) if snaps.sizes["time"] else 0.0

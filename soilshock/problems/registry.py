@@ -39,7 +39,7 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
 
-__all__ = ["ProblemType", "DocTable", "RunSize", "register", "unregister", "problem_types", "problem_type", "find",
+__all__ = ["ProblemType", "DocTable", "RunSize", "RunScalar", "register", "unregister", "problem_types", "problem_type", "find",
            "simulation_from_case", "forget_discovered"]
 
 #: the name of the attribute a problem module defines
@@ -77,6 +77,21 @@ class RunSize:
     smallest_key: tuple
     speed: float
     dimension: int
+
+
+@dataclass(frozen=True)
+class RunScalar:
+    """A scalar of a finished run that its problem type declares (``ProblemType.scalars``).
+
+    ``value(history) -> float``: computed from the run's history, the ``history``
+    dataset of :func:`soilshock.open` (a variable per column, coordinate ``time``
+    [s]); NaN when the history cannot give it. :mod:`soilshock.sweeps` puts it in
+    the summary beside the scalars every run of its kind gives.
+    """
+
+    units: str
+    description: str
+    value: Callable[[Any], float]
 
 
 def _no_check(case, errors: list) -> None:
@@ -138,6 +153,11 @@ class ProblemType:
         ``motion(case) -> str``: what ``solver.motion = "auto"`` (the
         default) resolves to for this case, recorded in the resolved case.
         None: the type does not use ``solver.motion``.
+    scalars
+        ``scalars(case) -> {name: RunScalar}``: scalars of a finished run that
+        only this type knows how to read from its history (for the summaries
+        of :mod:`soilshock.sweeps`), beyond the peak, final value and late mean
+        of every history column. None: none.
     order
         Position in listings (error messages, docs); then by name.
     """
@@ -153,6 +173,7 @@ class ProblemType:
     domain: Callable[["Case"], tuple] | None = None
     size: Callable[["Case"], "RunSize"] | None = None
     motion: Callable[["Case"], str] | None = None
+    scalars: Callable[["Case"], dict[str, RunScalar]] | None = None
     order: int = 100
     module: str = field(default="", compare=False)
 

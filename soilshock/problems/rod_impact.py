@@ -39,7 +39,7 @@ from ..io.history import FORCES_NAME, read_history
 from ..io.sections import NO_VALUE, Length, MaterialRef, Section, Time, Velocity, err, raise_errors
 from ..materials import preset
 from ..materials.model import Material
-from .registry import ProblemType, RunSize
+from .registry import ProblemType, RunScalar, RunSize
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
@@ -326,6 +326,40 @@ def size(case: "Case") -> RunSize:
     return RunSize(nx * ny, ("problem", "cell"), prob.cell, ("problem", "cell"), speed + prob.velocity, 2)
 
 
+def edge_release_time(case: "Case") -> float:
+    """R / c_L of the rod at rest [s]: when the release from the rod's free side has reached its axis.
+
+    Until then the middle of the end face is in the one-dimensional impact of the
+    first decay (its force pi R^2 times the decay's stress, the paper's
+    "instantaneous" force at t = 0); after it the whole face has felt its edge.
+    """
+    prob: RodImpactProblem = case.problem
+    rod = case.material_at(prob.rod_material, ("problem", "rod_material"))
+    rho = rod.reference_density
+    return prob.rod_radius / float(rod.longitudinal_speed(rho, rod.initial_max_density(rho)))
+
+
+def scalars(case: "Case") -> dict[str, RunScalar]:
+    """``peak_contact_force_2d``: the largest contact force after :func:`edge_release_time`.
+
+    The largest contact force of the whole history (``peak_contact_force``) is the
+    first one, the 1D decay's; this one is the largest once the release from the
+    rod's edge has crossed the end face (at 200 m/s about 0.85 of the first on
+    1 mm cells, at 2-3 us: docs/verification.md 8.6).
+    """
+    t_release = edge_release_time(case)
+
+    def peak_after_release(history) -> float:
+        t = np.asarray(history.time.values, dtype=float)
+        force = np.asarray(history["contact_force"].values, dtype=float)
+        later = force[(t > t_release) & np.isfinite(force)]
+        return float(later.max()) if later.size else math.nan
+
+    return {"peak_contact_force_2d": RunScalar(
+        "N", f"largest contact force after the release from the rod's edge has reached its axis "
+             f"(t > R / c_L of the rod = {t_release * 1e6:.3g} us)", peak_after_release)}
+
+
 def build(case: "Case") -> "Simulation2D":
     """The Simulation2D of a rod_impact case at t = 0."""
     return rod_impact_simulation(rod_impact_from_case(case))
@@ -399,4 +433,4 @@ def outputs(case: "Case") -> list:
 
 
 PROBLEM_TYPE = ProblemType(name="rod_impact", schema=RodImpactProblem, dimension=2, build=build, outputs=outputs,
-                           check=check, domain=domain, size=size, order=30)
+                           check=check, domain=domain, size=size, scalars=scalars, order=30)

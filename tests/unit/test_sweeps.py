@@ -13,6 +13,8 @@ import soilshock
 from soilshock.cli import main
 from soilshock.sweeps import CASE_MARKER, SweepInputError, plan_sweep, split_values
 
+ROOT = Path(__file__).resolve().parents[2]
+
 #: a shock-adiabat medium loaded on the left by a pressure rising at 0.5 ms (as tests/unit/test_runs.py):
 #: with 200 GPa and an end after 0.5 ms the grid tangles; the other three cases complete
 FIXED = ["materials.medium={reference_density = 1000, eos = 'hugoniot', hugoniot_c0 = 1500, hugoniot_slope = 6}",
@@ -158,3 +160,65 @@ def test_the_command_line_sweep_exits_1_when_a_case_failed(tmp_path, capsys):
     assert "failed in" in captured.err and "simulation failed" in captured.err and "Traceback" not in captured.err
     assert main(["sweep", "--out", str(tmp_path / "x"), "--set", "solver.cells=40,80", "--workers", "0"]) == 2
     assert "--workers must be at least 1" in capsys.readouterr().err
+
+
+def test_the_late_mean_is_the_time_mean_over_the_second_half_of_a_history():
+    """Known means: a line on uneven points (the trapezoidal rule is exact on it, the window's start
+    interpolated between points), a ramp that stops at 0.6 t_end (piecewise linear with a kink at a
+    point), a transient that is left out; NaN when there is no second half to average."""
+    from soilshock.sweeps import late_mean
+
+    rng = np.random.default_rng(7)
+    t = np.sort(np.concatenate(([0.0, 1e-4], rng.uniform(0.0, 1e-4, 57))))
+    assert late_mean(t, 3.0 + 2e4 * t) == pytest.approx(3.0 + 2e4 * 0.75e-4, rel=1e-12)
+    # 10 -> 4 from 0.5 to 0.6 t_end, 4 after: mean (7 * 0.1 + 4 * 0.4) / 0.5
+    s = np.linspace(0.0, 1.0, 11)
+    ramp = np.where(s < 0.5, 10.0, np.where(s < 0.6, 10.0 - 60.0 * (s - 0.5), 4.0))
+    assert late_mean(s, ramp) == pytest.approx((7.0 * 0.1 + 4.0 * 0.4) / 0.5, rel=1e-12)
+    # a large first transient before t_end / 2 does not count
+    spike = np.where(s < 0.3, 1e6, 5.0)
+    assert late_mean(s, spike) == pytest.approx(5.0, rel=1e-12)
+    assert np.isnan(late_mean([1.0], [2.0]))
+    assert np.isnan(late_mean([0.6, 1.0], [2.0, 3.0]))  # the history starts after t_end / 2
+
+
+def test_a_rod_impact_declares_the_peak_contact_force_after_the_release_from_its_edge():
+    """The problem type's own scalar: the largest contact force after R / c_L of the rod (1.70 us for
+    10 mm of steel), not the first decay's force before it."""
+    import xarray as xr
+
+    from soilshock.io.case import load_case
+    from soilshock.problems.rod_impact import edge_release_time, scalars
+
+    case = load_case(ROOT / "examples" / "rod_impact" / "sweep_velocity.toml")
+    assert edge_release_time(case) == pytest.approx(0.010 / 5875.097, rel=1e-5)
+    t = np.linspace(0.1e-6, 10e-6, 100)
+    force = np.where(t < 1.6e-6, 100e3, 50e3) + 1e3 * np.exp(-((t - 4e-6) / 1e-6) ** 2)
+    hist = xr.Dataset({"contact_force": ("time", force)}, coords={"time": t})
+    declared = scalars(case)
+    assert list(declared) == ["peak_contact_force_2d"] and declared["peak_contact_force_2d"].units == "N"
+    assert declared["peak_contact_force_2d"].value(hist) == pytest.approx(51e3, rel=1e-6)
+
+
+def test_a_sweep_of_the_rod_example_gives_its_scalars(tmp_path):
+    """The rod's sweep case (docs/verification.md 8.6), tiny: the summary holds the late means and the
+    problem's scalar, computed from each case's forces.csv; direct and inverse give the same first force."""
+    from soilshock.problems.rod_impact import read_forces
+    from soilshock.sweeps import late_mean
+
+    case = ROOT / "examples" / "rod_impact" / "sweep_velocity.toml"
+    ds = soilshock.sweep(case, ["problem.time=3us", "problem.rod_length=0.2", "problem.soil_depth=0.03",
+                                "problem.velocity=100,300", "problem.inverse=false,true"],
+                         out=tmp_path / "sw", workers=1, plot=False)
+    assert (ds.status == "completed").all()
+    assert list(ds.velocity.values) == [100.0, 300.0] and list(ds.inverse.values) == ["false", "true"]
+    for v in (100.0, 300.0):
+        for inverse in ("false", "true"):
+            one = ds.sel(velocity=v, inverse=inverse)
+            forces = read_forces(tmp_path / "sw" / str(one.folder.values) / "forces.csv")
+            assert float(one.late_mean_contact_force) == late_mean(forces["t"], forces["contact"])
+            assert float(one.peak_contact_force) == max(forces["contact"]) == forces["contact"][0]
+            assert 0.5 * forces["contact"][0] < float(one.peak_contact_force_2d) < forces["contact"][0]
+        pair = ds.sel(velocity=v)
+        assert float(pair.peak_contact_force.sel(inverse="true")) == pytest.approx(
+            float(pair.peak_contact_force.sel(inverse="false")), rel=1e-12)
