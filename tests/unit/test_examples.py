@@ -69,3 +69,23 @@ def test_fig4_example_draws_the_contact_forces(tmp_path, capsys):
         rows = np.loadtxt(tmp_path / f"forces_{pred}.csv", delimiter=",", skiprows=1)
         assert rows.shape[1] == 4 and rows[-1, 0] > 0.9e-6
         assert (tmp_path / f"fields_{pred}.xmf").read_text().count("<Attribute ") == 10
+
+
+def test_force_velocity_example_tabulates_and_draws_a_rod_sweep(tmp_path, capsys):
+    """examples/rod_impact/force_velocity.py on a tiny sweep of examples/rod_impact/sweep_velocity.toml
+    (3 us, three velocities, direct and inverse): its tables, its fits, its figure."""
+    import soilshock
+
+    base = ROOT / "examples" / "rod_impact" / "sweep_velocity.toml"
+    soilshock.sweep(base, ["problem.time=3us", "problem.rod_length=0.2", "problem.soil_depth=0.03",
+                           "problem.velocity=100,200,300", "problem.inverse=false,true"],
+                    out=tmp_path / "sw", workers=1, plot=False)
+    mod = _module(ROOT / "examples" / "rod_impact" / "force_velocity.py")
+    assert mod.main(["--sweep", f"2mm={tmp_path / 'sw'}", "--sweep", f"2mm again={tmp_path / 'sw' / 'summary.csv'}",
+                     "--figure", str(tmp_path / "fv.png")]) == 0
+    out = capsys.readouterr().out
+    rows = [r for r in out.splitlines() if r.startswith("| 200 | 2mm |")]
+    assert len(rows) == 2 and rows[1].split("|")[3].strip() == "+0.00"  # the inverse's first force: the same
+    assert "| 2mm | A + B V^2 | A = " in out and "| 2mm | B V + C V^2 | B = " in out
+    assert "| 300 | +0.00 | +0.00 |" in out  # a grid against itself: no spread
+    assert (tmp_path / "fv.png").stat().st_size > 20_000
