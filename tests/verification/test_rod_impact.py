@@ -112,3 +112,32 @@ def test_the_inverse_experiment_is_the_direct_impact_seen_from_the_rod():
         late = t > 4e-6
         diffs.append(float(np.max(np.abs(ci[late] - np.array(d.contact)[late]) / np.array(d.contact)[late])))
     assert diffs[1] < 0.06 and diffs[1] < diffs[0], diffs
+
+
+def test_the_inverse_experiment_differs_from_the_direct_impact_by_a_scheme_error_growing_with_velocity():
+    """Galilean invariance over the sweep's velocities (docs/verification.md 8.6), nonlinear predictor.
+
+    The inverse run's soil streams through its grid at V, so its difference from the direct impact
+    is the numerical diffusion of that stream: it grows with V and falls with the cell, at first
+    order about halving per halving of the cell (measured 1.01 % and 0.52 % at 400 m/s on 2 and
+    1 mm cells, 0.027 % at 50 m/s on 2 mm, to 30 us).  At 50 m/s it must stay inside the 0.23 %
+    measured at 200 m/s (the stream is four times slower).  The sand is 100 mm deep so that the
+    direct rod does not near its far side (section 8.6: with 60 mm it did at 400 m/s, and only the
+    direct run feels it).  The first force, one decay in two frames, agrees to round-off.
+    """
+    diffs = {}
+    for velocity, cell in ((50.0, 2e-3), (400.0, 2e-3), (400.0, 1e-3)):
+        runs = {inverse: run_rod_impact(RodImpact(velocity=velocity, cell=cell, rod_length=0.2, sand_depth=0.1,
+                                                  sand_radius=0.03, inverse=inverse), 30e-6)
+                for inverse in (False, True)}
+        d, i = runs[False], runs[True]
+        assert d.stopped is None and i.stopped is None
+        assert i.contact[0] == pytest.approx(d.contact[0], rel=1e-12)
+        assert i.penetration[-1] == pytest.approx(d.penetration[-1], rel=1e-3)
+        t = np.array(d.t)
+        late = t > 4e-6
+        direct = np.array(d.contact)[late]
+        diffs[velocity, cell] = float(np.max(np.abs(np.interp(t[late], i.t, i.contact) - direct) / direct))
+    assert diffs[50.0, 2e-3] < 0.0023, diffs
+    assert diffs[400.0, 2e-3] > diffs[50.0, 2e-3], diffs
+    assert diffs[400.0, 1e-3] < 0.6 * diffs[400.0, 2e-3], diffs
