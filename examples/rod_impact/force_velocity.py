@@ -6,10 +6,10 @@
 Reads the summary.csv of each sweep of examples/rod_impact/sweep_velocity.toml (over
 problem.velocity and problem.inverse; docs/verification.md 8.6 has the commands), prints in
 Markdown: the forces of the direct impact by velocity and grid, the inverse experiment's
-differences from them, the spread between the grids, and least-squares fits of the quasi-steady
+differences from them, the spread between successive grids, and least-squares fits of the quasi-steady
 force to Poncelet's form F = A + B V^2 and to F = B V + C V^2 on each grid; draws the forces and the
 differences against V. ``--sweep LABEL=FOLDER`` (or a summary.csv) is repeatable; the first is
-the coarsest grid, the last the finest (the spread is last against first).
+the coarsest grid, the last the finest.
 
 The quantities (soilshock.sweeps and soilshock.problems.rod_impact):
 - impact peak: ``peak_contact_force``, the largest contact force, the first one (the 1D decay's);
@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -34,6 +35,7 @@ import numpy as np
 
 from soilshock.materials import preset
 from soilshock.plot import save_figure
+from soilshock.units import to_si
 
 #: (column of summary.csv, short name, scale to the printed unit, unit)
 QUANTITIES = (("peak_contact_force [N]", "impact peak", 1e-3, "kN"),
@@ -46,19 +48,30 @@ QUASI_STEADY = "late_mean_contact_force [N]"
 
 
 def read_summary(path: str | Path) -> dict:
-    """{(velocity [m/s], inverse): {column: value}} of a sweep's summary.csv (its folder or the file)."""
+    """{(velocity [m/s], inverse): {column: value}} of a sweep's summary.csv (its folder or the file).
+
+    The velocity and the frame come from the columns when they were swept, else from the fixed
+    overrides of the ``# fixed:`` line, else from the base case of the ``# case:`` line.
+    """
     path = Path(path)
     if path.is_dir():
         path = path / "summary.csv"
     with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+        text = fh.read().splitlines()
+    header = dict(line[2:].split(": ", 1) for line in text if line.startswith("# ") and ": " in line)
+    base = json.loads(header.get("case", "{}")).get("problem", {})
+    given = {"problem.velocity": str(base.get("velocity", "200 m/s")), "problem.inverse": str(base.get("inverse", False))}
+    for item in header.get("fixed", "").split("; "):
+        key, sep, value = item.partition("=")
+        if sep and key.strip() in given:
+            given[key.strip()] = value.strip()
     out = {}
-    for row in rows:
+    for row in csv.DictReader(line for line in text if not line.startswith("#")):
         if row["status"] != "completed":
             continue
-        key = (float(row["problem.velocity"]), row["problem.inverse"].strip().lower() == "true")
-        out[key] = {k: float(v) for k, v in row.items() if k.endswith("]") and v not in ("", "nan")}
-        out[key]["wall_time [s]"] = float(row["wall_time [s]"])
+        velocity = to_si(row.get("problem.velocity", given["problem.velocity"]), "velocity")
+        inverse = row.get("problem.inverse", given["problem.inverse"]).strip().lower() == "true"
+        out[velocity, inverse] = {k: float(v) for k, v in row.items() if k.endswith("]") and v not in ("", "nan")}
     return out
 
 
@@ -101,16 +114,17 @@ def tables(sweeps: dict[str, dict], rod_radius: float = 0.010) -> str:
             lines.append(f"| {v:g} | {label} | "
                          + " | ".join(f"{100 * (i[c] / d[c] - 1):+.2f}" for c, _, _, _ in QUANTITIES) + " |")
     if len(labels) > 1:
-        coarse, fine = labels[0], labels[-1]
-        lines += ["", f"Grid spread of the direct impact, ({fine} - {coarse}) / {fine} [%]:", "",
-                  "| V [m/s] | " + " | ".join(name for _, name, _, _ in QUANTITIES) + " |",
-                  "|---|" + "---|" * len(QUANTITIES)]
+        lines += ["", "Grid spread of the direct impact, (finer - coarser) / finer [%], each grid against the "
+                      "next coarser one:", "",
+                  "| V [m/s] | cells | " + " | ".join(name for _, name, _, _ in QUANTITIES) + " |",
+                  "|---|---|" + "---|" * len(QUANTITIES)]
         for v in velocities:
-            a, b = sweeps[coarse].get((v, False)), sweeps[fine].get((v, False))
-            if a is None or b is None:
-                continue
-            lines.append(f"| {v:g} | " + " | ".join(f"{100 * (b[c] - a[c]) / b[c]:+.2f}" for c, _, _, _ in QUANTITIES)
-                         + " |")
+            for coarse, fine in zip(labels[:-1], labels[1:]):
+                a, b = sweeps[coarse].get((v, False)), sweeps[fine].get((v, False))
+                if a is None or b is None:
+                    continue
+                lines.append(f"| {v:g} | {coarse} -> {fine} | "
+                             + " | ".join(f"{100 * (b[c] - a[c]) / b[c]:+.2f}" for c, _, _, _ in QUANTITIES) + " |")
     area = math.pi * rod_radius ** 2
     rho_sand = preset("sand").reference_density
     lines += ["", f"Least-squares fits of the direct impact's quasi-steady force over V (per area pi R^2 and "

@@ -87,5 +87,5 @@ def test_force_velocity_example_tabulates_and_draws_a_rod_sweep(tmp_path, capsys
     rows = [r for r in out.splitlines() if r.startswith("| 200 | 2mm |")]
     assert len(rows) == 2 and rows[1].split("|")[3].strip() == "+0.00"  # the inverse's first force: the same
     assert "| 2mm | A + B V^2 | A = " in out and "| 2mm | B V + C V^2 | B = " in out
-    assert "| 300 | +0.00 | +0.00 |" in out  # a grid against itself: no spread
+    assert "| 300 | 2mm -> 2mm again | +0.00 | +0.00 |" in out  # a grid against itself: no spread
     assert (tmp_path / "fv.png").stat().st_size > 20_000
