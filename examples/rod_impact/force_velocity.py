@@ -20,6 +20,8 @@ The quantities (soilshock.sweeps and soilshock.problems.rod_impact):
 - quasi-steady: ``late_mean_contact_force`` (and of the section), the time mean over the second
   half of the run, 50-100 us for the 100 us runs: after the transient, before the reflection
   from the rod's free rear (138 us at the section);
+- contact at the end: ``final_contact_force``, at 100 us (against the quasi-steady mean: how much
+  the force still falls through the window);
 - penetration: ``final_penetration`` at the end (100 us).
 """
 
@@ -42,6 +44,7 @@ QUANTITIES = (("peak_contact_force [N]", "impact peak", 1e-3, "kN"),
               ("peak_contact_force_2d [N]", "2D peak", 1e-3, "kN"),
               ("peak_section_force [N]", "section peak", 1e-3, "kN"),
               ("late_mean_contact_force [N]", "quasi-steady", 1e-3, "kN"),
+              ("final_contact_force [N]", "contact at the end", 1e-3, "kN"),
               ("late_mean_section_force [N]", "section quasi-steady", 1e-3, "kN"),
               ("final_penetration [m]", "penetration", 1e3, "mm"))
 QUASI_STEADY = "late_mean_contact_force [N]"
