@@ -8,8 +8,8 @@ problem.velocity and problem.inverse; docs/verification.md 8.6 has the commands)
 Markdown: the forces of the direct impact by velocity and grid, the inverse experiment's
 differences from them, the spread between successive grids, and least-squares fits of the quasi-steady
 force to Poncelet's form F = A + B V^2 and to F = B V + C V^2 on each grid; draws the forces and the
-differences against V. ``--sweep LABEL=FOLDER`` (or a summary.csv) is repeatable; the first is
-the coarsest grid, the last the finest.
+differences against V. ``--sweep LABEL=FOLDER`` (or a summary.csv) is repeatable (the cases of sweeps
+given the same label are merged); the first label is the coarsest grid, the last the finest.
 
 The quantities (soilshock.sweeps and soilshock.problems.rod_impact):
 - impact peak: ``peak_contact_force``, the largest contact force, the first one (the 1D decay's);
@@ -178,21 +178,30 @@ def figure(sweeps: dict[str, dict], path: str | Path) -> Path:
             if common:
                 ax_diff.plot(common, [100 * (i[v][col] / d[v][col] - 1) for v in common], ls=ls, marker=marker,
                              color=color, label=f"{name}, {label}")
-    # the fits of the finest grid's quasi-steady force
-    finest = list(sweeps.values())[-1]
-    pts = sorted((v, r[QUASI_STEADY]) for (v, inv), r in finest.items() if not inv)
-    if len(pts) >= 3:
+    # the fits of the quasi-steady force on the finest grid that has three velocities or more
+    fitted = [(label, sorted((v, r[QUASI_STEADY]) for (v, inv), r in sweep.items() if not inv))
+              for label, sweep in sweeps.items()]
+    fitted = [(label, pts) for label, pts in fitted if len(pts) >= 3]
+    fit_handles = []
+    if fitted:
+        label, pts = fitted[-1]
         vel, force = (np.array(x) for x in zip(*pts))
         vv = np.linspace(0.0, vel.max(), 100)
         for (form, powers), color in zip(FORMS.items(), ("0.6", "0.3")):
             coef, res = least_squares(vel, force, powers)
-            ax.plot(vv, sum(c * vv ** n for c, n in zip(coef, powers)) / 1e3, color=color, lw=0.8,
-                    label=f"quasi-steady fit {form.replace('^2', '²')}, {list(sweeps)[-1]} "
-                          f"(residual up to {100 * res:.0f} %)")
+            fit_handles += ax.plot(vv, sum(c * vv ** n for c, n in zip(coef, powers)) / 1e3, color=color, lw=0.8,
+                                   label=f"quasi-steady fit {form.replace('^2', '²')}, {label} "
+                                         f"(residual up to {100 * res:.0f} %)")
+    from matplotlib.lines import Line2D
+
+    # the legend: a colour per quantity, a line style per grid, the fits
+    handles = [Line2D([], [], color=color, marker=marker, ls="none", label=name) for _, name, marker, color in shown]
+    handles += [Line2D([], [], color="k", ls=ls, label=f"{label}, direct") for label, ls in zip(sweeps, styles)]
+    handles += [Line2D([], [], color="k", marker="o", mfc="none", ms=8, ls="none", label="inverse experiment")]
     ax.set_xlabel("impact velocity V [m/s]")
     ax.set_ylabel("force [kN]")
-    ax.set_title("Steel rod (R = 10 mm) into sand; open: inverse experiment", fontsize=9)
-    ax.legend(fontsize=6.5)
+    ax.set_title("Steel rod (R = 10 mm) into sand, 100 us", fontsize=9)
+    ax.legend(handles=handles + fit_handles, fontsize=6.5)
     ax.grid(alpha=0.3)
     ax_diff.axhline(0.0, color="k", lw=0.5)
     ax_diff.set_xlabel("V [m/s]")
@@ -214,7 +223,7 @@ def main(argv=None) -> int:
         label, sep, folder = item.partition("=")
         if not sep:
             ap.error(f"--sweep {item!r}: expected LABEL=FOLDER")
-        sweeps[label] = read_summary(folder)
+        sweeps.setdefault(label, {}).update(read_summary(folder))  # a label given twice: its cases merged
     print(tables(sweeps))
     print(f"wrote {figure(sweeps, args.figure)}")
     return 0
