@@ -63,7 +63,8 @@ def read_summary(path: str | Path) -> dict:
         text = fh.read().splitlines()
     header = dict(line[2:].split(": ", 1) for line in text if line.startswith("# ") and ": " in line)
     base = json.loads(header.get("case", "{}")).get("problem", {})
-    given = {"problem.velocity": str(base.get("velocity", "200 m/s")), "problem.inverse": str(base.get("inverse", False))}
+    given = {"problem.velocity": str(base.get("velocity", "200 m/s")),
+             "problem.inverse": str(base.get("inverse", False))}
     for item in header.get("fixed", "").split("; "):
         key, sep, value = item.partition("=")
         if sep and key.strip() in given:

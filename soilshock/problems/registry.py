@@ -39,8 +39,8 @@ from typing import TYPE_CHECKING, Any, Callable, Sequence
 if TYPE_CHECKING:  # pragma: no cover
     from ..io.case import Case
 
-__all__ = ["ProblemType", "DocTable", "RunSize", "RunScalar", "register", "unregister", "problem_types", "problem_type", "find",
-           "simulation_from_case", "forget_discovered"]
+__all__ = ["ProblemType", "DocTable", "RunSize", "RunScalar", "register", "unregister", "problem_types",
+           "problem_type", "find", "simulation_from_case", "forget_discovered"]
 
 #: the name of the attribute a problem module defines
 ATTRIBUTE = "PROBLEM_TYPE"

@@ -344,8 +344,8 @@ def scalars(case: "Case") -> dict[str, RunScalar]:
 
     The largest contact force of the whole history (``peak_contact_force``) is the
     first one, the 1D decay's; this one is the largest once the release from the
-    rod's edge has crossed the end face (at 200 m/s about 0.85 of the first on
-    1 mm cells, at 2-3 us: docs/verification.md 8.6).
+    rod's edge has crossed the end face (at 200 m/s 0.88 of the first on 1 mm
+    cells, at 2 us: docs/verification.md 8.6).
     """
     t_release = edge_release_time(case)
 
