@@ -9,7 +9,9 @@ paper).  A slide line's rows slide along each other (slideline.py).
 
 from __future__ import annotations
 
-from ...kernel import unmanaged
+from numba import prange
+
+from ...kernel import unmanaged, unmanaged_parallel
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import BOTTOM, FACE_INTERFACE, FACE_SLIDE, LEFT, RIGHT, TOP
 from ..core.boundaries import BC_FREE, BC_STRESS, BC_VELOCITY
@@ -30,6 +32,80 @@ def _moves_through(kind):
 
 
 @unmanaged
+def _lagrangian_i_faces(prm, mats, nodes, cells, faces, states, i, scratch):
+    """The decays of the Lagrangian i-faces (i, j) of one grid line on the current grid: True if all succeeded."""
+    CI = faces.CI
+    ny = cells.W.shape[1] - 2 * NG
+    for j in range(NG, NG + ny):
+        if _lagrangian(CI[i, j]) and not i_face(prm, mats, nodes, cells, faces, states, i, j, False, scratch):
+            return False
+    return True
+
+
+@unmanaged
+def _lagrangian_j_faces(prm, mats, nodes, cells, faces, states, i, scratch):
+    """The decays of the Lagrangian j-faces (i, j) of one grid column, and the geometry of its slide faces."""
+    CJ = faces.CJ
+    ny = cells.W.shape[1] - 2 * NG
+    for j in range(NG, NG + ny + 1):
+        c = CJ[i, j]
+        if (_lagrangian(c) or c == FACE_SLIDE) and not j_face(prm, mats, nodes, cells, faces, states, i, j, False,
+                                                             scratch):
+            return False
+    return True
+
+
+@unmanaged
+def _gather_column(VX, VY, cnt, faces, i, nx, ny):
+    """The nodes (i, j) of one column: the sums of their Lagrangian faces' mean contact velocities, and how many.
+
+    In the order of a serial sweep over the faces: the i-faces (i, j - 1) and (i, j), then the
+    j-faces (i - 1, j) and (i, j) (a slide face is the slide line's: not here).
+    """
+    CI = faces.CI
+    CJ = faces.CJ
+    FI = faces.FI
+    FJ = faces.FJ
+    for j in range(NG, NG + ny + 1):
+        vx = 0.0
+        vy = 0.0
+        n = 0.0
+        for jj in (j - 1, j):
+            if NG <= jj < NG + ny and _lagrangian(CI[i, jj]):
+                vx += 0.5 * (FI[i, jj, F_ULX] + FI[i, jj, F_URX])
+                vy += 0.5 * (FI[i, jj, F_ULY] + FI[i, jj, F_URY])
+                n += 1.0
+        for ii in (i - 1, i):
+            if NG <= ii < NG + nx and _lagrangian(CJ[ii, j]):
+                vx += 0.5 * (FJ[ii, j, F_ULX] + FJ[ii, j, F_URX])
+                vy += 0.5 * (FJ[ii, j, F_ULY] + FJ[ii, j, F_URY])
+                n += 1.0
+        VX[i, j] = vx
+        VY[i, j] = vy
+        cnt[i, j] = n
+
+
+@unmanaged
+def _mean_column(VX, VY, cnt, cnty, i, ny):
+    """The nodes (i, j) of one column: the mean of their faces' velocities; the column's anchors."""
+    for j in range(NG, NG + ny + 1):
+        if cnt[i, j] > 0.0:
+            VX[i, j] /= cnt[i, j]
+            VY[i, j] /= cnt[i, j]
+        cnty[i, j] = cnt[i, j]
+
+
+@unmanaged
+def _redistribute_row(X, VX, cnt, j, nx):
+    _redistribute(X[NG:NG + nx + 1, j], VX[NG:NG + nx + 1, j], cnt[NG:NG + nx + 1, j])
+
+
+@unmanaged
+def _redistribute_column(Y, VY, cnty, i, ny):
+    _redistribute(Y[i, NG:NG + ny + 1], VY[i, NG:NG + ny + 1], cnty[i, NG:NG + ny + 1])
+
+
+@unmanaged_parallel
 def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
     """Node velocities (into nodes.VX, nodes.VY) of a grid whose material surfaces move with the material.
 
@@ -50,15 +126,19 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
     step, as the 1D Lagrangian faces move with their order-2 decays).
     work.cnt and work.cnty are work arrays (the anchors of
     the rows and of the columns).  Returns False if a decay failed.
+
+    The passes over every node run over the grid's columns (or rows) in
+    parallel (numba's prange): each node gathers its faces' velocities in
+    the order a serial sweep over the faces added them (its i-faces below
+    and above, then its j-faces left and right), so the result is the same
+    bit for bit for any number of threads.  The decays themselves (the
+    surfaces' faces only) run on one thread.
     """
     X = nodes.X
     Y = nodes.Y
     VX = nodes.VX
     VY = nodes.VY
     mid = cells.mid
-    CI = faces.CI
-    CJ = faces.CJ
-    FI = faces.FI
     FJ = faces.FJ
     bc_kind = prm.bc_kind
     js = prm.js
@@ -70,46 +150,20 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
     ny = cells.W.shape[1] - 2 * NG
     i0 = NG
     j0 = NG
+    # the decays on one thread: they are few (the surfaces' faces), and each parallel loop
+    # would compile another copy of them (kernel.py)
     for i in range(i0, i0 + nx + 1):
-        for j in range(j0, j0 + ny + 1):
-            VX[i, j] = 0.0
-            VY[i, j] = 0.0
-            cnt[i, j] = 0.0
-    for i in range(i0, i0 + nx + 1):
-        for j in range(j0, j0 + ny):
-            if not _lagrangian(CI[i, j]):
-                continue
-            if not i_face(prm, mats, nodes, cells, faces, states, i, j, False, scratch):
-                return False
-            vx = 0.5 * (FI[i, j, F_ULX] + FI[i, j, F_URX])
-            vy = 0.5 * (FI[i, j, F_ULY] + FI[i, j, F_URY])
-            for jj in (j, j + 1):
-                VX[i, jj] += vx
-                VY[i, jj] += vy
-                cnt[i, jj] += 1.0
+        if not _lagrangian_i_faces(prm, mats, nodes, cells, faces, states, i, scratch):
+            return False
     for i in range(i0, i0 + nx):
-        for j in range(j0, j0 + ny + 1):
-            slide = CJ[i, j] == FACE_SLIDE
-            if not (_lagrangian(CJ[i, j]) or slide):
-                continue
-            if not j_face(prm, mats, nodes, cells, faces, states, i, j, False, scratch):
-                return False
-            if slide:  # its geometry, for slide_line below
-                continue
-            vx = 0.5 * (FJ[i, j, F_ULX] + FJ[i, j, F_URX])
-            vy = 0.5 * (FJ[i, j, F_ULY] + FJ[i, j, F_URY])
-            for ii in (i, i + 1):
-                VX[ii, j] += vx
-                VY[ii, j] += vy
-                cnt[ii, j] += 1.0
+        if not _lagrangian_j_faces(prm, mats, nodes, cells, faces, states, i, scratch):
+            return False
+    for i in prange(i0, i0 + nx + 1):
+        _gather_column(VX, VY, cnt, faces, i, nx, ny)
     if js >= 0 and not slide_line(prm, mats, nodes, cells, faces, states, work, False):
         return False
-    for i in range(i0, i0 + nx + 1):
-        for j in range(j0, j0 + ny + 1):
-            if cnt[i, j] > 0.0:
-                VX[i, j] /= cnt[i, j]
-                VY[i, j] /= cnt[i, j]
-            cnty[i, j] = cnt[i, j]
+    for i in prange(i0, i0 + nx + 1):
+        _mean_column(VX, VY, cnt, cnty, i, ny)
     if js >= 0:
         # the slide line's lower row moves normally with its material surfaces (y: the mean of
         # their contact velocities; where the soil flows across, the nodes are redistributed as
@@ -146,8 +200,8 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
         for i in range(i0, i0 + nx + 1):
             cnty[i, js + 1] = 1.0
     # redistribution along rows (x velocity) and columns (y velocity)
-    for j in range(j0, j0 + ny + 1):
-        _redistribute(X[i0:i0 + nx + 1, j], VX[i0:i0 + nx + 1, j], cnt[i0:i0 + nx + 1, j])
+    for j in prange(j0, j0 + ny + 1):
+        _redistribute_row(X, VX, cnt, j, nx)
     if js >= 0:
         k = i0
         for i in range(i0, i0 + nx + 1):
@@ -161,8 +215,8 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
             vy_line = VY[k, js] + w * (VY[k + 1, js] - VY[k, js])
             vx_line = VX[k, js] + w * (VX[k + 1, js] - VX[k, js])
             VY[i, js + 1] = vy_line + slope * (VX[i, js + 1] - vx_line)
-    for i in range(i0, i0 + nx + 1):
-        _redistribute(Y[i, j0:j0 + ny + 1], VY[i, j0:j0 + ny + 1], cnty[i, j0:j0 + ny + 1])
+    for i in prange(i0, i0 + nx + 1):
+        _redistribute_column(Y, VY, cnty, i, ny)
     return True
 
 
