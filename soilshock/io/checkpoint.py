@@ -43,6 +43,7 @@ from typing import Any, Mapping
 import h5py
 import numpy as np
 
+from ..materials.eos import without_packed
 from .hdf5 import now_iso
 
 __all__ = ["CHECKPOINT_NAME", "FORMAT", "Checkpoint", "CheckpointError", "simulation_arrays",
@@ -295,6 +296,10 @@ def _restore_declared(sim, ckpt: Checkpoint) -> None:
             raise CheckpointError(f"checkpoint {ckpt.path}: field {f.name} is {saved.dtype}{list(saved.shape)}, "
                                   f"the simulation has {arr.dtype}{list(arr.shape)} (another grid or case)")
         if f.role == "constant":
+            if f.name == "mats" and int(ckpt.attrs.get("fields_version", 0)) < 3:
+                # before fields version 3 an EOS kind's packed slots were zero (eos.without_packed):
+                # the table matches its case if its parameters do
+                saved, arr = without_packed(saved), without_packed(arr)
             if not np.array_equal(saved, arr):
                 raise CheckpointError(f"checkpoint {ckpt.path}: field {f.name} ({f.description}) differs from "
                                       f"the one this case builds: the checkpoint is of another case")

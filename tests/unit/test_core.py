@@ -322,3 +322,44 @@ def test_cells_take_the_first_region_that_holds_their_centre():
         Simulation2D("planar", sand, (0.0, 1.0, 8), (0.0, 1.0, 8), [Region2D(0.0, 0.5, 0.0, 1.0, a)])
     with pytest.raises(ValueError, match="a state is needed"):
         Simulation2D("planar", sand, (0.0, 1.0, 8), (0.0, 1.0, 8), [Region2D(0.0, 1.0, 0.0, 1.0, None)])
+
+
+def test_a_fields_version_2_checkpoint_of_sand_loads_and_other_parameters_are_refused(tmp_path):
+    """Fields version 3 packs the sand's power law at rho1 into its table row (eos/sand.py PACKED);
+    a checkpoint of version 2 held zeros there and matches its case on the parameters alone."""
+    from soilshock.io.checkpoint import CHECKED_ATTRS, _array_digest, _attrs_digest
+    from soilshock.materials import layout as L
+    from soilshock.materials import preset
+
+    sand = preset("sand")
+    assert sand.params[L.P7] > 0.0   # packed: p of the power law at rho1
+
+    def make(**kw):
+        return Simulation1D("planar", [Block(preset("sand", **kw), 0.0, 1.0, 20,
+                                             [Region(0, 0.5, SideState(1900.0, u=30.0)), Region(0.5, 1, SideState(1800.0))])],
+                            left=Boundary("wall"), right=Boundary("transmitting"))
+    a = make()
+    a.run(2e-5)
+    path = write_checkpoint(tmp_path / "c.h5", a, case_text="{}", bookkeeping={})
+    def rewrite(version, zero_packed):   # as that version wrote it, its checksums too
+        with h5py.File(path, "r+") as f:
+            f.attrs["fields_version"] = version
+            if zero_packed:
+                m = f["state/mats"][...]
+                m[:, L.P7] = 0.0
+                m[:, L.P8] = 0.0
+                f["state/mats"][...] = m
+                f["state/mats"].attrs["sha256"] = _array_digest(m)
+            f.attrs["attrs_sha256"] = _attrs_digest({k: f.attrs[k] for k in CHECKED_ATTRS})
+
+    rewrite(2, True)
+    a.run(4e-5)
+    b = make()
+    restore_simulation(b, read_checkpoint(path))
+    b.run(4e-5)
+    assert np.array_equal(a.W, b.W) and a.step == b.step
+    with pytest.raises(CheckpointError, match="mats"):   # another sand: its parameters differ
+        restore_simulation(make(power_modulus=2.5e9), read_checkpoint(path))
+    rewrite(3, False)   # version 3 with the packed slots zero: another table
+    with pytest.raises(CheckpointError, match="mats"):
+        restore_simulation(make(), read_checkpoint(path))

@@ -36,7 +36,10 @@ kind name -> module, ordered by code).  A curve module declares
   (:mod:`soilshock.kernel`: numba inlines it into the dispatch, which then
   compiles and runs as if every curve were written in it);
 * ``EXAMPLE``: a material of the kind in the flat form (the tests build it, compare its
-  kernel with the dispatch and check that it refuses the parameters of the other kinds).
+  kernel with the dispatch and check that it refuses the parameters of the other kinds);
+* optionally ``PACKED``: the slots it fills with values computed from its parameters when
+  it packs (not parameters themselves; :func:`without_packed` -- a checkpoint written
+  before a kind packed them still matches its case).
 
 numba compiles calls it can see, so :func:`_loading_curve` holds one line per
 kind (``if kind == NAME.CODE: return NAME.loading(mat, rho)``; the module name
@@ -57,7 +60,7 @@ from .. import layout as L
 from ..kinds import EOSKind
 
 __all__ = ["KINDS", "SPECS", "loading", "pressure_c2", "pressure", "sound_speed2", "unloading_speed2",
-           "separation_density"]
+           "separation_density", "without_packed"]
 
 
 def _discover() -> dict[str, ModuleType]:
@@ -244,3 +247,18 @@ def separation_density(mat, rho_star):
         else:
             lo = mid
     return hi
+
+
+def without_packed(mats):
+    """A copy of the material table ``mats`` (rows of materials/layout.py) with each row's ``PACKED``
+    slots (values its EOS kind computes from its parameters) set to zero."""
+    import numpy as np
+
+    out = np.array(mats, dtype=np.float64, copy=True)
+    for mod in KINDS.values():
+        slots = getattr(mod, "PACKED", ())
+        if slots and out.ndim == 2:
+            rows = out[:, L.EOS_KIND] == mod.CODE
+            for k in slots:
+                out[rows, k] = 0.0
+    return out

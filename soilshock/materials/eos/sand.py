@@ -28,6 +28,8 @@ from ._cubic import hermite
 from .hugoniot import limit_density, shock_adiabat
 
 CODE = 5
+#: the power law's p and dp/drho at rho1, packed (not parameters: eos.without_packed)
+PACKED = (L.P7, L.P8)
 
 _PAPER = "paper, section 3 (refs [17, 18])"
 _RECORDED = "paper, section 3; recorded, not used (its formula is not published)"

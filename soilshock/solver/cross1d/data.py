@@ -57,7 +57,7 @@ class Ends(NamedTuple):
     impulse: np.ndarray  # (2,) time integral of the boundary forces
 
 
-FIELDS_VERSION = 2
+FIELDS_VERSION = 3  # 3: the sand's row of mats holds packed values (materials/eos/sand.py PACKED)
 FIELDS = (
     FieldSpec("rf", "state", "m", "node positions"),
     FieldSpec("r_old", "state", "m", "node positions at the start of the last step"),

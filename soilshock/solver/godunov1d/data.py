@@ -107,7 +107,7 @@ class Work(NamedTuple):
 
 
 #: what a checkpoint of a Simulation1D stores (core/fields.py); version 2: the declared list
-FIELDS_VERSION = 2
+FIELDS_VERSION = 3  # 3: the sand's row of mats holds packed values (materials/eos/sand.py PACKED)
 FIELDS = (
     FieldSpec("rf", "state", "m", "face positions"),
     FieldSpec("wf", "state", "m/s", "face velocities of the last step (the next step's CFL estimate uses them)"),

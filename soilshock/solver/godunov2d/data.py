@@ -137,7 +137,7 @@ class Work(NamedTuple):
 MIRROR_FLIPS = ((UX, SXY), (UY, SXY))
 
 
-FIELDS_VERSION = 2
+FIELDS_VERSION = 3  # 3: the sand's row of mats holds packed values (materials/eos/sand.py PACKED)
 FIELDS = (
     FieldSpec("X", "state", "m", "node x (the axis, axisymmetric)"),
     FieldSpec("Y", "state", "m", "node y (the radius, axisymmetric)"),
