@@ -78,6 +78,13 @@ STUDIES = {
     "order2_mu0.2": {"order": 2, "slide_friction": 0.2},
     "order2_mu0.4": {"order": 2, "slide_friction": 0.4},
     "inverse": {"inverse": True},
+    # radial cells graded to a finer size at the rod's edge r = R (RodImpact.edge_cell), growing by 1.15 a cell
+    "edge0.5": {"edge_cell": 0.5e-3},
+    "edge0.25": {"edge_cell": 0.25e-3},
+    "edge0.125": {"edge_cell": 0.125e-3},
+    "edge0.0625": {"edge_cell": 0.0625e-3},
+    "order2_edge0.25": {"order": 2, "edge_cell": 0.25e-3},
+    "order2_edge0.125": {"order": 2, "edge_cell": 0.125e-3},
 }
 
 

@@ -74,6 +74,9 @@ class RodImpact:
     slide_friction: float = 0.0    # Coulomb friction of the rod's side on the soil along the slide line (0: free slip)
     inverse: bool = False          # the "inverse experiment": the soil moves at -velocity onto the rod at rest
     tension_cutoff: str = "faces"  # "principal": no principal tension in the soil beyond its cut-off (Simulation2D)
+    edge_cell: float | None = None  # [m] radial cell size at r = rod_radius, growing by edge_growth per cell to
+                                    # ``cell`` on both sides (None: uniform); resolves the relief at the rod's corner
+    edge_growth: float = 1.15
 
     @property
     def section_distance(self) -> float:
@@ -114,6 +117,13 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                          f"be wider than the rod (rod_radius {case.rod_radius:g} m, sand_radius "
                          f"{case.sand_radius:g} m)")
     x0 = -nx_rod * h
+    nodes = None
+    if case.edge_cell is not None:
+        y = graded_radii(case.rod_radius, ny * h, h, case.edge_cell, case.edge_growth)
+        x = np.linspace(x0, nx_sand * h, nx_rod + nx_sand + 1)
+        X, Y = np.meshgrid(x, y, indexing="ij")
+        nodes = (X, Y)
+        ny = len(y) - 1
     u_rod, u_soil = (0.0, -case.velocity) if case.inverse else (case.velocity, 0.0)
     regions = [Region2D(x0 - 1, 0.0, -1.0, ny_rod * h, SideState(steel.reference_density, u=u_rod), material=steel),
                Region2D(x0 - 1, 0.0, ny_rod * h, 1.0, None, void=True),
@@ -124,7 +134,37 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                         predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
                         motion="surfaces", order=case.order, slide_friction=case.slide_friction,
                         tension_cutoff=case.tension_cutoff,
-                        slide_y=ny_rod * h if case.slide else None, threads=case.threads)
+                        slide_y=(case.rod_radius if nodes is not None else ny_rod * h) if case.slide else None,
+                        threads=case.threads, nodes=nodes)
+
+
+def graded_radii(R: float, S: float, h: float, he: float, growth: float) -> np.ndarray:
+    """Node radii on [0, S] with cells of size ``he`` at R, growing by ``growth`` per cell away from R
+    up to ``h`` (then uniform, no larger than ``h``, to end exactly at 0 and S)."""
+    if not (0 < he <= h and growth > 1.0):
+        raise ValueError(f"edge_cell must be in (0, cell] and edge_growth > 1, got {he!r}, {growth!r}")
+
+    def side(length: float) -> list[float]:
+        sizes = []
+        d = he
+        while d < h and sum(sizes) + d < length:
+            sizes.append(d)
+            d *= growth
+        rest = length - sum(sizes)
+        n = max(1, math.ceil(rest / h - 1e-9))
+        sizes += [rest / n] * n
+        return sizes
+
+    inner = side(R)   # from R towards the axis
+    outer = side(S - R)
+    y = [R]
+    for d in inner:
+        y.insert(0, y[0] - d)
+    y[0] = 0.0
+    for d in outer:
+        y.append(y[-1] + d)
+    y[-1] = S
+    return np.array(y)
 
 
 def contact_force(sim: "Simulation2D") -> float:
@@ -198,7 +238,7 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      adaptive_tolerance=case.solver.adaptive_tolerance,
                      section=prob.section, slide=prob.slide_line, rear=prob.rear, threads=case.solver.threads,
                      order=case.solver.order, slide_friction=prob.slide_friction, inverse=prob.inverse,
-                     tension_cutoff=case.solver.tension_cutoff,
+                     tension_cutoff=case.solver.tension_cutoff, edge_cell=prob.edge_cell, edge_growth=prob.edge_growth,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 
@@ -243,6 +283,12 @@ class RodImpactProblem(Section):
     soil_depth: Length = Field(0.060, gt=0, description="depth of the soil along the axis")
     soil_radius: Length = Field(0.040, gt=0, description="radius of the soil")
     cell: Length = Field(1e-3, gt=0, description="cell size (square cells)")
+    edge_cell: Length | None = Field(None, gt=0, description="radial cell size at the rod's radius: the cells "
+                                     "grow from it by edge_growth a cell to `cell` on both sides (a study of the "
+                                     "relief at the rod's corner, docs/verification.md 8.2; the time step follows "
+                                     "the smallest cell). Default: uniform cells")
+    edge_growth: float = Field(1.15, gt=1, le=2, description="growth of the radial cell size per cell away from "
+                               "the rod's radius, with edge_cell [-]")
     section: Length | None = Field(None, gt=0, description="distance from the rod's end of the section whose "
                                    "force is recorded (default five diameters, the paper's)")
     time: Time = Field(25e-6, gt=0, description="end time of the run")
@@ -264,6 +310,8 @@ class RodImpactProblem(Section):
             errors.append(err(("section",), f"{self.section_distance:g} m from the rod's end must lie inside the "
                                f"modelled rod, two cells from its rear at least (rod_length {self.rod_length:g} m)",
                                self.section if self.section is not None else "five diameters (the default)"))
+        if self.edge_cell is not None and not self.edge_cell <= h:
+            errors.append(err(("edge_cell",), f"must not exceed the cell size ({h:g} m)", self.edge_cell))
         if self.slide_friction > 0 and not self.slide_line:
             errors.append(err(("slide_friction",), "acts on the slide line: needs slide_line = true",
                               self.slide_friction))
@@ -304,7 +352,9 @@ def _grid(prob: "RodImpactProblem") -> tuple[float, float, float, int, int]:
     """x0, x1, y1 of the grid and its cells along x and y (as rod_impact_simulation lays them out)."""
     h = prob.cell
     nx_rod, nx_soil, ny = round(prob.rod_length / h), round(prob.soil_depth / h), round(prob.soil_radius / h)
-    return -nx_rod * h, nx_soil * h, ny * h, nx_rod + nx_soil, ny
+    if prob.edge_cell is not None:
+        ny = len(graded_radii(prob.rod_radius, ny * h, h, min(prob.edge_cell, h), prob.edge_growth)) - 1
+    return -nx_rod * h, nx_soil * h, round(prob.soil_radius / h) * h, nx_rod + nx_soil, ny
 
 
 def domain(case: "Case") -> tuple:
@@ -323,6 +373,9 @@ def size(case: "Case") -> RunSize:
             speed = max(speed, float(mat.longitudinal_speed(rho, mat.initial_max_density(rho))))
         except Exception:
             pass
+    if prob.edge_cell is not None:
+        return RunSize(nx * ny, ("problem", "cell"), min(prob.edge_cell, prob.cell), ("problem", "edge_cell"),
+                       speed + prob.velocity, 2)
     return RunSize(nx * ny, ("problem", "cell"), prob.cell, ("problem", "cell"), speed + prob.velocity, 2)
 
 

@@ -42,6 +42,39 @@ def test_the_first_contact_force_is_the_decay_of_steel_on_sand(predictor):
     assert contact_force(sim) == pytest.approx(-sigma * math.pi * case.rod_radius ** 2, rel=1e-5)
 
 
+def test_cells_graded_to_the_rod_edge_keep_the_first_contact_force_and_the_section():
+    """edge_cell: radial cells shrinking to the rod's radius (geometrically, on both sides) end at the
+    axis, the rod's radius and the soil's radius exactly; the first step's contact force is still the
+    1D decay times pi R^2 (every end face but the outermost, to round-off), and the section five
+    diameters up reads the uniform grid's force (the bar wave: 1D across the rod)."""
+    from soilshock.problems.rod_impact import graded_radii, section_force
+
+    y = graded_radii(0.01, 0.04, 1e-3, 0.125e-3, 1.15)
+    dy = np.diff(y)
+    assert y[0] == 0.0 and y[-1] == 0.04 and np.any(y == 0.01)
+    k = int(np.flatnonzero(y == 0.01)[0])
+    assert dy[k - 1] == pytest.approx(0.125e-3) and dy[k] == pytest.approx(0.125e-3)
+    assert np.all(dy > 0) and dy.max() <= 1e-3 * (1 + 1e-12)
+    assert np.all(dy[1:] / dy[:-1] <= 1.15 * (1 + 1e-9)) and np.all(dy[:-1] / dy[1:] <= 1.15 * (1 + 1e-9))
+
+    case = RodImpact(velocity=200.0, cell=1e-3, edge_cell=0.25e-3)
+    sim = rod_impact_simulation(case)
+    sim.advance(sim.stable_dt())
+    steel, sand = preset("steel"), preset("sand")
+    sigma = solve(SideState(steel.reference_density, u=200.0), SideState(sand.reference_density), steel, sand,
+                  "nonlinear").Sigma
+    faces = sim.FI[:, :, G2.F_SIGMA][sim.CI == G2.FACE_INTERFACE]
+    assert len(faces) > round(case.rod_radius / case.cell)
+    assert np.max(np.abs(faces[:-1] / sigma - 1.0)) < 1e-12
+    assert contact_force(sim) == pytest.approx(-sigma * math.pi * case.rod_radius ** 2, rel=1e-5)
+    graded = run_rod_impact(RodImpact(velocity=200.0, cell=1e-3, edge_cell=0.5e-3), 9e-6)
+    uniform = run_rod_impact(RodImpact(velocity=200.0, cell=1e-3), 9e-6)
+    assert graded.stopped is None and uniform.stopped is None
+    # the bar wave reaches the section (100 mm up) at about 20 us: before it, nothing there
+    assert abs(graded.section[-1]) < 1e-3 * abs(graded.contact[-1])
+    assert graded.contact[-1] == pytest.approx(uniform.contact[-1], rel=0.02)
+
+
 def test_the_predictors_differ_threefold_at_first_and_agree_by_two_microseconds():
     """The paper's Fig. 4: more than 300 % apart at t = 0, equal by 2 us; closer on a finer grid."""
     gaps = []
