@@ -3,7 +3,8 @@
     python benchmarks/bench_riemann_kernels.py [--pairs 4000] [--repeats 5]
 
 For each family of faces it prepares many state pairs (``q`` vectors of
-:mod:`soilshock.riemann.state`), then times an ``@njit`` loop that calls the
+:mod:`soilshock.riemann.state`), then times a compiled loop (``soilshock.kernel.kernel``, so
+that its cached code finds the decays it calls by address) that calls the
 kernel on all of them (no Python per call) and prints the best of a few
 repetitions in ns per call, the ratio nonlinear / linearized, the mean of the
 nonlinear kernel's ITER slot and its count of flags.  Families:
@@ -26,8 +27,7 @@ import math
 import time
 
 import numpy as np
-from numba import njit
-
+from soilshock.kernel import kernel
 from soilshock.materials import preset
 from soilshock.riemann import SideState
 from soilshock.riemann import state as Q
@@ -35,13 +35,13 @@ from soilshock.riemann.linearized import linearized
 from soilshock.riemann.nonlinear import nonlinear
 
 
-@njit(cache=True)
+@kernel
 def _loop_nonlinear(QL, QR, matl, matr, OUT):
     for i in range(QL.shape[0]):
         nonlinear(QL[i], QR[i], matl, matr, OUT[i])
 
 
-@njit(cache=True)
+@kernel
 def _loop_linearized(QL, QR, matl, matr, OUT):
     for i in range(QL.shape[0]):
         linearized(QL[i], QR[i], matl, matr, OUT[i])

@@ -22,7 +22,33 @@ decays they call stay calls (with the two fixed specialisations below:
 default 1D case 28.4 -> 23.8 s, first 2D run 44.2 -> 39.9 s of user time for
 a first run).  (The 1D general decay inlined too compiled no faster, and its
 code in the sweep's loop made the linearized 1D step 2-3 % slower.)  No kernel has numba's C-callable
-wrapper (``no_cfunc_wrapper``: nothing takes their address).
+wrapper (``no_cfunc_wrapper``).
+
+``unmanaged_apart``: a kernel whose code is never linked into a caller's.  Its
+callers call its machine code by address: numba's own call (``user_function``
+in numba/core/imputils.py: declare the callee, link its library) is replaced,
+for each compiled version of the kernel, by a call through a word of the
+process (a *slot*, :class:`_Slot`) that holds the address.  The callers' code
+reads the word through an external LLVM global (``soilshock_slot_<name>_<digest
+of the signature>``) that is resolved to the process's word when their code is
+loaded (``llvm.add_symbol``): it holds no address and is cached like any
+other.  The slots are recorded in the cache folder (``slots/``: the kernel
+and the signature) and declared when this module is imported, so a cached
+caller finds its words as it is loaded; :class:`Kernel` fills the words of
+every version it compiles or loads from the cache (compiling or loading the
+callees).  For the big kernels called from several levels (the decays, their
+boundary forms and sampling, the nonlinear decay's big parts, the 2D face
+flux, row and column passes and slide line, the ghost fills, the 1D
+reconstruction):
+each is optimized and generated once instead of once more in every kernel
+above it (the CPU time of a first run with an empty cache: default 1D case
+24.8, 27.1 -> 20.2, 20.9 s, the 31 x 40 plate 47.9, 50.1 -> 31.6, 30.2 s).  An indirect call costs about what a direct one does, but a kernel apart
+is never inlined: the small kernels of a cell's or a face's update stay
+``unmanaged`` (everything apart made the linearized 1D step about 2x slower),
+and so do the EOS functions (the EOS curves apart made the nonlinear decay of
+sand 2.4x slower).  A numba function that calls a kernel apart must be a
+:class:`Kernel` itself: a plain ``njit(cache=True)`` one loaded from its
+cache would not fill the slots (it stops with "kernel ... not loaded").
 
 ``forceinline`` is set on every kernel, True or False: numba passes a
 caller's setting on to the callees it compiles for it that do not set their
@@ -51,15 +77,22 @@ compiled: when that was with reference counting, the 1D nonlinear step ran
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
+import importlib
 import os
+import pickle
 import shutil
 import tempfile
 from pathlib import Path
 
 import numba
+from llvmlite import binding as _llvm
+from llvmlite import ir as _ir
 from numba import njit
+from numba.core import cgutils
 from numba.core import config as _numba_config
+from numba.core import imputils as _imputils
 from numba.core import types as _types
 from numba.core.registry import CPUDispatcher
 
@@ -139,8 +172,14 @@ class Kernel(CPUDispatcher):
         return super().get_call_template(tuple(_types.unliteral(a) for a in args),
                                          {k: _types.unliteral(v) for k, v in kws.items()})
 
+    def add_overload(self, cres):
+        super().add_overload(cres)
+        _fill_slots_of(cres.library)  # (compiled or loaded from the cache: the callees it calls by address)
+        if getattr(self, "_by_address", False) and CACHE_DIR is not None:
+            _call_by_address(self, cres)
 
-def _jit(fn, **options):
+
+def _jit(fn, by_address=False, **options):
     """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
     setting is changed only while the function is decorated), as a :class:`Kernel`."""
     saved = _numba_config.CACHE_DIR
@@ -149,6 +188,7 @@ def _jit(fn, **options):
     try:
         d = njit(cache=True, no_cfunc_wrapper=True, **options)(fn)
         d.__class__ = Kernel  # (numba's decorator takes no dispatcher class; Kernel adds no state)
+        d._by_address = by_address
         return d
     finally:
         _numba_config.CACHE_DIR = saved
@@ -187,6 +227,22 @@ def unmanaged_parallel(fn):
     return _jit(fn, _nrt=False, parallel=True, forceinline=False)
 
 
+def unmanaged_apart(fn):
+    """``unmanaged``, and called by its address: its code is never linked into a caller's (module docstring).
+
+    For a big kernel called from several levels of a call tree (a decay, a boundary form, a face's
+    flux), or once a step (the ghost fill, the reconstruction): it is optimized and generated
+    once, not again with every kernel above it.  Not for a small kernel of a cell's or a face's
+    update, which LLVM inlines when it is linked in.
+    """
+    return _jit(fn, by_address=True, _nrt=False, forceinline=False)
+
+
+def unmanaged_parallel_apart(fn):
+    """``unmanaged_parallel``, called by its address (:func:`unmanaged_apart`)."""
+    return _jit(fn, by_address=True, _nrt=False, parallel=True, forceinline=False)
+
+
 def unmanaged_inline(fn):
     """``unmanaged``, and inlined by numba (at its IR level) into every kernel that calls it.
 
@@ -200,3 +256,131 @@ def unmanaged_inline(fn):
     linearized decay of sand at rest).  Called from Python, such a function compiles as usual.
     """
     return _jit(fn, _nrt=False, inline="always", forceinline=False)
+
+
+
+# ---- calls through an address: a callee whose code is not linked into its callers -----------------
+
+_SLOT_PREFIX = "soilshock_slot_"
+#: slot name -> _Slot: every slot of this process (those recorded in the cache folder, those made here)
+_SLOTS: dict[str, "_Slot"] = {}
+
+
+class _Slot:
+    """The address of the machine code of one kernel for one signature, in a word of this process.
+
+    A caller's code reads the word, named ``soilshock_slot_<kernel>_<digest of the signature>`` (an
+    external LLVM global, resolved to this process's word as the code is loaded:
+    ``llvm.add_symbol``), and holds no address of its own: it can be cached.  Every slot is
+    recorded in :data:`CACHE_DIR` (``slots/NAME``: the kernel's module and name, the signature pickled), and every
+    recorded one is declared as this module is imported, so a cached caller finds its words when
+    it is loaded; :class:`Kernel` fills the words a compiled or loaded caller reads (compiling or
+    loading the callee).
+    """
+
+    def __init__(self, name, target=None, argtypes=None):
+        self.name = name
+        self.target = target
+        self.argtypes = argtypes
+        self.cell = ctypes.c_void_p(0)
+        self.restype = None
+        _llvm.add_symbol(name, ctypes.addressof(self.cell))
+        _SLOTS[name] = self
+
+    def fill(self):
+        """Compile (or load) the callee for its signature and store its address; its return type."""
+        if self.restype is None:
+            if self.target is None:
+                with open(os.path.join(CACHE_DIR, "slots", self.name), "rb") as fh:
+                    module, qualname, self.argtypes = pickle.load(fh)
+                self.target = getattr(importlib.import_module(module), qualname)
+            self.target.compile(self.argtypes)
+            cres = self.target.overloads[self.argtypes]
+            addr = cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name)
+            if not addr:
+                raise RuntimeError(f"no machine code for {self.target.py_func.__qualname__}")
+            self.cell.value = addr
+            self.restype = cres.signature.return_type
+        return self.restype
+
+
+def _slot_for(target, argtypes):
+    """The slot of ``target`` compiled for ``argtypes`` (made and recorded if new)."""
+    key = f"{target.py_func.__module__}:{target.py_func.__qualname__}{argtypes}"
+    name = (f"{_SLOT_PREFIX}{target.py_func.__qualname__}_"
+            f"{hashlib.sha1(key.encode()).hexdigest()[:16]}")
+    slot = _SLOTS.get(name)
+    if slot is None:
+        slot = _Slot(name, target, argtypes)
+    elif slot.target is None:
+        slot.target, slot.argtypes = target, argtypes
+    path = os.path.join(CACHE_DIR, "slots", name)
+    if not os.path.exists(path):  # (written whole, then renamed: a reader never sees half of it)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        tmp = f"{path}.{os.getpid()}"
+        with open(tmp, "wb") as fh:
+            pickle.dump((target.py_func.__module__, target.py_func.__qualname__, argtypes), fh)
+        os.replace(tmp, path)
+    return slot
+
+
+def _declare_recorded_slots():
+    if CACHE_DIR is None:
+        return
+    try:
+        names = os.listdir(os.path.join(CACHE_DIR, "slots"))
+    except OSError:
+        return
+    for name in names:
+        if name.startswith(_SLOT_PREFIX) and "." not in name and name not in _SLOTS:
+            _Slot(name)
+
+
+_declare_recorded_slots()
+
+
+def _fill_slots_of(library):
+    """Fill the slots the code of ``library`` reads (its own and that of the kernels linked into it)."""
+    mod = library._shared_module if library._shared_module is not None else library._final_module
+    for gv in mod.global_variables:
+        if gv.name.startswith(_SLOT_PREFIX):
+            slot = _SLOTS.get(gv.name)
+            if slot is None:
+                raise RuntimeError(f"compiled code reads an unknown kernel slot {gv.name}")
+            slot.fill()
+
+
+def _call_by_address(dispatcher, cres):
+    """Make the kernels that call this overload call it by its address (a slot), not with its code linked in."""
+    argtypes = tuple(cres.signature.args)
+    slot = _slot_for(dispatcher, argtypes)
+    slot.fill()
+    fndesc = cres.fndesc
+    restype = cres.signature.return_type
+
+    def imp(context, builder, sig, args):
+        fn = _load_slot(context, builder, slot, restype, argtypes)
+        status, res = context.call_conv.call_function(builder, fn, restype, argtypes, args)
+        with cgutils.if_unlikely(builder, status.is_error):
+            context.call_conv.return_status_propagate(builder, status)
+        return _imputils.fix_returning_optional(context, builder, sig, status, res)
+
+    imp.signature = fndesc.argtypes
+    sel = dispatcher.targetctx._defns[cres.entry_point]
+    sel.versions = [(s, imp if s == fndesc.argtypes else v) for s, v in sel.versions]
+    sel._cache.clear()
+
+
+def _load_slot(context, builder, slot, restype, argtypes):
+    mod = builder.module
+    try:
+        gv = mod.get_global(slot.name)
+    except KeyError:
+        gv = _ir.GlobalVariable(mod, _ir.IntType(8).as_pointer(), name=slot.name)
+        gv.linkage = "external"
+    ptr = builder.load(gv)
+    with builder.if_then(cgutils.is_null(builder, ptr), likely=False):
+        context.call_conv.return_user_exc(
+            builder, RuntimeError, (f"kernel {slot.name} not loaded (soilshock.kernel.Kernel)",))
+    fnty = context.call_conv.get_function_type(restype, argtypes)
+    return builder.bitcast(ptr, fnty.as_pointer())

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..kernel import unmanaged
+from ..kernel import unmanaged_apart
 from ..materials import Material
 from ..riemann import boundary as B
 from ..riemann import state as Q
@@ -155,7 +155,7 @@ def interior(a: np.ndarray, extra: int = 0) -> np.ndarray:
     return a[NG: a.shape[0] - NG]
 
 
-@unmanaged
+@unmanaged_apart
 def fill_ghosts(bc_kind, bc_value, r, mid, W, stt, aux):
     """Fill the NG ghost cells beyond each end from the boundary kinds (ghosts.py), and their faces.
 

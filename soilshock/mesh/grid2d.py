@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernel import unmanaged
+from ..kernel import unmanaged, unmanaged_apart
 from ..riemann import boundary as B
 from .ghosts import NG, mirrors
 
@@ -116,7 +116,7 @@ def _face_codes_along(mid: np.ndarray, bc_kind: np.ndarray, k_lo: int, k_hi: int
     return C, S, V
 
 
-@unmanaged
+@unmanaged_apart
 def fill_ghost_nodes(X, Y):
     """Ghost nodes: the interior ones reflected through the boundary node along each grid line.
 
@@ -142,7 +142,7 @@ def fill_ghost_nodes(X, Y):
             Y[i, hi_j + k] = 2.0 * Y[i, hi_j] - Y[i, hi_j - k]
 
 
-@unmanaged
+@unmanaged_apart
 def fill_ghost_cells(bc_kind, bc_value, mid, W, aux, flips):
     """Ghost cells from the sides' kinds (ghosts.py): the mirror image (components ``flips[0]`` negated
     across the i-sides, ``flips[1]`` across the j-sides; the first of each is the side's normal

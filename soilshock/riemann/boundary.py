@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 
 
-from ..kernel import unmanaged, unmanaged_inline
+from ..kernel import unmanaged_apart, unmanaged_inline
 
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
@@ -45,7 +45,7 @@ from .nonlinear import _max_density, _wave_speeds, density_at_stress, path_stres
 from .shear import shear_impedance
 
 
-@unmanaged
+@unmanaged_apart
 def stress_boundary(kind, q, mat, side, sigma_b, out):
     """Decay at a face where the normal stress is prescribed (Sigma = sigma_b)."""
     rho = q[Q.RHO]
@@ -74,7 +74,7 @@ def stress_boundary(kind, q, mat, side, sigma_b, out):
     Q.store_result(out, U, sigma_b, V, 0.0, R, R, U, head, tail, head, tail, flag, 0)
 
 
-@unmanaged
+@unmanaged_apart
 def velocity_boundary(kind, q, mat, side, u_b, out):
     """Decay at a face moving with the prescribed normal velocity u_b (a piston, free slip).
 
@@ -154,7 +154,7 @@ def velocity_boundary(kind, q, mat, side, u_b, out):
     Q.store_result(out, u_b, sig, V, 0.0, R, R, u_b, head, tail, head, tail, Q.FLAG_OK, 0)
 
 
-@unmanaged
+@unmanaged_apart
 def wall_boundary(kind, q, m, mat, side, out):
     """Decay at a rigid free-slip wall, by the mirror state (built in the work vector m)."""
     for k in range(Q.NQ):

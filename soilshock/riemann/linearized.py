@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from ..kernel import inline_kernel, unmanaged
+from ..kernel import inline_kernel, unmanaged, unmanaged_apart
 
 from ..materials import layout as L
 from ..materials.eos import pressure_c2
@@ -125,7 +125,7 @@ def acoustic(rl, ul, vl, sigl, taul, a2l, mul, rr, ur, vr, sigr, taur, a2r, mur,
     return U, sig, V, T, RL, RR, UR, flag
 
 
-@unmanaged
+@unmanaged_apart
 def linearized(ql, qr, matl, matr, out):
     """Acoustic decay of the discontinuity between states ``ql`` and ``qr``.
 

@@ -65,7 +65,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ..kernel import inline_kernel, unmanaged
+from ..kernel import inline_kernel, unmanaged, unmanaged_apart
 
 from ..materials import layout as L
 from ..materials.eos import pressure_c2, separation_density, unloading_speed2
@@ -163,7 +163,7 @@ def _shock_function(rho_k, sig_k, R, sig, a2):
     return f, (a2 * dv + dsig / (R * R)) / (2.0 * f)
 
 
-@unmanaged
+@unmanaged_apart
 def density_at_stress(mat, rho_k, s_k, rs_k, target, rmax):
     """Invert Sigma_k(R) = target on the wave path of side k (safeguarded Newton).
 
@@ -418,7 +418,7 @@ def _lobatto(mat, rs_k, mu43, za, aa, ab, h, H):
     return -1.0
 
 
-@unmanaged
+@unmanaged_apart
 def _fan_value(mat, side, R, a2, last):
     """f_k(R) = -fan_integral(R) for R < rho_k, given a^2(R) and the previous point ``last``."""
     rho_k, s_k, rs_k, sig0, a20, rmax, a2x = side
@@ -548,7 +548,7 @@ def _mismatch_of(ul, ur, pl, dfl, pr, dfr):
     return F, dF
 
 
-@unmanaged
+@unmanaged_apart
 def _mismatch(ul, ur, matl, matr, left, right, twin, sig, last_l, last_r):
     """F(Sigma) = u2 - u1 + f1(R1(Sigma)) + f2(R2(Sigma)) (2.13), dF/dSigma, and the two wave points.
 
@@ -564,7 +564,7 @@ def _mismatch(ul, ur, matl, matr, left, right, twin, sig, last_l, last_r):
     return F, dF, pl, pr, okl and okr
 
 
-@unmanaged
+@unmanaged_apart
 def _mismatch_left(ul, ur, matl, matr, left, right, twin, RL, sL, a2L, last_l, last_r):
     """F and dF at Sigma = Sigma_1(RL), the left path at RL given: no inversion on the left.
 
@@ -822,7 +822,7 @@ def linear_waves_suffice(sigl, rl, al, sigr, rr, ar, sig):
             and abs(sig - sigr) <= REL_TOL * (abs(sigr) + rr * ar * ar))
 
 
-@unmanaged
+@unmanaged_apart
 def nonlinear(ql, qr, matl, matr, out):
     """Nonlinear decay (2.10)-(2.14) of the discontinuity between ``ql`` and ``qr``.
 
@@ -954,7 +954,7 @@ def nonlinear(ql, qr, matl, matr, out):
     Q.store_result(out, U, sig, V, T, pl[0], pr[0], UR, lh, lt, rh, rt, flag, it)
 
 
-@unmanaged
+@unmanaged_apart
 def _bracketed(ul, ur, matl, matr, left, right, twin, lim, sig, F, zsum, pscale, uscale):
     """The robust solver: bracket the root of F from the first iterate, then safeguarded Newton.
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from ..kernel import inline_kernel, unmanaged
+from ..kernel import inline_kernel, unmanaged, unmanaged_apart
 
 from ..materials.eos import pressure_c2
 from . import state as Q
@@ -59,7 +59,7 @@ def _fan(mat, q, R_end, side, xi, res):
     res[FACE_SIGMA] = path_stress(mat, rho, sk, rs, R)[0]
 
 
-@unmanaged
+@unmanaged_apart
 def sample_decay(ql, qr, matl, matr, out, xi, res):
     """Write (rho, u, sigma) of the decay ``out`` at xi into ``res``.
 

@@ -231,6 +231,51 @@ def test_the_kernel_cache_follows_every_kernel_source(tmp_path):
     assert kernel.CACHE_DIR is None or kernel.CACHE_DIR.endswith(before)
 
 
+_APART_MODULE = """
+import numpy as np
+from soilshock.kernel import unmanaged, unmanaged_apart
+
+@unmanaged_apart
+def far(x, out):
+    out[0] = 2.0 * x[0] + x[1]
+    return out[0] > 0.0
+
+@unmanaged
+def near(x, out):
+    ok = far(x, out)
+    return out[0] + (1.0 if ok else -1.0)
+
+if __name__ == "__main__":
+    out = np.zeros(1)
+    print(near(np.array([1.5, 0.25]), out), near.stats.cache_hits.get(near.signatures[0], 0))
+    if not near.stats.cache_hits:
+        ir = near.inspect_llvm(near.signatures[0])   # (the callee's address is read from its slot)
+        print("apart" if "soilshock_slot_far_" in ir else "linked")
+"""
+
+
+def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
+    """``unmanaged_apart``: the caller holds no copy of the callee's code (it calls the address in a
+    slot), and the caller loaded from the cache in a new process finds the callee's address."""
+    import os
+    import subprocess
+    import sys
+
+    (tmp_path / "apart_mod.py").write_text(_APART_MODULE)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
+           "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
+
+    def run():
+        out = subprocess.run([sys.executable, str(tmp_path / "apart_mod.py")], env=env, capture_output=True,
+                             text=True, check=True)
+        return out.stdout.split()
+
+    first = run()
+    assert first == ["4.25", "0", "apart"]
+    second = run()                   # the caller and the callee loaded from the cache
+    assert second == ["4.25", "1"]
+
+
 def test_step_call_resolves_once_and_follows_new_containers():
     """StepCall (core/stepcall.py) calls the compiled version directly while the containers are the same
     objects, and goes back to numba's dispatcher for new ones; the results are the dispatcher's."""

@@ -39,7 +39,7 @@ import math
 
 from numba import prange
 
-from ...kernel import inline_kernel, unmanaged, unmanaged_parallel
+from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.geometry1d import cell_volume, swept_area
 from ...mesh.ghosts import NG
@@ -186,7 +186,7 @@ def _in_strong_shock(W, aux, i):
     return abs(jump) > SHOCK_STRAIN * W[i, Q.RHO] * a * a
 
 
-@unmanaged
+@unmanaged_apart
 def muscl_hancock(prm, mats, faces, cells, states):
     """Second-order face states: limited linear reconstruction and a half-step (Hancock).
 
@@ -287,7 +287,7 @@ def _load_side(Wc, i, ds, q):
     q[Q.S] = Wc[i, Q.S] + ds
 
 
-@unmanaged
+@unmanaged_apart
 def _general_decay(f, nk, prm, mats, faces, cells, states, vectors, u_back):
     """Decay at face f by the solver nk into out (boundary forms at the end faces).
 
@@ -647,7 +647,7 @@ def godunov_step(prm, mats, faces, cells, states, work):
 NO_FAILURE = 1 << 62
 
 
-@unmanaged
+@unmanaged_apart
 def _sweep_chunk(prm, mats, faces, cells, states, chunks, k):
     """Chunk k of :func:`godunov_step_chunks`: its faces' decays and its cells' correctors."""
     rf = faces.r

@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from ...kernel import inline_kernel, unmanaged
+from ...kernel import inline_kernel, unmanaged_apart
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume
@@ -85,7 +85,7 @@ def _load(q, rho, un, ut, snn, snt, rs):
     q[Q.RHO_STAR] = rs
 
 
-@unmanaged
+@unmanaged_apart
 def face_flux(prm, mats, cells, face, src, rec, scratch):
     """Decay, fluxes and contact at one face into its record ``rec`` (a row of FI or FJ).
 

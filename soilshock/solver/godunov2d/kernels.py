@@ -27,7 +27,7 @@ import math
 
 from numba import prange
 
-from ...kernel import unmanaged, unmanaged_parallel
+from ...kernel import unmanaged, unmanaged_apart, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import fill_ghost_cells, fill_ghost_nodes, polygon_volume
@@ -41,14 +41,14 @@ from .muscl import reconstruct_column
 from .slideline import slide_line
 
 
-@unmanaged
+@unmanaged_apart
 def fill_ghosts(prm, nodes, cells, work):
     """The ghost layers of the nodes and the cells from the sides' kinds (mesh/grid2d.py)."""
     fill_ghost_nodes(nodes.X, nodes.Y)
     fill_ghost_cells(prm.bc_kind, prm.bc_value, cells.mid, cells.W, cells.aux, work.flips)
 
 
-@unmanaged
+@unmanaged_apart
 def _column_dt(cfl, nu, nodes, cells, i):
     """The CFL step of the cells (i, j) of one grid column (see :func:`stable_dt`)."""
     X = nodes.X
@@ -108,7 +108,7 @@ def stable_dt(cfl, nu, nodes, cells, work):
     return dt
 
 
-@unmanaged
+@unmanaged_apart
 def _correct_row(prm, mats, nodes, cells, faces, states, i):
     """The corrector of the cells (i, j) of one grid column: (status, the failing j, or -1).
 
@@ -282,7 +282,7 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
     return OK, -1
 
 
-@unmanaged
+@unmanaged_apart
 def _i_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     """The i-faces (i, j) of one grid line, j = 0 .. ny - 1: the first failing j, or -1."""
     ny = cells.W.shape[1] - 2 * NG
@@ -292,7 +292,7 @@ def _i_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     return -1
 
 
-@unmanaged
+@unmanaged_apart
 def _j_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     """The j-faces (i, j) of one grid column, j = 0 .. ny: the first failing j, or -1."""
     ny = cells.W.shape[1] - 2 * NG

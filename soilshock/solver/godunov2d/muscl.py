@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import math
 
-from ...kernel import inline_kernel, unmanaged
+from ...kernel import inline_kernel, unmanaged_apart
 from ...materials import layout as L
 from ...materials.strength import yield_stress
 from ...mesh.ghosts import NG
@@ -167,7 +167,7 @@ def _store(S, A, at, mat, state, cell, normal_x):
     A[fi, fj, AUX_A] = math.sqrt(a2)
 
 
-@unmanaged
+@unmanaged_apart
 def reconstruct_column(prm, mats, nodes, cells, states, i):
     """The four face states of the cells (i, j) of one grid column for a step of prm.dt (the module's text).
 

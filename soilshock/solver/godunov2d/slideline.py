@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged_apart
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import FACE_FLOW
 from ...riemann import state as Q
@@ -37,7 +37,7 @@ from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIG
 from .faces import Face, _face_frame, _load, face_flux, radial_shift, radial_velocity_increment
 
 
-@unmanaged
+@unmanaged_apart
 def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
     """One overlapping pair (a, b, fa, fb): lower face a (fraction fa of it), upper face b (fraction fb).
 
@@ -187,7 +187,7 @@ def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
     return True
 
 
-@unmanaged
+@unmanaged_apart
 def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
     """The decays and fluxes of the slide line between node rows prm.js and prm.js + 1 into FJ.
 
