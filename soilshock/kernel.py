@@ -50,6 +50,17 @@ sand 2.4x slower).  A numba function that calls a kernel apart must be a
 :class:`Kernel` itself: a plain ``njit(cache=True)`` one loaded from its
 cache would not fill the slots (it stops with "kernel ... not loaded").
 
+The kernels LLVM inlines and those apart are only called from compiled code:
+they are compiled without numba's Python wrapper (``no_cpython_wrapper``, as
+numba compiles its own ``@overload`` functions), the code that unpacks every
+argument from Python objects -- for the named containers of arrays of a 2D
+kernel, half of its module (:class:`_InternalKernel`; the optimized modules
+of the plate's first run 8.1 -> 6.3 MB of IR, its compile some 2-3 s shorter,
+the 1D one unchanged; with the kernels apart, against the code before them:
+default 1D case 27.0, 23.3 -> 18.9, 17.1 s, the plate 45.0, 43.8 -> 25.1,
+26.1 s of CPU time).  Called from Python
+(a test), such a kernel runs a twin compiled with the wrapper, cached apart.
+
 ``forceinline`` is set on every kernel, True or False: numba passes a
 caller's setting on to the callees it compiles for it that do not set their
 own, and a big callee (a decay) inlined everywhere would be compiled into
@@ -93,6 +104,7 @@ from numba import njit
 from numba.core import cgutils
 from numba.core import config as _numba_config
 from numba.core import imputils as _imputils
+from numba.core.caching import IndexDataCacheFile as _IndexDataCacheFile
 from numba.core import types as _types
 from numba.core.registry import CPUDispatcher
 
@@ -179,16 +191,41 @@ class Kernel(CPUDispatcher):
             _call_by_address(self, cres)
 
 
-def _jit(fn, by_address=False, **options):
+class _InternalKernel(Kernel):
+    """A kernel compiled without numba's Python wrapper (``no_cpython_wrapper``), as numba compiles
+    its own ``@overload`` functions: one LLVM inlines and one apart, which only compiled code
+    calls.  The wrapper unpacks every argument from Python objects (for the named containers of
+    arrays, half the code of a 2D kernel).  A call from Python (a test) goes to a twin compiled
+    with the wrapper, cached in files of its own (``NAME-python``)."""
+
+    def __call__(self, *args, **kws):
+        twin = self.__dict__.get("_python_twin")
+        if twin is None:
+            twin = self._python_twin = _jit(self.py_func, twin_of=self, **self._twin_options)
+        return twin(*args, **kws)
+
+
+def _jit(fn, by_address=False, internal=False, twin_of=None, **options):
     """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
-    setting is changed only while the function is decorated), as a :class:`Kernel`."""
+    setting is changed only while the function is decorated), as a :class:`Kernel`
+    (``internal``: an :class:`_InternalKernel`, compiled without numba's Python wrapper)."""
     saved = _numba_config.CACHE_DIR
     if CACHE_DIR is not None:
         _numba_config.CACHE_DIR = CACHE_DIR
     try:
-        d = njit(cache=True, no_cfunc_wrapper=True, **options)(fn)
-        d.__class__ = Kernel  # (numba's decorator takes no dispatcher class; Kernel adds no state)
+        if internal:
+            d = njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, **options)(fn)
+            d.__class__ = _InternalKernel
+            d._twin_options = options
+        else:
+            d = njit(cache=True, no_cfunc_wrapper=True, **options)(fn)
+            d.__class__ = Kernel  # (numba's decorator takes no dispatcher class; Kernel adds no state)
         d._by_address = by_address
+        if twin_of is not None:  # the twin's own cache files, beside the internal kernel's
+            c = d._cache
+            c._cache_file = _IndexDataCacheFile(cache_path=c._cache_path,
+                                                filename_base=c._impl.filename_base + "-python",
+                                                source_stamp=c._impl.locator.get_source_stamp())
         return d
     finally:
         _numba_config.CACHE_DIR = saved
@@ -204,7 +241,7 @@ def inline_kernel(fn):
 
     Without reference counting, as ``unmanaged``: it allocates no arrays.
     """
-    return _jit(fn, _nrt=False, forceinline=True)
+    return _jit(fn, internal=True, _nrt=False, forceinline=True)
 
 
 def unmanaged(fn):
@@ -235,12 +272,7 @@ def unmanaged_apart(fn):
     once, not again with every kernel above it.  Not for a small kernel of a cell's or a face's
     update, which LLVM inlines when it is linked in.
     """
-    return _jit(fn, by_address=True, _nrt=False, forceinline=False)
-
-
-def unmanaged_parallel_apart(fn):
-    """``unmanaged_parallel``, called by its address (:func:`unmanaged_apart`)."""
-    return _jit(fn, by_address=True, _nrt=False, parallel=True, forceinline=False)
+    return _jit(fn, by_address=True, internal=True, _nrt=False, forceinline=False)
 
 
 def unmanaged_inline(fn):

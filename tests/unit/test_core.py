@@ -251,12 +251,14 @@ if __name__ == "__main__":
     if not near.stats.cache_hits:
         ir = near.inspect_llvm(near.signatures[0])   # (the callee's address is read from its slot)
         print("apart" if "soilshock_slot_far_" in ir else "linked")
+    print(far(np.array([1.0, -3.0]), out))   # from Python: the twin with numba's Python wrapper
 """
 
 
 def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
     """``unmanaged_apart``: the caller holds no copy of the callee's code (it calls the address in a
-    slot), and the caller loaded from the cache in a new process finds the callee's address."""
+    slot), and the caller loaded from the cache in a new process finds the callee's address; the
+    callee (compiled without numba's Python wrapper) still runs when called from Python."""
     import os
     import subprocess
     import sys
@@ -271,9 +273,9 @@ def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
         return out.stdout.split()
 
     first = run()
-    assert first == ["4.25", "0", "apart"]
+    assert first == ["4.25", "0", "apart", "False"]
     second = run()                   # the caller and the callee loaded from the cache
-    assert second == ["4.25", "1"]
+    assert second == ["4.25", "1", "False"]
 
 
 def test_step_call_resolves_once_and_follows_new_containers():
