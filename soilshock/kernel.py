@@ -275,6 +275,11 @@ def unmanaged_apart(fn):
     return _jit(fn, by_address=True, internal=True, _nrt=False, forceinline=False)
 
 
+def unmanaged_apart_entry(fn):
+    """``unmanaged_apart`` with numba's Python wrapper: a kernel apart that Python calls too (the 1D step)."""
+    return _jit(fn, by_address=True, _nrt=False, forceinline=False)
+
+
 def unmanaged_inline(fn):
     """``unmanaged``, and inlined by numba (at its IR level) into every kernel that calls it.
 

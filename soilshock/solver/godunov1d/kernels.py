@@ -39,7 +39,7 @@ import math
 
 from numba import prange
 
-from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_parallel
+from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_apart_entry, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.geometry1d import cell_volume, swept_area
 from ...mesh.ghosts import NG
@@ -535,13 +535,24 @@ def _store_cell(i, cells, new):
     cons[i, 4] = M1 * rs
 
 
+@unmanaged
+def reconstruct(prm, mats, faces, cells, states):
+    """What a step at second order does first: the ghosts, then the face states (muscl_hancock).
+
+    Apart from the step (:func:`godunov_step_order2`, or a call before :func:`godunov_step_chunks`)
+    so that a first-order run does not compile the reconstruction.
+    """
+    fill_ghosts(prm.bc_kind, prm.bc_value, faces.r, cells.mid, cells.W, cells.stt, cells.aux)
+    muscl_hancock(prm, mats, faces, cells, states)
+
+
 @inline_kernel
 def _prepare_step(prm, mats, faces, cells, states, work):
-    """What comes before the sweep: the ghosts, the second-order face states, the face velocities
-    of the faces that do not follow their own contact (fixed ones, and redistributed ones, which
-    move in proportion between their block's end faces: the combined Lagrange-Euler grid; the ends'
-    decays come first, and the sweep computes them again, by the same function, with the same
-    result)."""
+    """What comes before the sweep: the ghosts, the face velocities of the faces that do not follow
+    their own contact (fixed ones, and redistributed ones, which move in proportion between their
+    block's end faces: the combined Lagrange-Euler grid; the ends' decays come first, and the sweep
+    computes them again, by the same function, with the same result).  At second order the face
+    states are made before (:func:`reconstruct`; the ghosts filled again here are the same)."""
     rf = faces.r
     wf = faces.w
     fmode = faces.motion
@@ -554,8 +565,6 @@ def _prepare_step(prm, mats, faces, cells, states, work):
     f0 = NG
     f1 = NG + n
     fill_ghosts(prm.bc_kind, prm.bc_value, rf, cells.mid, W, cells.stt, cells.aux)
-    if prm.order == 2:
-        muscl_hancock(prm, mats, faces, cells, states)
     vectors = (scratch[0, :Q.NQ], scratch[1, :Q.NQ], scratch[2])
     for f in range(f0, f1 + 1):
         if anchor[f] == 1 and fmode[f] == LAGRANGE:
@@ -572,9 +581,11 @@ def _prepare_step(prm, mats, faces, cells, states, work):
             wf[f] = wf[a] + x * (wf[b] - wf[a])
 
 
-@unmanaged
+@unmanaged_apart_entry
 def godunov_step(prm, mats, faces, cells, states, work):
-    """Advance the state by one step of length prm.dt (arrays updated in place).
+    """Advance the state by one first-order step of length prm.dt (arrays updated in place).
+
+    (At second order: :func:`godunov_step_order2`, which makes the face states first.)
 
     ``cells.cons[i]`` = (M, P, M s_rr, M s_tt, M rho*) per cell; ``cells.aux[i]``
     = (p, a) is kept current; ``faces.record[f]`` receives the contact and the
@@ -639,6 +650,17 @@ def godunov_step(prm, mats, faces, cells, states, work):
     scratch[DT_NEXT] = dt_next
     diag[0] = OK
     return OK
+
+
+@unmanaged
+def godunov_step_order2(prm, mats, faces, cells, states, work):
+    """:func:`godunov_step` at second order: the face states (:func:`reconstruct`), then the step.
+
+    Two kernels, so that a first-order run compiles no reconstruction (and the step is called by
+    its address, its code not generated again here).
+    """
+    reconstruct(prm, mats, faces, cells, states)
+    return godunov_step(prm, mats, faces, cells, states, work)
 
 
 #: where the chunked sweep records a failure: the sweep position of face f's decay is 2 f, of cell i's
@@ -728,7 +750,8 @@ def godunov_step_chunks(prm, mats, faces, cells, states, work, chunks):
     position) is written after all chunks are done, since the previous
     chunk's last decays read them as they were.  Every face and cell is the
     same computation as in the serial sweep; a failure is the one the serial
-    sweep meets first (the smallest sweep position, :data:`NO_FAILURE`).
+    sweep meets first (the smallest sweep position, :data:`NO_FAILURE`).  At second order the face
+    states are made before (:func:`reconstruct`).
     """
     rf = faces.r
     mid = cells.mid

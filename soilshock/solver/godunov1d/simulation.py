@@ -28,7 +28,8 @@ from ..core.steploop import StepLoop
 from . import data as D
 from ..core.threads import threads_for, use_threads
 from ..core.stepcall import StepCall
-from .kernels import conservative_from_primitive, godunov_step, godunov_step_chunks, refresh_aux, stable_dt
+from .kernels import (conservative_from_primitive, godunov_step, godunov_step_chunks, godunov_step_order2,
+                      reconstruct, refresh_aux, stable_dt)
 
 #: the fewest cells per thread for which the chunked sweep on several threads pays (below it one
 #: sweep on one core is faster: the chunks' start decays and their fork and join cost about this much)
@@ -156,6 +157,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         self._dt_next = None
         self._chunk_data = None
         self._step_call = StepCall(godunov_step)
+        self._step_call2 = StepCall(godunov_step_order2)  # (second order: the face states first)
 
     def from_primitive(self) -> None:
         """Recompute the conserved sums, the cached p and a and the ghosts from W and stt (set by hand)."""
@@ -204,9 +206,12 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
                            self.bc_value, FACE_VELOCITIES[self.face_velocity], TENSION_CUTOFFS[self.tension_cutoff])
         chunks = self._chunks()
         if chunks is None:
-            status = self._step_call(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
+            call = self._step_call2 if self.order == 2 else self._step_call
+            status = call(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
         else:
             use_threads(self.threads)
+            if self.order == 2:
+                reconstruct(prm, self.mats, self.face_data, self.cell_data, self.states)
             status = godunov_step_chunks(prm, self.mats, self.face_data, self.cell_data, self.states, self.work,
                                          chunks)
         self.t += dt
