@@ -39,14 +39,17 @@ every version it compiles or loads from the cache (compiling or loading the
 callees).  For the big kernels called from several levels (the decays, their
 boundary forms and sampling, the nonlinear decay's big parts, the 2D face
 flux, row and column passes and slide line, the ghost fills, the 1D
-reconstruction):
-each is optimized and generated once instead of once more in every kernel
-above it (the CPU time of a first run with an empty cache: default 1D case
-24.8, 27.1 -> 20.2, 20.9 s, the 31 x 40 plate 47.9, 50.1 -> 31.6, 30.2 s).  An indirect call costs about what a direct one does, but a kernel apart
-is never inlined: the small kernels of a cell's or a face's update stay
-``unmanaged`` (everything apart made the linearized 1D step about 2x slower),
-and so do the EOS functions (the EOS curves apart made the nonlinear decay of
-sand 2.4x slower).  A numba function that calls a kernel apart must be a
+reconstruction): each is optimized and generated once instead of once more
+in every kernel above it (the CPU time of a first run with an empty cache:
+default 1D case 24.8, 27.1 -> 20.2, 20.9 s, the 31 x 40 plate 47.9, 50.1 ->
+31.6, 30.2 s).  ``unmanaged_apart_entry`` is the same with numba's Python
+wrapper, for a kernel Python calls too (the first-order 1D step, which
+``godunov_step_order2`` calls by address after the reconstruction: a
+first-order run compiles no reconstruction).  An indirect call costs about
+what a direct one does, but a kernel apart is never inlined: the small
+kernels of a cell's or a face's update stay ``unmanaged`` (everything apart
+made the linearized 1D step about 2x slower), and so do the EOS functions
+(the EOS curves apart made the nonlinear decay of sand 2.4x slower).  A numba function that calls a kernel apart must be a
 :class:`Kernel` itself: a plain ``njit(cache=True)`` one loaded from its
 cache would not fill the slots (it stops with "kernel ... not loaded").
 
