@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from ...kernel import inline_kernel, unmanaged
+from ...kernel import inline_kernel
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume

@@ -27,7 +27,7 @@ import math
 
 from numba import prange
 
-from ...kernel import inline_kernel, unmanaged, unmanaged_parallel
+from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import fill_ghost_cells, fill_ghost_nodes, polygon_volume
@@ -41,7 +41,7 @@ from .muscl import reconstruct_column
 from .slideline import slide_line
 
 
-@unmanaged
+@unmanaged_apart
 def fill_ghosts(prm, nodes, cells, work):
     """The ghost layers of the nodes and the cells from the sides' kinds (mesh/grid2d.py)."""
     fill_ghost_nodes(nodes.X, nodes.Y)
@@ -66,7 +66,7 @@ def _cell_dt(cfl, xs, ys, vx, vy, ux, uy, a):
     return cfl * 2.0 * A / s if s > 0.0 else 1e300
 
 
-@unmanaged
+@unmanaged_apart
 def _column_dt(cfl, nu, nodes, cells, i):
     """The CFL step of the cells (i, j) of one grid column (see :func:`stable_dt`)."""
     X = nodes.X
@@ -117,7 +117,7 @@ def stable_dt(cfl, nu, nodes, cells, work):
     return smallest_column_dt(dts, nx)
 
 
-@unmanaged
+@unmanaged_apart
 def _correct_row(prm, mats, nodes, cells, faces, states, i):
     """The corrector of the cells (i, j) of one grid column: (status, the failing j or -1, the column's next dt).
 
@@ -304,7 +304,7 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
     return OK, -1, dt_next
 
 
-@unmanaged
+@unmanaged_apart
 def _i_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     """The i-faces (i, j) of one grid line, j = 0 .. ny - 1: the first failing j, or -1."""
     ny = cells.W.shape[1] - 2 * NG
@@ -314,7 +314,7 @@ def _i_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     return -1
 
 
-@unmanaged
+@unmanaged_apart
 def _j_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
     """The j-faces (i, j) of one grid column, j = 0 .. ny: the first failing j, or -1."""
     ny = cells.W.shape[1] - 2 * NG

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from numba import prange
 
-from ...kernel import unmanaged, unmanaged_parallel
+from ...kernel import unmanaged, unmanaged_apart, unmanaged_parallel
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import BOTTOM, FACE_INTERFACE, FACE_SLIDE, LEFT, RIGHT, TOP
 from ..core.boundaries import BC_FREE, BC_STRESS, BC_VELOCITY
@@ -31,7 +31,7 @@ def _moves_through(kind):
     return kind == BC_FREE or kind == BC_STRESS or kind == BC_VELOCITY
 
 
-@unmanaged
+@unmanaged_apart
 def _lagrangian_i_faces(prm, mats, nodes, cells, faces, states, i, scratch):
     """The decays of the Lagrangian i-faces (i, j) of one grid line on the current grid: True if all succeeded."""
     CI = faces.CI
@@ -42,7 +42,7 @@ def _lagrangian_i_faces(prm, mats, nodes, cells, faces, states, i, scratch):
     return True
 
 
-@unmanaged
+@unmanaged_apart
 def _lagrangian_j_faces(prm, mats, nodes, cells, faces, states, i, scratch):
     """The decays of the Lagrangian j-faces (i, j) of one grid column, and the geometry of its slide faces."""
     CJ = faces.CJ
