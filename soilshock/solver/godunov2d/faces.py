@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from ...kernel import inline_kernel
+from ...kernel import inline_kernel, unmanaged_apart
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume
@@ -33,7 +33,7 @@ from ...riemann.dispatch import decay
 from ...riemann.linearized import acoustic_contact, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
 from ...riemann.shear import shear_decay, shear_impedance
-from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT
+from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT, BC_VELOCITY
 from ..core.cellstate import AUX_A, AUX_P
 from ..core.predictor import acoustic_is_taken, decay_solver
 from ..core.radial import divergence_free_velocity
@@ -387,3 +387,44 @@ def face_geometry(nu, dt, xa, ya, xb, yb, vxa, vya, vxb, vyb):
     swept = polygon_volume(nu, xa, ya, xa1, ya1, xb1, yb1, xb, yb)
     w = swept / (dt * area) if area > 0.0 else 0.0
     return nx_, ny_, length, area, w
+
+
+@unmanaged_apart
+def i_face_line(prm, mats, nodes, cells, faces, states, i, moving, lagrangian_only, scratch):
+    """The i-faces (i, j) of one grid line, j = 0 .. ny - 1 (i_face): the first failing j, or -1.
+
+    ``lagrangian_only``: only the material surfaces' faces (interfaces, free, loaded and driven
+    sides: the decays the node motion takes, motion.py).  One function for the step and the node
+    motion, so that the face's code is compiled into one kernel less (kernel.py).
+    """
+    CI = faces.CI
+    ny = cells.W.shape[1] - 2 * NG
+    for j in range(NG, NG + ny):
+        if lagrangian_only and not moves_with_material(CI[i, j]):
+            continue
+        if not i_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
+            return j
+    return -1
+
+
+@unmanaged_apart
+def j_face_line(prm, mats, nodes, cells, faces, states, i, moving, lagrangian_only, scratch):
+    """The j-faces (i, j) of one grid column, j = 0 .. ny (j_face): the first failing j, or -1.
+
+    ``lagrangian_only``: the material surfaces' faces and the slide faces (their geometry, which
+    the slide line reads) only (see i_face_line).
+    """
+    CJ = faces.CJ
+    ny = cells.W.shape[1] - 2 * NG
+    for j in range(NG, NG + ny + 1):
+        if lagrangian_only and not (moves_with_material(CJ[i, j]) or CJ[i, j] == FACE_SLIDE):
+            continue
+        if not j_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
+            return j
+    return -1
+
+
+@inline_kernel
+def moves_with_material(code):
+    """Is a face of this code a material surface (an interface, a free, loaded or driven side)?"""
+    return code == FACE_INTERFACE or code == BC_FREE or code == BC_STRESS or code == BC_VELOCITY

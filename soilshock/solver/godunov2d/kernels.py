@@ -36,7 +36,7 @@ from ..core.plasticity import principal_tension_cutoff, radial_return
 from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
 from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_ULX, F_ULY, F_URX, F_URY, RHO,
                    RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
-from .faces import i_face, j_face
+from .faces import i_face_line, j_face_line
 from .muscl import reconstruct_column
 from .slideline import slide_line
 
@@ -304,26 +304,6 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
     return OK, -1, dt_next
 
 
-@unmanaged_apart
-def _i_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
-    """The i-faces (i, j) of one grid line, j = 0 .. ny - 1: the first failing j, or -1."""
-    ny = cells.W.shape[1] - 2 * NG
-    for j in range(NG, NG + ny):
-        if not i_face(prm, mats, nodes, cells, faces, states, i, j, True, scratch):
-            return j
-    return -1
-
-
-@unmanaged_apart
-def _j_face_column(prm, mats, nodes, cells, faces, states, i, scratch):
-    """The j-faces (i, j) of one grid column, j = 0 .. ny: the first failing j, or -1."""
-    ny = cells.W.shape[1] - 2 * NG
-    for j in range(NG, NG + ny + 1):
-        if not j_face(prm, mats, nodes, cells, faces, states, i, j, True, scratch):
-            return j
-    return -1
-
-
 @unmanaged_parallel
 def godunov2d_step(prm, mats, nodes, cells, faces, states, work):
     """Advance the 2D state by one step of length prm.dt (arrays updated in place).
@@ -361,7 +341,7 @@ def godunov2d_step(prm, mats, nodes, cells, faces, states, work):
     fill_ghosts(prm, nodes, cells, work)
     # i-faces: from node (i, j) to (i, j+1); n points to +i
     for i in prange(NG, NG + nx + 1):
-        jfail[i] = _i_face_column(prm, mats, nodes, cells, faces, states, i, rs[i])
+        jfail[i] = i_face_line(prm, mats, nodes, cells, faces, states, i, True, False, rs[i])
     for i in range(NG, NG + nx + 1):
         if jfail[i] >= 0:
             diag[0] = ERR_DECAY
@@ -370,7 +350,7 @@ def godunov2d_step(prm, mats, nodes, cells, faces, states, work):
             return ERR_DECAY
     # j-faces: from node (i, j) to (i+1, j); n points to +j
     for i in prange(NG, NG + nx):
-        jfail[i] = _j_face_column(prm, mats, nodes, cells, faces, states, i, rs[i])
+        jfail[i] = j_face_line(prm, mats, nodes, cells, faces, states, i, True, False, rs[i])
     for i in range(NG, NG + nx):
         if jfail[i] >= 0:
             diag[0] = ERR_DECAY

@@ -11,48 +11,19 @@ from __future__ import annotations
 
 from numba import prange
 
-from ...kernel import unmanaged, unmanaged_apart, unmanaged_parallel
+from ...kernel import unmanaged, unmanaged_parallel
 from ...mesh.ghosts import NG
-from ...mesh.grid2d import BOTTOM, FACE_INTERFACE, FACE_SLIDE, LEFT, RIGHT, TOP
+from ...mesh.grid2d import BOTTOM, LEFT, RIGHT, TOP
 from ..core.boundaries import BC_FREE, BC_STRESS, BC_VELOCITY
 from .data import F_ULX, F_ULY, F_URX, F_URY
-from .faces import i_face, j_face
+from .faces import i_face_line, j_face_line, moves_with_material
 from .slideline import slide_line
-
-
-@unmanaged
-def _lagrangian(code):
-    return code == FACE_INTERFACE or code == BC_FREE or code == BC_STRESS or code == BC_VELOCITY
 
 
 @unmanaged
 def _moves_through(kind):
     """Do the nodes of a side of this kind move along its normal (a free, loaded or driven side)?"""
     return kind == BC_FREE or kind == BC_STRESS or kind == BC_VELOCITY
-
-
-@unmanaged_apart
-def _lagrangian_i_faces(prm, mats, nodes, cells, faces, states, i, scratch):
-    """The decays of the Lagrangian i-faces (i, j) of one grid line on the current grid: True if all succeeded."""
-    CI = faces.CI
-    ny = cells.W.shape[1] - 2 * NG
-    for j in range(NG, NG + ny):
-        if _lagrangian(CI[i, j]) and not i_face(prm, mats, nodes, cells, faces, states, i, j, False, scratch):
-            return False
-    return True
-
-
-@unmanaged_apart
-def _lagrangian_j_faces(prm, mats, nodes, cells, faces, states, i, scratch):
-    """The decays of the Lagrangian j-faces (i, j) of one grid column, and the geometry of its slide faces."""
-    CJ = faces.CJ
-    ny = cells.W.shape[1] - 2 * NG
-    for j in range(NG, NG + ny + 1):
-        c = CJ[i, j]
-        if (_lagrangian(c) or c == FACE_SLIDE) and not j_face(prm, mats, nodes, cells, faces, states, i, j, False,
-                                                             scratch):
-            return False
-    return True
 
 
 @unmanaged
@@ -71,12 +42,12 @@ def _gather_column(VX, VY, cnt, faces, i, nx, ny):
         vy = 0.0
         n = 0.0
         for jj in (j - 1, j):
-            if NG <= jj < NG + ny and _lagrangian(CI[i, jj]):
+            if NG <= jj < NG + ny and moves_with_material(CI[i, jj]):
                 vx += 0.5 * (FI[i, jj, F_ULX] + FI[i, jj, F_URX])
                 vy += 0.5 * (FI[i, jj, F_ULY] + FI[i, jj, F_URY])
                 n += 1.0
         for ii in (i - 1, i):
-            if NG <= ii < NG + nx and _lagrangian(CJ[ii, j]):
+            if NG <= ii < NG + nx and moves_with_material(CJ[ii, j]):
                 vx += 0.5 * (FJ[ii, j, F_ULX] + FJ[ii, j, F_URX])
                 vy += 0.5 * (FJ[ii, j, F_ULY] + FJ[ii, j, F_URY])
                 n += 1.0
@@ -153,10 +124,10 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
     # the decays on one thread: they are few (the surfaces' faces), and each parallel loop
     # would compile another copy of them (kernel.py)
     for i in range(i0, i0 + nx + 1):
-        if not _lagrangian_i_faces(prm, mats, nodes, cells, faces, states, i, scratch):
+        if i_face_line(prm, mats, nodes, cells, faces, states, i, False, True, scratch) >= 0:
             return False
     for i in range(i0, i0 + nx):
-        if not _lagrangian_j_faces(prm, mats, nodes, cells, faces, states, i, scratch):
+        if j_face_line(prm, mats, nodes, cells, faces, states, i, False, True, scratch) >= 0:
             return False
     for i in prange(i0, i0 + nx + 1):
         _gather_column(VX, VY, cnt, faces, i, nx, ny)
