@@ -187,6 +187,12 @@ class Kernel(CPUDispatcher):
         return super().get_call_template(tuple(_types.unliteral(a) for a in args),
                                          {k: _types.unliteral(v) for k, v in kws.items()})
 
+    def compile(self, sig):
+        # the slots another process recorded since this one started (an MPI rank, a test's subprocess,
+        # a second run): a caller it cached reads them, and they must be declared before its code loads
+        _declare_recorded_slots()
+        return super().compile(sig)
+
     def add_overload(self, cres):
         super().add_overload(cres)
         _fill_slots_of(cres.library)  # (compiled or loaded from the cache: the callees it calls by address)
@@ -385,6 +391,9 @@ def _fill_slots_of(library):
     for gv in mod.global_variables:
         if gv.name.startswith(_SLOT_PREFIX):
             slot = _SLOTS.get(gv.name)
+            if slot is None:
+                _declare_recorded_slots()
+                slot = _SLOTS.get(gv.name)
             if slot is None:
                 raise RuntimeError(f"compiled code reads an unknown kernel slot {gv.name}")
             slot.fill()
