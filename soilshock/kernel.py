@@ -33,12 +33,13 @@ reads the word through an external LLVM global (``soilshock_slot_<name>_<digest
 of the signature>``) that is resolved to the process's word when their code is
 loaded (``llvm.add_symbol``): it holds no address and is cached like any
 other.  The slots are recorded in the cache folder (``slots/``: the kernel
-and the signature) and declared when this module is imported, so a cached
+and the signature) and declared when this module is imported and again before each compile or
+load (another process may have recorded new ones since: an MPI rank), so a cached
 caller finds its words as it is loaded; :class:`Kernel` fills the words of
 every version it compiles or loads from the cache (compiling or loading the
 callees).  For the big kernels called from several levels (the decays, their
 boundary forms and sampling, the nonlinear decay's big parts, the 2D face
-flux, row and column passes and slide line, the ghost fills, the 1D
+lines (with the face's flux inlined), row passes and slide line, the ghost fills, the 1D
 reconstruction): each is optimized and generated once instead of once more
 in every kernel above it (the CPU time of a first run with an empty cache:
 default 1D case 24.8, 27.1 -> 20.2, 20.9 s, the 31 x 40 plate 47.9, 50.1 ->

@@ -425,6 +425,12 @@ def j_face_line(prm, mats, nodes, cells, faces, states, i, moving, lagrangian_on
 
 
 @inline_kernel
+def moves_through(kind):
+    """Do the nodes of a side of this kind move along its normal (a free, loaded or driven side)?"""
+    return kind == BC_FREE or kind == BC_STRESS or kind == BC_VELOCITY
+
+
+@inline_kernel
 def moves_with_material(code):
     """Is a face of this code a material surface (an interface, a free, loaded or driven side)?"""
-    return code == FACE_INTERFACE or code == BC_FREE or code == BC_STRESS or code == BC_VELOCITY
+    return code == FACE_INTERFACE or moves_through(code)

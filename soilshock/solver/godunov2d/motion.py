@@ -14,16 +14,9 @@ from numba import prange
 from ...kernel import unmanaged, unmanaged_parallel
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import BOTTOM, LEFT, RIGHT, TOP
-from ..core.boundaries import BC_FREE, BC_STRESS, BC_VELOCITY
 from .data import F_ULX, F_ULY, F_URX, F_URY
-from .faces import i_face_line, j_face_line, moves_with_material
+from .faces import i_face_line, j_face_line, moves_through, moves_with_material
 from .slideline import slide_line
-
-
-@unmanaged
-def _moves_through(kind):
-    """Do the nodes of a side of this kind move along its normal (a free, loaded or driven side)?"""
-    return kind == BC_FREE or kind == BC_STRESS or kind == BC_VELOCITY
 
 
 @unmanaged
@@ -156,14 +149,14 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
                 cnty[i, js] = 1.0
     # no motion through the fixed sides
     for j in range(j0, j0 + ny + 1):
-        if not _moves_through(bc_kind[LEFT]):
+        if not moves_through(bc_kind[LEFT]):
             VX[i0, j] = 0.0
-        if not _moves_through(bc_kind[RIGHT]):
+        if not moves_through(bc_kind[RIGHT]):
             VX[i0 + nx, j] = 0.0
     for i in range(i0, i0 + nx + 1):
-        if not _moves_through(bc_kind[BOTTOM]):
+        if not moves_through(bc_kind[BOTTOM]):
             VY[i, j0] = 0.0
-        if not _moves_through(bc_kind[TOP]):
+        if not moves_through(bc_kind[TOP]):
             VY[i, j0 + ny] = 0.0
     if js >= 0:
         # the upper row slides: its x velocity is redistributed along it, its y velocity follows

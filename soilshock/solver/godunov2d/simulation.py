@@ -123,7 +123,6 @@ class Simulation2D(DeclaredFields, StepLoop):
     FIELDS_VERSION = D.FIELDS_VERSION
 
     def __post_init__(self):
-        self._dt_step = None  # the step whose kernel found the CFL step in work.rows_dt (stable_dt)
         if self.geometry not in GEOMETRIES_2D:
             raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES_2D)}, got {self.geometry!r}")
         if self.predictor not in PREDICTORS:
@@ -318,11 +317,11 @@ class Simulation2D(DeclaredFields, StepLoop):
     #: the step kernel finds the next step's CFL step as it corrects the cells (kernels._correct_row); an
     #: MPI tile's cells change after the step (the halo exchange), so it finds it afresh (parallel/tile.py)
     _fused_dt = True
-    _dt_step = None
+    _dt_step = None  # the step whose kernel found the CFL step in work.rows_dt (None: none since a change)
 
     def stable_dt(self) -> float:
         """The CFL step of the current state: the one the last step found, unless the state changed since."""
-        if self._fused_dt and self._dt_step is not None and self._dt_step == self.step:
+        if self._fused_dt and self._dt_step == self.step:
             return smallest_column_dt(self.work.rows_dt, self.shape[0])
         self._use_threads()
         return stable_dt(self.cfl, self.nu, self.nodes_data, self.cell_data, self.work)
