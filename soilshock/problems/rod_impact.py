@@ -118,15 +118,17 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                          f"{case.sand_radius:g} m)")
     x0 = -nx_rod * h
     nodes = None
-    if case.edge_cell is not None:
+    r_rod = ny_rod * h   # the rod's radius on the grid (a node row)
+    if case.edge_cell is not None:   # a node row at the rod's radius itself
         y = graded_radii(case.rod_radius, ny * h, h, case.edge_cell, case.edge_growth)
         x = np.linspace(x0, nx_sand * h, nx_rod + nx_sand + 1)
         X, Y = np.meshgrid(x, y, indexing="ij")
         nodes = (X, Y)
         ny = len(y) - 1
+        r_rod = case.rod_radius
     u_rod, u_soil = (0.0, -case.velocity) if case.inverse else (case.velocity, 0.0)
-    regions = [Region2D(x0 - 1, 0.0, -1.0, ny_rod * h, SideState(steel.reference_density, u=u_rod), material=steel),
-               Region2D(x0 - 1, 0.0, ny_rod * h, 1.0, None, void=True),
+    regions = [Region2D(x0 - 1, 0.0, -1.0, r_rod, SideState(steel.reference_density, u=u_rod), material=steel),
+               Region2D(x0 - 1, 0.0, r_rod, 1.0, None, void=True),
                Region2D(0.0, 1.0, -1.0, 1.0, SideState(sand.reference_density, u=u_soil), material=sand)]
     return Simulation2D("axisymmetric", sand, (x0, nx_sand * h, nx_rod + nx_sand), (0.0, ny * h, ny), regions,
                         boundaries={"left": Boundary(case.rear), "right": Boundary("transmitting"),
@@ -134,7 +136,7 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                         predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
                         motion="surfaces", order=case.order, slide_friction=case.slide_friction,
                         tension_cutoff=case.tension_cutoff,
-                        slide_y=(case.rod_radius if nodes is not None else ny_rod * h) if case.slide else None,
+                        slide_y=r_rod if case.slide else None,
                         threads=case.threads, nodes=nodes)
 
 
@@ -352,9 +354,10 @@ def _grid(prob: "RodImpactProblem") -> tuple[float, float, float, int, int]:
     """x0, x1, y1 of the grid and its cells along x and y (as rod_impact_simulation lays them out)."""
     h = prob.cell
     nx_rod, nx_soil, ny = round(prob.rod_length / h), round(prob.soil_depth / h), round(prob.soil_radius / h)
+    y1 = ny * h
     if prob.edge_cell is not None:
-        ny = len(graded_radii(prob.rod_radius, ny * h, h, min(prob.edge_cell, h), prob.edge_growth)) - 1
-    return -nx_rod * h, nx_soil * h, round(prob.soil_radius / h) * h, nx_rod + nx_soil, ny
+        ny = len(graded_radii(prob.rod_radius, y1, h, min(prob.edge_cell, h), prob.edge_growth)) - 1
+    return -nx_rod * h, nx_soil * h, y1, nx_rod + nx_soil, ny
 
 
 def domain(case: "Case") -> tuple:
@@ -373,10 +376,8 @@ def size(case: "Case") -> RunSize:
             speed = max(speed, float(mat.longitudinal_speed(rho, mat.initial_max_density(rho))))
         except Exception:
             pass
-    if prob.edge_cell is not None:
-        return RunSize(nx * ny, ("problem", "cell"), min(prob.edge_cell, prob.cell), ("problem", "edge_cell"),
-                       speed + prob.velocity, 2)
-    return RunSize(nx * ny, ("problem", "cell"), prob.cell, ("problem", "cell"), speed + prob.velocity, 2)
+    smallest, key = (prob.cell, "cell") if prob.edge_cell is None else (min(prob.edge_cell, prob.cell), "edge_cell")
+    return RunSize(nx * ny, ("problem", "cell"), smallest, ("problem", key), speed + prob.velocity, 2)
 
 
 def edge_release_time(case: "Case") -> float:

@@ -67,6 +67,13 @@ def test_cells_graded_to_the_rod_edge_keep_the_first_contact_force_and_the_secti
     assert len(faces) > round(case.rod_radius / case.cell)
     assert np.max(np.abs(faces[:-1] / sigma - 1.0)) < 1e-12
     assert contact_force(sim) == pytest.approx(-sigma * math.pi * case.rod_radius ** 2, rel=1e-5)
+    # a radius that is no whole number of cells: the rod still fills r < R, the slide line lies at R
+    odd = rod_impact_simulation(RodImpact(velocity=200.0, cell=3e-3, edge_cell=1e-3))
+    xc, yc = odd.centres()
+    rod_side = xc < 0.0
+    steel = [m.name for m in odd.materials].index("steel")
+    assert np.all(odd.mid[rod_side & (yc < 0.01)] == steel) and np.all(odd.mid[rod_side & (yc > 0.01)] < 0)
+    assert odd.Y[0, odd.slide_j] == pytest.approx(0.01)
     graded = run_rod_impact(RodImpact(velocity=200.0, cell=1e-3, edge_cell=0.5e-3), 9e-6)
     uniform = run_rod_impact(RodImpact(velocity=200.0, cell=1e-3), 9e-6)
     assert graded.stopped is None and uniform.stopped is None
