@@ -20,8 +20,10 @@ So the thin layers that only pick a kernel and call it (the decay and
 boundary dispatches) are ``unmanaged_inline``: numba inlines them, and the
 decays they call stay calls (with the two fixed specialisations below:
 default 1D case 28.4 -> 23.8 s, first 2D run 44.2 -> 39.9 s of user time for
-a first run).  (The 1D general decay inlined too compiled no faster, and its
-code in the sweep's loop made the linearized 1D step 2-3 % slower.)  No kernel has numba's C-callable
+a first run).  (The 1D interior decay's loading is inlined into the sweep
+(``godunov1d.kernels._interior_decay``), the decay itself a call: apart, the
+call passed the step's containers, some 190 words a face, and the nonlinear
+1D step was 15-20 % slower; its end faces' boundary forms stay apart.)  No kernel has numba's C-callable
 wrapper (``no_cfunc_wrapper``).
 
 ``unmanaged_apart``: a kernel whose code is never linked into a caller's.  Its

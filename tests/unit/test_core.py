@@ -304,6 +304,43 @@ def test_step_call_resolves_once_and_follows_new_containers():
         call(("x", 1), a, b)
 
 
+def test_step_call_step_checks_the_rest_by_identity_and_follows_a_new_rest():
+    """StepCall.step (the 1D step's call): the parameters' rest checked by identity while it stays, a new
+    rest (or one of other types) and a generic call in between go through the full check again."""
+    from typing import NamedTuple
+
+    import numpy as np
+    from numba import njit
+
+    from soilshock.solver.core.stepcall import StepCall
+
+    class P(NamedTuple):
+        dt: float
+        k: int
+
+    @njit
+    def step(prm, a):
+        a[0] += prm.dt * prm.k
+        return a[0]
+
+    a = np.zeros(1)
+    call = StepCall(step)
+    rest = (2,)
+    assert call.step(P, 1.0, rest, (a,)) == 2.0
+    assert call._rest is rest and call._entry is not None
+    assert call.step(P, 0.5, rest, (a,)) == 3.0      # the direct call
+    assert call.step(P, 1.0, (3,), (a,)) == 6.0      # a new rest: the full check, then kept
+    assert call._rest == (3,)
+    assert call(P(1.0, 1.0), a) == 7.0              # a call of other types resolves anew ...
+    assert call._rest is None                        # ... and forgets the rest resolved before
+    assert call.step(P, 1.0, rest, (a,)) == 9.0      # the full check again, with the right types
+    a2 = np.zeros(1)
+    assert call.step(P, 1.0, rest, (a2,)) == 2.0     # other containers: not the direct call's
+    assert call._containers[0] is a2
+    with np.testing.assert_raises(Exception):        # a wrong type still meets numba's type check
+        call.step(P, 1.0, ("x",), (a,))
+
+
 def _face_codes_one_by_one(mid, bc_kind):
     """The face codes face by face, as the set-up computed them before it took whole arrays."""
     import numpy as np

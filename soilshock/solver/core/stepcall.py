@@ -18,11 +18,19 @@ containers, another numba without the compiled versions' ``entry_point`` --
 goes through the dispatcher as before, which also compiles what is new.
 The results are the same: the entry point is the function the dispatcher
 itself calls.
+
+A step's parameters differ from the last step's in the step length only;
+:meth:`StepCall.step` takes them as that length and the rest (a tuple the
+simulation keeps while its settings stay), so that the check of a step is
+one identity test of the rest instead of a type test of every field
+(0.65 -> 0.2 µs a step; 1D, verification.md section 7).
 """
 
 from __future__ import annotations
 
 from operator import is_
+
+_tuple_new = tuple.__new__   # a NamedTuple from a tuple without its Python-level __new__
 
 import numpy as np
 
@@ -30,7 +38,7 @@ import numpy as np
 class StepCall:
     """``StepCall(kernel)(params, *containers)``: the kernel's result, its type look-up made once."""
 
-    __slots__ = ("kernel", "_entry", "_containers", "_param_types", "_param_arrays", "_resolutions")
+    __slots__ = ("kernel", "_entry", "_containers", "_param_types", "_param_arrays", "_resolutions", "_rest")
 
     #: look-ups after which arguments that keep changing are left to the dispatcher (a look-up costs
     #: about 200 µs: arguments of other types every step would make this slower than the dispatcher)
@@ -43,6 +51,7 @@ class StepCall:
         self._containers: tuple = ()
         self._param_types: list = []
         self._param_arrays: tuple = ()
+        self._rest: tuple | None = None   # the rest of the parameters the last step() resolved for
 
     def __reduce__(self):   # a copy (pickled to another process) resolves anew
         return (StepCall, (self.kernel,))
@@ -59,6 +68,24 @@ class StepCall:
             self._entry = None
         return result
 
+    def step(self, params_type, dt: float, rest: tuple, containers: tuple):
+        """The kernel on ``(params_type(dt, *rest), *containers)``.
+
+        ``rest`` is a tuple the caller keeps as long as the parameters other
+        than ``dt`` stay (a new tuple for new values); while it is the tuple
+        of the last call, ``dt`` a float and the containers the same objects,
+        the compiled version is called without any other check.
+        """
+        params = _tuple_new(params_type, (dt, *rest))
+        entry = self._entry
+        if (entry is not None and rest is self._rest and type(dt) is float
+                and all(map(is_, containers, self._containers)) and len(containers) == len(self._containers)):
+            return entry(params, *containers)
+        result = self(params, *containers)   # checks every field, resolves (or leaves it to the dispatcher)
+        if self._entry is not None and type(dt) is float:   # (resolved for these: _resolve forgets them)
+            self._rest = rest
+        return result
+
     def _same(self, params, containers) -> bool:
         # (map over C functions: this check is most of the cost of a small grid's step call,
         # 1.6 -> 0.8 µs against the generator expressions of before)
@@ -73,6 +100,7 @@ class StepCall:
 
     def _resolve(self, params, containers) -> None:
         self._entry = None
+        self._rest = None
         try:
             types = tuple(self.kernel.typeof_pyval(a) for a in (params, *containers))
             entry = self.kernel.overloads[types].entry_point

@@ -287,40 +287,55 @@ def _load_side(Wc, i, ds, q):
     q[Q.S] = Wc[i, Q.S] + ds
 
 
-@unmanaged_apart
-def _general_decay(f, nk, prm, mats, faces, cells, states, vectors, u_back):
-    """Decay at face f by the solver nk into out (boundary forms at the end faces).
+@inline_kernel
+def _interior_decay(f, nk, prm, mats, faces, cells, states, vectors, u_back):
+    """Decay at interior face f by the solver nk into out (vectors = (ql, qr, out)).
 
-    ``vectors`` = (ql, qr, out): ql, qr receive the side states the decay saw
-    (at an end face ql is the medium's state and qr the boundary form's work
-    vector: at a transmitting end, a copy of ql).  ``u_back``: the velocity of
-    cell f - 2 at the start of the step (_face_velocities).
+    ql, qr receive the side states the decay saw: order 1 the cells (sigma
+    shifted to the face in equilibrium, u along the divergence-free flow),
+    order 2 the face states SL, SR.  ``u_back``: the velocity of cell f - 2
+    at the start of the step (_face_velocities).  Inlined into the sweep, the
+    decay itself a call (riemann/dispatch.py): as a kernel apart its call
+    passed every word of the containers, some 190 a face, and the nonlinear
+    1D step was 15-20 % slower (verification.md 7).
     """
     ql, qr, out = vectors
-    order = prm.order
-    nu = prm.nu
     rf = faces.r
     mid = cells.mid
     W = cells.W
     stt = cells.stt
-    b = faces.bc[f]
-    if b == INTERIOR:
-        if order == 2:
-            _load_side(states.SL, f, 0.0, ql)
-            _load_side(states.SR, f, 0.0, qr)
-        else:
-            _load_side(W, f - 1, equilibrium_shift(nu, rf[f - 1], rf[f], W[f - 1, Q.S], stt[f - 1], rf[f]), ql)
-            _load_side(W, f, equilibrium_shift(nu, rf[f], rf[f + 1], W[f, Q.S], stt[f], rf[f]), qr)
-            ql[Q.U], qr[Q.U] = _face_velocities(prm, rf, mid, W, f, u_back)
-        decay(nk, ql, qr, mats[mid[f - 1]], mats[mid[f]], out)
-        return
+    if prm.order == 2:
+        _load_side(states.SL, f, 0.0, ql)
+        _load_side(states.SR, f, 0.0, qr)
+    else:
+        nu = prm.nu
+        _load_side(W, f - 1, equilibrium_shift(nu, rf[f - 1], rf[f], W[f - 1, Q.S], stt[f - 1], rf[f]), ql)
+        _load_side(W, f, equilibrium_shift(nu, rf[f], rf[f + 1], W[f, Q.S], stt[f], rf[f]), qr)
+        ql[Q.U], qr[Q.U] = _face_velocities(prm, rf, mid, W, f, u_back)
+    decay(nk, ql, qr, mats[mid[f - 1]], mats[mid[f]], out)
+
+
+@unmanaged_apart
+def _end_decay(f, b, nk, prm, mats, faces, cells, states, vectors, u_back):
+    """The boundary form at end face f (boundary slot b: 0 left, 1 right) by the solver nk into out.
+
+    ``vectors`` = (ql, qr, out): ql receives the medium's state, qr is the
+    boundary form's work vector (at a transmitting end, a copy of ql).
+    ``u_back``: the velocity of cell f - 2 at the start of the step.  Apart:
+    two faces a step, and the boundary forms' code stays out of the sweep's loop.
+    """
+    ql, qr, out = vectors
+    nu = prm.nu
+    rf = faces.r
+    mid = cells.mid
+    W = cells.W
     c = f if b == 0 else f - 1
     side = -1 if b == 0 else 1
     mat = mats[mid[c]]
-    if order == 2:
+    if prm.order == 2:
         _load_side(states.SR if b == 0 else states.SL, f, 0.0, ql)
     else:
-        _load_side(W, c, equilibrium_shift(nu, rf[c], rf[c + 1], W[c, Q.S], stt[c], rf[f]), ql)
+        _load_side(W, c, equilibrium_shift(nu, rf[c], rf[c + 1], W[c, Q.S], cells.stt[c], rf[f]), ql)
         kind = prm.bc_kind[b]
         if prm.divergence_free != 0 and nu > 0 and (kind == BC_FREE or kind == BC_STRESS) and rf[f] > 0.0:
             # a material surface, like an interface: the end cell's u at it along the divergence-free
@@ -359,7 +374,8 @@ def _face_decay(f, prm, mats, faces, cells, states, vectors, u_back):
     stt = cells.stt
     aux = cells.aux
     rl = ul = sl_face = sl = al = rr = ur = sr_face = sr = ar = 0.0
-    if faces.bc[f] == INTERIOR:
+    b = faces.bc[f]
+    if b == INTERIOR:
         cl = f - 1
         cr = f
         if prm.order == 2:
@@ -378,7 +394,9 @@ def _face_decay(f, prm, mats, faces, cells, states, vectors, u_back):
         if acoustic_is_taken(prm.kind, prm.tol, (rl, ul, sl_face, rsl, al), (rr, ur, sr_face, rsr, ar), sl, sr,
                              sig, flag):
             return True, U, UR, sig, flag, rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar
-    _general_decay(f, decay_solver(prm.kind), prm, mats, faces, cells, states, vectors, u_back)
+        _interior_decay(f, decay_solver(prm.kind), prm, mats, faces, cells, states, vectors, u_back)
+    else:
+        _end_decay(f, b, decay_solver(prm.kind), prm, mats, faces, cells, states, vectors, u_back)
     return (False, out[Q.OUT_U], out[Q.OUT_UR], out[Q.OUT_SIGMA], int(out[Q.OUT_FLAG]),
             rl, ul, sl_face, sl, al, rr, ur, sr_face, sr, ar)
 

@@ -156,8 +156,11 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         conservative_from_primitive(self.nu, self.face_data, self.cell_data)
         self._dt_next = None
         self._chunk_data = None
-        self._step_call = StepCall(godunov_step)
-        self._step_call2 = StepCall(godunov_step_order2)  # (second order: the face states first)
+        # (second order: the face states first)
+        self._step_call = StepCall(godunov_step_order2 if self.order == 2 else godunov_step)
+        self._one_sweep = n < 2 * CELLS_PER_THREAD   # too small for the chunked sweep on any number of threads
+        self._params_key: tuple | None = None
+        self._params_rest: tuple = ()
 
     def from_primitive(self) -> None:
         """Recompute the conserved sums, the cached p and a and the ghosts from W and stt (set by hand)."""
@@ -197,18 +200,27 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
             self._dt_next = stable_dt(self.cfl, self.face_data, self.cell_data)
         return self._dt_next
 
+    def _step_params_rest(self) -> tuple:
+        """StepParams without its dt: the same tuple while the settings it holds stay (StepCall.step)."""
+        key = (self.cfl, self.kind, self.adaptive_tolerance, self.face_velocity, self.tension_cutoff)
+        if key != self._params_key:
+            self._params_rest = (float(self.cfl), self.nu, self.kind, float(self.adaptive_tolerance), self.order,
+                                 self.bc_kind, self.bc_value, FACE_VELOCITIES[self.face_velocity],
+                                 TENSION_CUTOFFS[self.tension_cutoff])
+            self._params_key = key
+        return self._params_rest
+
     def advance(self, dt: float) -> None:
         """One step of length dt; raises SimulationError if the state goes bad."""
         self.bc_value[0] = self.left.kernel_value(self.t + 0.5 * dt)
         self.bc_value[1] = self.right.kernel_value(self.t + 0.5 * dt)
         self._dt_next = None
-        prm = D.StepParams(dt, self.cfl, self.nu, self.kind, self.adaptive_tolerance, self.order, self.bc_kind,
-                           self.bc_value, FACE_VELOCITIES[self.face_velocity], TENSION_CUTOFFS[self.tension_cutoff])
-        chunks = self._chunks()
+        containers = (self.mats, self.face_data, self.cell_data, self.states, self.work)
+        chunks = None if self._one_sweep else self._chunks()
         if chunks is None:
-            call = self._step_call2 if self.order == 2 else self._step_call
-            status = call(prm, self.mats, self.face_data, self.cell_data, self.states, self.work)
+            status = self._step_call.step(D.StepParams, float(dt), self._step_params_rest(), containers)
         else:
+            prm = D.StepParams(float(dt), *self._step_params_rest())
             use_threads(self.threads)
             if self.order == 2:
                 reconstruct(prm, self.mats, self.face_data, self.cell_data, self.states)
