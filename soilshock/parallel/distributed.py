@@ -34,12 +34,13 @@ import traceback
 import numpy as np
 
 from ..errors import SimulationError
+from ..solver.core.exactsum import partial_sums, rounded
 from ..solver.godunov2d.simulation import Simulation2D
 from .tile import TileSimulation2D, tile_parts
 from .tiling import Tiling, make_tiling
 
 # commands (the first value of the header every rank receives)
-STOP, SETUP, DT, ADVANCE, GATHER, SCATTER, REFRESH, PRIMITIVE = range(8)
+STOP, SETUP, DT, ADVANCE, GATHER, SCATTER, REFRESH, PRIMITIVE, TOTALS = range(9)
 TAG_SETUP = 21
 TAG_GATHER = 22
 TAG_SCATTER = 23
@@ -97,7 +98,22 @@ class Node:
         if code == PRIMITIVE:
             tile.from_primitive()
             return None
+        if code == TOTALS:
+            return self._totals()
         raise ValueError(f"unknown command {code}")
+
+    def _totals(self):
+        """The exact sums of mass and momentum of the tile's own cells, added up as integers on rank 0
+        (one reduce of 3 x NLIMB int64): the serial run's totals to the last bit (core/exactsum.py)."""
+        from mpi4py import MPI
+
+        from ..solver.core.threads import threads_for
+
+        own = self._local("cons", "cells", self.tiling.owned_of(self.rank, "cells"))
+        part = partial_sums(own, 3, threads_for(self.tile.threads))
+        whole = np.zeros_like(part) if self.rank == 0 else None
+        self.comm.Reduce(part, whole, op=MPI.SUM, root=0)
+        return None if whole is None else tuple(rounded(whole))
 
     def _local(self, name, kind, region, comps=None):
         i0, i1, j0, j1 = region[:4]
@@ -512,6 +528,10 @@ class DistributedSimulation2D(Simulation2D):
         self.leader.call(PRIMITIVE)
         self._next_dt = None
         self._changed()
+
+    def totals(self) -> tuple[float, float, float]:
+        """Total mass and momentum: each tile sums its own cells (a command), not a gather of every cell."""
+        return self.leader.call(TOTALS)
 
     def centres(self) -> tuple[np.ndarray, np.ndarray]:
         self._fetch("X", None)  # whole, once: the formula's four shifted windows are then free

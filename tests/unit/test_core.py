@@ -447,3 +447,36 @@ def test_a_fields_version_2_checkpoint_of_sand_loads_and_other_parameters_are_re
     rewrite(3, False)   # version 3 with the packed slots zero: another table
     with pytest.raises(CheckpointError, match="mats"):
         restore_simulation(make(), read_checkpoint(path))
+
+
+# ------------------------------------------------------------------ exact sums (core/exactsum.py)
+def test_exact_sums_are_the_exactly_rounded_sums_for_any_partition_and_threads():
+    """The 2D totals' sums equal math.fsum (the exactly rounded sum) for values of every magnitude and
+    sign, subnormals and cancellations included, and are the same to the last bit for any split of the
+    cells (MPI tiles) and any number of chunks (threads); np.sum is not."""
+    import math
+
+    import numpy as np
+
+    from soilshock.solver.core.exactsum import exact_sums, partial_sums, rounded
+
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal((37, 23, 5)) * 10.0 ** rng.integers(-300, 300, (37, 23, 5))
+    a[3, 4, 0], a[5, 6, 1], a[7, 8, 2] = 5e-324, -2.5e-320, 0.0
+    a[9, 10, 0] = 1e300                    # a big value and its negative: what is left is the small ones
+    a[11, 12, 0] = -1e300
+    fsums = [math.fsum(a[:, :, k].ravel()) for k in range(3)]
+    assert exact_sums(a, 3) == fsums
+    assert any(float(a[:, :, k].sum()) != fsums[k] for k in range(3))   # (the test can tell)
+    for chunks in (2, 5, 37):
+        assert exact_sums(a, 3, chunks) == fsums
+    for cut in (1, 18, 36):
+        assert rounded(partial_sums(a[:cut], 3) + partial_sums(a[cut:], 3, 3)) == fsums
+    view = np.zeros((41, 27, 8))
+    view[2:-2, 2:-2, :5] = a                # an interior view with ghost layers, as the totals read
+    assert exact_sums(view[2:-2, 2:-2], 3) == fsums
+    same = np.full((600, 3, 1), 0.1)        # one exponent in a row: the significands summed first (> 512)
+    assert exact_sums(same, 1) == [math.fsum(same.ravel())]
+    assert exact_sums(np.array([1e16, 1.0, -1e16]).reshape(3, 1, 1), 1) == [1.0]
+    assert exact_sums(np.array([1.7e308, 1.7e308]).reshape(2, 1, 1), 1) == [math.inf]
+    assert exact_sums(np.array([1.0, np.nan, np.inf, 2.0]).reshape(4, 1, 1), 1) == [3.0]   # non-finite: left out

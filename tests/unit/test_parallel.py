@@ -6,6 +6,7 @@ subprocess with a timeout, so that a hang fails the test instead of holding CI.
 
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import subprocess
@@ -249,10 +250,16 @@ class _FakeLeader:
         self.gathers = []
 
     def call(self, code, a=0.0, b=0.0, payload=None, store=None):
-        from soilshock.parallel.distributed import GATHER
+        from soilshock.parallel.distributed import GATHER, TOTALS
+        from soilshock.solver.core.exactsum import partial_sums, rounded
 
-        assert code == GATHER
         self.commands = getattr(self, "commands", 0) + 1
+        if code == TOTALS:   # each tile's own cells summed exactly, the limbs added (the reduce)
+            self.totals = getattr(self, "totals", 0) + 1
+            parts = [partial_sums(self.truth["cons"][i0:i1, j0:j1], 3)
+                     for i0, i1, j0, j1 in (self.tiling.owned_of(r, "cells") for r in range(self.tiling.size))]
+            return tuple(rounded(sum(parts)))
+        assert code == GATHER
         for name, kind, (i0, i1, j0, j1, c0, c1) in payload:
             self.gathers.append((name, kind, (i0, i1, j0, j1, c0, c1)))
             dst = store[name][i0:i1, j0:j1]
@@ -260,6 +267,11 @@ class _FakeLeader:
             if dst.ndim > 2:
                 dst, src = dst[:, :, c0:c1], src[:, :, c0:c1]
             dst[...] = src
+
+
+class _Arrays:
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
 
 
 def test_rank_0_gathers_what_is_read_once_per_step_and_behaves_as_the_array(tmp_path):
@@ -272,15 +284,19 @@ def test_rank_0_gathers_what_is_read_once_per_step_and_behaves_as_the_array(tmp_
     g = problem_type(case).build(case)
     truth = {n: np.asarray(getattr(g, n)) + 1.0 for n in ("X", "Y", "VX", "VY", "W", "cons", "aux", "FI", "FJ")}
     leader = _FakeLeader(truth)
-    sim = DistributedSimulation2D.of(g, leader, make_tiling(*g.shape, 2, slide_j=g.slide_j))
+    leader.tiling = make_tiling(*g.shape, 2, slide_j=g.slide_j)
+    sim = DistributedSimulation2D.of(g, leader, leader.tiling)
     assert np.array_equal(sim.W, g.W) and not leader.gathers   # the start: no gather
     sim._changed()                                             # a step later
     assert sim.W[3, 4, 0] == truth["W"][3, 4, 0] and leader.gathers[-1][2] == (3, 4, 0, g.shape[1], 0, 1)
     assert sim.W[3, 7, 0] == truth["W"][3, 7, 0] and len(leader.gathers) == 1   # its column came with it
     assert np.array_equal(sim.FI[0], truth["FI"][0]) and leader.gathers[-1][2][:2] == (0, 1)
-    m = sim.totals()[0]
-    assert m == float(truth["cons"][:, :, 0].sum())            # the serial sum of the gathered values
-    assert [p[2][4:] for p in leader.gathers if p[0] == "cons"] == [(0, 1), (1, 2), (2, 3)]
+    m = sim.totals()
+    # the tiles' exact sums: the serial ones (each the exactly rounded sum of every cell) to the last bit,
+    # and no cell gathered for them
+    assert m == g.__class__.totals(_Arrays(cons=truth["cons"], threads=1))
+    assert m[0] == math.fsum(truth["cons"][:, :, 0].ravel()) and leader.totals == 1
+    assert not [p for p in leader.gathers if p[0] == "cons"]
     n = len(leader.gathers)
     assert np.array_equal(sim.X - 1.0, truth["X"] - 1.0) and (sim.Y == truth["Y"]).all()
     assert float(np.sum(sim.aux)) == float(np.sum(truth["aux"])) and sim.W.shape == g.W.shape
@@ -298,7 +314,7 @@ def test_rank_0_gathers_what_is_read_once_per_step_and_behaves_as_the_array(tmp_
     sim._changed()
     before = leader.commands
     sim.FI[0], sim.FJ[:, -1], sim.totals()
-    assert leader.commands == before + 1
+    assert leader.commands == before + 2   # one gather of the faces, one reduce of the totals
 
 
 def test_the_step_travels_in_the_failure_allreduce_as_an_integer_of_the_same_order():

@@ -9,6 +9,7 @@
 * :mod:`.boundaries` -- the boundary kinds and the boundary of a domain end or side;
 * :mod:`.steploop`   -- the time loop (landing on stop times, a collapsing step);
 * :mod:`.fields`     -- the declared fields of a simulation: what a checkpoint stores.
+* :mod:`.exactsum`   -- sums of float64 values that are exact, then rounded once (the same in any order).
 
 Nothing here imports a solver; every solver imports from here.
 """

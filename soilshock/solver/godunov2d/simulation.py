@@ -33,7 +33,8 @@ from ..core.fields import DeclaredFields
 from ..core.predictor import PREDICTORS
 from ..core.status import FACE_CODES, status_message
 from ..core.steploop import StepLoop
-from ..core.threads import use_threads
+from ..core.exactsum import exact_sums
+from ..core.threads import threads_for, use_threads
 from . import data as D
 from .kernels import (conservative_from_primitive, godunov2d_step, reconstruct, refresh_aux, smallest_column_dt,
                       stable_dt)
@@ -391,9 +392,14 @@ class Simulation2D(DeclaredFields, StepLoop):
                 0.25 * (Y[:-1, :-1] + Y[1:, :-1] + Y[1:, 1:] + Y[:-1, 1:]))
 
     def totals(self) -> tuple[float, float, float]:
-        """Total mass and x, y momentum (per radian in the axisymmetric problem)."""
-        c = self.cons
-        return float(c[:, :, 0].sum()), float(c[:, :, 1].sum()), float(c[:, :, 2].sum())
+        """Total mass and x, y momentum (per radian in the axisymmetric problem).
+
+        Each the exact sum of the cells' values, rounded once (core/exactsum.py): the same to the
+        last bit for any order of the cells, so MPI tiles each sum their own cells
+        (parallel/distributed.py) and give the serial run's totals.
+        """
+        m, px, py = exact_sums(self.cons, 3, threads_for(self.threads))
+        return m, px, py
 
     def volumes(self) -> np.ndarray:
         """Cell volumes (per radian, axisymmetric; areas per unit depth, planar)."""
