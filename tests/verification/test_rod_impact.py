@@ -122,6 +122,31 @@ def test_without_the_slide_line_the_grid_folds_at_the_rods_edge():
     assert hist.penetration[-1] < 5.0 * 2e-3  # about four cells
 
 
+def test_a_zig_zag_of_the_slide_line_ahead_of_the_rod_does_not_grow():
+    """Ahead of the rod the soil flows across the slide line; its lower row's nodes there move with the
+    row's held nodes (motion.py), not with the upper row's node of their column, which follows the line
+    at another x. A zig-zag of 1 % of a cell put into the line ahead of the rod then stays as it is; with
+    the column rule it grew 1.67-fold in 30 us on 1 mm cells (and, from round-off on 0.5 mm cells in deep
+    sand, folded the grid at 50-58 us: verification.md 8.6)."""
+    cell = 1e-3
+    sim = rod_impact_simulation(RodImpact(cell=cell, sand_depth=0.2))
+    js = sim.slide_j
+    ahead = np.where(sim.X[:, js] > 0.01)[0]
+    sim.Y[ahead, js] += 0.01 * cell * (-1.0) ** np.arange(len(ahead))
+    sim.Y[:, js + 1] = np.interp(sim.X[:, js + 1], sim.X[:, js], sim.Y[:, js])
+
+    def zig_zag():
+        lo = sim.Y[:, js]
+        d2 = lo[2:] - 2.0 * lo[1:-1] + lo[:-2]
+        return float(np.abs(d2[sim.X[1:-1, js] > 0.03]).max()) / 4.0   # (the rod's end stays below 7 mm)
+
+    start = zig_zag()
+    assert start == pytest.approx(0.01 * cell, rel=1e-6)
+    for t in (10e-6, 20e-6, 30e-6):
+        sim.run(t)
+        assert zig_zag() <= 1.001 * start, t
+
+
 def test_the_inverse_experiment_is_the_direct_impact_seen_from_the_rod():
     """The "inverse experiment" of the paper's ref. [18]: the soil moves at -V onto the rod at rest.
 

@@ -147,6 +147,16 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
             if n > 0.0 and cnt[i, js] == 0.0:  # (a node another Lagrangian face holds keeps its motion)
                 VY[i, js] = vy / n
                 cnty[i, js] = 1.0
+        # where no surface holds the lower row (the soil flows across the line: ahead of a rod), its
+        # y velocity is interpolated along the row between the nodes that are held and the row's
+        # ends, and the row is then an anchor of every column.  Redistributed in its columns instead,
+        # such a node took the y velocity of the upper row's node of its column, which follows the
+        # lower row's polyline at another x (slope times their x velocities' difference): an odd-even
+        # zig-zag of the line grew from round-off, tenfold every 10 us on 0.5 mm cells, until the
+        # cells beside it folded (verification.md 8.6)
+        _redistribute(X[i0:i0 + nx + 1, js], VY[i0:i0 + nx + 1, js], cnty[i0:i0 + nx + 1, js])
+        for i in range(i0, i0 + nx + 1):
+            cnty[i, js] = 1.0
     # no motion through the fixed sides
     for j in range(j0, j0 + ny + 1):
         if not moves_through(bc_kind[LEFT]):
