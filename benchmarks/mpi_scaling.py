@@ -12,8 +12,8 @@ summary: stepping, the history every step, the t = 0 snapshot).  ``halo`` prints
 per step (bytes, messages) for a grid and a number of ranks, from the exchange plans the run uses.
 ``model`` is the weak-scaling model of docs/parallel.md: a tile of TILE x TILE cells per rank, the
 step's work at the measured cost per cell update, the halo messages and bytes, the reductions in
-log2(P) latencies, the history's side forces gathered to rank 0 and its totals reduced
-(before: gathered).  Nothing here runs in the test suite.
+log2(P) latencies, and the history's side forces and totals reduced per tile (before: gathered to
+rank 0).  Nothing here runs in the test suite.
 """
 
 from __future__ import annotations
@@ -98,6 +98,8 @@ def cmd_measure(args) -> None:
 SUM_COST = 9.4e-9
 #: the bytes of the totals' reduce: 3 sums of 68 limbs of 8 bytes
 TOTALS_BYTES = 3 * 68 * 8
+#: the bytes of the side forces' reduce: 4 sums of 68 limbs
+FORCES_BYTES = 4 * 68 * 8
 
 
 def cmd_model(args) -> None:
@@ -105,7 +107,7 @@ def cmd_model(args) -> None:
     print(f"weak scaling: {n} x {n} cells per rank, {c:.3g} s per cell update, latency {a:g} s, "
           f"bandwidth {b:.3g} B/s; seconds per step")
     print(f"{'ranks':>6} {'cells':>9} {'work':>8} {'halo':>9} {'collect.':>9} {'forces':>9} {'totals':>9} "
-          f"{'step':>8} {'eff.':>5} {'eff. (totals gathered)':>23}")
+          f"{'step':>8} {'eff.':>5} {'eff. (history gathered)':>24}")
     work = n * n * c
     for p in (1, 4, 16, 64, 256, 1024):
         q = math.isqrt(p)
@@ -121,17 +123,20 @@ def cmd_model(args) -> None:
         # rank 0's command header (a broadcast), the motion's status and the step's status and length
         # (allreduce), rank 0's gather command: 4 collectives of log2(P) latencies
         coll = 4 * a * math.log2(p) if p > 1 else 0.0
-        # the history: the side forces, O(sides) values from the tiles on the sides, gathered to rank 0
-        forces = (2 * (tx + ty) * a + 4 * 8 * 18 * n * (tx + ty) / b) if p > 1 else 0.0
+        # the history's side forces: each tile's exact sums of the side faces it owns, one reduce of
+        # 4 x 68 int64 limbs and its command header (before: the sides' face records gathered to rank 0)
+        forces = (2 * a + FORCES_BYTES / b) * math.log2(p) if p > 1 else 0.0
+        forces_gathered = (2 * (tx + ty) * a + 4 * 8 * 18 * n * (tx + ty) / b) if p > 1 else 0.0
         # the totals of mass and momentum, bit for bit: each tile's exact sums of its own cells
         # (solver/core/exactsum.py, SUM_COST a cell), one reduce of 3 x 68 int64 limbs and its command
         # header: 2 collectives of log2(P) latencies
         totals = n * n * SUM_COST + ((2 * a + TOTALS_BYTES / b) * math.log2(p) if p > 1 else 0.0)
         step = work + halo + coll + forces + totals
         # before: 3 doubles of every cell gathered to rank 0 and summed there in the serial order
-        gathered = work + halo + coll + forces + p * n * n * SUM_COST + ((24 * n * n * p / b + p * a) if p > 1 else 0.0)
+        gathered = (work + halo + coll + forces_gathered + p * n * n * SUM_COST
+                    + ((24 * n * n * p / b + p * a) if p > 1 else 0.0))
         print(f"{p:6d} {p * n * n:9.3g} {work:8.3g} {halo:9.3g} {coll:9.3g} {forces:9.3g} {totals:9.3g} "
-              f"{step:8.3g} {work / step:5.2f} {work / gathered:23.2f}")
+              f"{step:8.3g} {work / step:5.2f} {work / gathered:24.2f}")
 
 
 def main() -> None:

@@ -35,12 +35,12 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..solver.core.exactsum import partial_sums, rounded
-from ..solver.godunov2d.simulation import Simulation2D
+from ..solver.godunov2d.simulation import Simulation2D, side_force_limbs
 from .tile import TileSimulation2D, tile_parts
 from .tiling import Tiling, make_tiling
 
 # commands (the first value of the header every rank receives)
-STOP, SETUP, DT, ADVANCE, GATHER, SCATTER, REFRESH, PRIMITIVE, TOTALS = range(9)
+STOP, SETUP, DT, ADVANCE, GATHER, SCATTER, REFRESH, PRIMITIVE, TOTALS, FORCES = range(10)
 TAG_SETUP = 21
 TAG_GATHER = 22
 TAG_SCATTER = 23
@@ -100,6 +100,8 @@ class Node:
             return None
         if code == TOTALS:
             return self._totals()
+        if code == FORCES:
+            return self._side_forces()
         raise ValueError(f"unknown command {code}")
 
     def _totals(self):
@@ -111,6 +113,24 @@ class Node:
 
         own = self._local("cons", "cells", self.tiling.owned_of(self.rank, "cells"))
         part = partial_sums(own, 3, threads_for(self.tile.threads))
+        whole = np.zeros_like(part) if self.rank == 0 else None
+        self.comm.Reduce(part, whole, op=MPI.SUM, root=0)
+        return None if whole is None else tuple(rounded(whole))
+
+    def _side_forces(self):
+        """The side forces of the faces the tile owns, their exact sums added up on rank 0 (one reduce)."""
+        from mpi4py import MPI
+
+        t = self.tiling
+        bi, _, bj, _ = t.box(self.rank)
+        sides = ((0, 1, 0, t.ny, "iface"), (t.nx, t.nx + 1, 0, t.ny, "iface"), (0, t.nx, 0, 1, "jface"),
+                 (0, t.nx, t.ny, t.ny + 1, "jface"))
+        boxes = []
+        for i0, i1, j0, j1, kind in sides:   # the side's faces the tile owns, in its own indices
+            o = t.owned_of(self.rank, kind)
+            a0, a1, b0, b1 = max(i0, o[0]), min(i1, o[1]), max(j0, o[2]), min(j1, o[3])
+            boxes.append((a0 - bi, a1 - bi, b0 - bj, b1 - bj) if a0 < a1 and b0 < b1 else (0, 0, 0, 0))
+        part = side_force_limbs(self.tile, boxes)
         whole = np.zeros_like(part) if self.rank == 0 else None
         self.comm.Reduce(part, whole, op=MPI.SUM, root=0)
         return None if whole is None else tuple(rounded(whole))
@@ -532,6 +552,10 @@ class DistributedSimulation2D(Simulation2D):
     def totals(self) -> tuple[float, float, float]:
         """Total mass and momentum: each tile sums its own cells (a command), not a gather of every cell."""
         return self.leader.call(TOTALS)
+
+    def side_forces(self) -> tuple[float, float, float, float]:
+        """The sides' forces: each tile sums the side faces it owns (a command), not a gather of the sides."""
+        return self.leader.call(FORCES)
 
     def centres(self) -> tuple[np.ndarray, np.ndarray]:
         self._fetch("X", None)  # whole, once: the formula's four shifted windows are then free

@@ -275,11 +275,8 @@ class GridTotals:
         self.scale = 2.0 * math.pi if self.geometry == "axisymmetric" else 1.0
 
     def record(self, s) -> None:
-        from ..solver import godunov2d as G2
-
         m, px, py = s.totals()
-        faces = ((s.FI[0], s.CI[0]), (s.FI[-1], s.CI[-1]), (s.FJ[:, 0], s.CJ[:, 0]), (s.FJ[:, -1], s.CJ[:, -1]))
-        forces = [float(np.sum(-F[:, G2.F_SIGMA] * F[:, G2.F_AREA] * (C >= 0))) for F, C in faces]
+        forces = list(s.side_forces())
         for k, v in zip(self.keys, [s.t, m, px, py] + forces):
             self.rows[k].append(float(v) * (1.0 if k == "t" else self.scale))
 

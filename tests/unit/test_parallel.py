@@ -19,6 +19,7 @@ import pytest
 
 from soilshock.parallel.redistribute import line_anchors, nearest, redistribute_owned
 from soilshock.parallel.tiling import TilingError, make_tiling, parse_tiles
+from soilshock.solver import godunov2d as G2
 from soilshock.solver.godunov2d.motion import _redistribute
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -291,6 +292,10 @@ def test_rank_0_gathers_what_is_read_once_per_step_and_behaves_as_the_array(tmp_
     assert sim.W[3, 4, 0] == truth["W"][3, 4, 0] and leader.gathers[-1][2] == (3, 4, 0, g.shape[1], 0, 1)
     assert sim.W[3, 7, 0] == truth["W"][3, 7, 0] and len(leader.gathers) == 1   # its column came with it
     assert np.array_equal(sim.FI[0], truth["FI"][0]) and leader.gathers[-1][2][:2] == (0, 1)
+    # the sides' forces the same way: each an exact sum of the side's faces (here the serial simulation's)
+    forces = g.side_forces()
+    left = -g.FI[0, :, G2.F_SIGMA] * g.FI[0, :, G2.F_AREA] * (g.CI[0] >= 0)
+    assert forces[0] == math.fsum(left) and len(forces) == 4
     m = sim.totals()
     # the tiles' exact sums: the serial ones (each the exactly rounded sum of every cell) to the last bit,
     # and no cell gathered for them

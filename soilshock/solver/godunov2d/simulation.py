@@ -33,7 +33,7 @@ from ..core.fields import DeclaredFields
 from ..core.predictor import PREDICTORS
 from ..core.status import FACE_CODES, status_message
 from ..core.steploop import StepLoop
-from ..core.exactsum import exact_sums
+from ..core.exactsum import NLIMB, exact_sums, partial_sums, rounded
 from ..core.threads import threads_for, use_threads
 from . import data as D
 from .kernels import (conservative_from_primitive, godunov2d_step, reconstruct, refresh_aux, smallest_column_dt,
@@ -82,6 +82,22 @@ class Region2D:
         w[D.SXY] = st.tau
         w[D.STT] = -0.5 * st.s
         return w
+
+
+def side_force_limbs(sim, boxes) -> np.ndarray:
+    """The exact sums (limbs, core/exactsum.py) of -Sigma A over the faces of each side that hold material.
+
+    ``boxes``: (i0, i1, j0, j1) of the left, right, bottom and top side's faces in ``sim``'s own face
+    arrays (FI, CI for left and right, FJ, CJ for bottom and top); an empty box sums to zero.
+    """
+    out = np.zeros((4, NLIMB), dtype=np.int64)
+    for k, (i0, i1, j0, j1) in enumerate(boxes):
+        F, C = (sim.FI, sim.CI) if k < 2 else (sim.FJ, sim.CJ)
+        F = F[i0:i1, j0:j1]
+        if F.size:
+            values = -F[:, :, D.F_SIGMA] * F[:, :, D.F_AREA] * (C[i0:i1, j0:j1] >= 0)
+            out[k] = partial_sums(values.reshape(-1, 1, 1), 1)[0]
+    return out
 
 
 @dataclass
@@ -400,6 +416,17 @@ class Simulation2D(DeclaredFields, StepLoop):
         """
         m, px, py = exact_sums(self.cons, 3, threads_for(self.threads))
         return m, px, py
+
+    def side_forces(self) -> tuple[float, float, float, float]:
+        """The force of the medium on the left, right, bottom and top side (per radian, axisymmetric).
+
+        Each the integral of -Sigma over the side's faces that hold material (compression positive),
+        an exact sum rounded once (core/exactsum.py): MPI tiles each sum the faces they own.
+        """
+        nx, ny = self.shape
+        boxes = ((0, 1, 0, ny), (nx, nx + 1, 0, ny), (0, nx, 0, 1), (0, nx, ny, ny + 1))
+        left, right, bottom, top = rounded(side_force_limbs(self, boxes))
+        return left, right, bottom, top
 
     def volumes(self) -> np.ndarray:
         """Cell volumes (per radian, axisymmetric; areas per unit depth, planar)."""
