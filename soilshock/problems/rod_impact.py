@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Literal, NamedTuple
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -108,29 +108,22 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
     if steel.name == sand.name:
         raise ValueError(f"the rod and the soil must be different materials, got {steel.name!r} for both")
     h = case.cell
-    nx_rod = round(case.rod_length / h)
-    nx_sand = round(case.sand_depth / h)
-    ny = round(case.sand_radius / h)
-    ny_rod = round(case.rod_radius / h)
-    if ny_rod < 2 or ny <= ny_rod:
+    g = grid_layout(h, case.rod_length, case.sand_depth, case.sand_radius, case.rod_radius, case.edge_cell,
+                    case.edge_growth)
+    if g.ny_rod < 2 or g.ny_uniform <= g.ny_rod:
         raise ValueError(f"cell = {h:g} m: the rod needs at least 2 cells across its radius and the sand must "
                          f"be wider than the rod (rod_radius {case.rod_radius:g} m, sand_radius "
                          f"{case.sand_radius:g} m)")
-    x0 = -nx_rod * h
+    x0, ny, r_rod = g.x0, g.ny, g.r_rod
     nodes = None
-    r_rod = ny_rod * h   # the rod's radius on the grid (a node row)
-    if case.edge_cell is not None:   # a node row at the rod's radius itself
-        y = graded_radii(case.rod_radius, ny * h, h, case.edge_cell, case.edge_growth)
-        x = np.linspace(x0, nx_sand * h, nx_rod + nx_sand + 1)
-        X, Y = np.meshgrid(x, y, indexing="ij")
+    if g.y is not None:   # a node row at the rod's radius itself
+        X, Y = np.meshgrid(np.linspace(x0, g.x1, g.nx + 1), g.y, indexing="ij")
         nodes = (X, Y)
-        ny = len(y) - 1
-        r_rod = case.rod_radius
     u_rod, u_soil = (0.0, -case.velocity) if case.inverse else (case.velocity, 0.0)
     regions = [Region2D(x0 - 1, 0.0, -1.0, r_rod, SideState(steel.reference_density, u=u_rod), material=steel),
                Region2D(x0 - 1, 0.0, r_rod, 1.0, None, void=True),
                Region2D(0.0, 1.0, -1.0, 1.0, SideState(sand.reference_density, u=u_soil), material=sand)]
-    return Simulation2D("axisymmetric", sand, (x0, nx_sand * h, nx_rod + nx_sand), (0.0, ny * h, ny), regions,
+    return Simulation2D("axisymmetric", sand, (x0, g.x1, g.nx), (0.0, g.y1, ny), regions,
                         boundaries={"left": Boundary(case.rear), "right": Boundary("transmitting"),
                                     "top": Boundary("transmitting")},
                         predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
@@ -138,6 +131,33 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                         tension_cutoff=case.tension_cutoff,
                         slide_y=r_rod if case.slide else None,
                         threads=case.threads, nodes=nodes)
+
+
+class GridLayout(NamedTuple):
+    """Where a rod impact's grid lies (x: the axis, the rod's end at 0; y: the radius)."""
+
+    x0: float           # the rod's rear [m]
+    x1: float           # the soil's far side [m]
+    nx: int             # cells along x
+    ny: int             # cells along y
+    y1: float           # the soil's radius on the grid [m]
+    y: np.ndarray | None  # the node radii with edge_cell (graded_radii), else None: uniform
+    r_rod: float        # the rod's radius on the grid (its node row) [m]
+    ny_rod: int         # uniform cells across the rod's radius
+    ny_uniform: int     # uniform cells across the soil's radius
+
+
+def grid_layout(h: float, rod_length: float, depth: float, radius: float, rod_radius: float,
+                edge_cell: float | None, edge_growth: float) -> GridLayout:
+    """The grid of a rod impact on cells of size h: for the simulation, and for a case's size and domain."""
+    nx_rod, nx_soil = round(rod_length / h), round(depth / h)
+    ny = ny_uniform = round(radius / h)
+    ny_rod = round(rod_radius / h)
+    y, r_rod = None, ny_rod * h
+    if edge_cell is not None:
+        y = graded_radii(rod_radius, ny * h, h, edge_cell, edge_growth)
+        ny, r_rod = len(y) - 1, rod_radius
+    return GridLayout(-nx_rod * h, nx_soil * h, nx_rod + nx_soil, ny, ny_uniform * h, y, r_rod, ny_rod, ny_uniform)
 
 
 def graded_radii(R: float, S: float, h: float, he: float, growth: float) -> np.ndarray:
@@ -350,24 +370,22 @@ def check(case: "Case", errors: list) -> None:
                               "are free, the soil's far sides transmitting)", NO_VALUE))
 
 
-def _grid(prob: "RodImpactProblem") -> tuple[float, float, float, int, int]:
-    """x0, x1, y1 of the grid and its cells along x and y (as rod_impact_simulation lays them out)."""
-    h = prob.cell
-    nx_rod, nx_soil, ny = round(prob.rod_length / h), round(prob.soil_depth / h), round(prob.soil_radius / h)
-    y1 = ny * h
-    if prob.edge_cell is not None:
-        ny = len(graded_radii(prob.rod_radius, y1, h, min(prob.edge_cell, h), prob.edge_growth)) - 1
-    return -nx_rod * h, nx_soil * h, y1, nx_rod + nx_soil, ny
+def _grid(prob: "RodImpactProblem") -> GridLayout:
+    """The grid of a case (as rod_impact_simulation lays it out; an edge_cell above the cell, which the
+    case's check refuses, taken as the cell)."""
+    return grid_layout(prob.cell, prob.rod_length, prob.soil_depth, prob.soil_radius, prob.rod_radius,
+                       None if prob.edge_cell is None else min(prob.edge_cell, prob.cell), prob.edge_growth)
 
 
 def domain(case: "Case") -> tuple:
-    x0, x1, y1, _, _ = _grid(case.problem)
-    return ((x0, x1), (0.0, y1))
+    g = _grid(case.problem)
+    return ((g.x0, g.x1), (0.0, g.y1))
 
 
 def size(case: "Case") -> RunSize:
     prob: RodImpactProblem = case.problem
-    _, _, _, nx, ny = _grid(prob)
+    g = _grid(prob)
+    nx, ny = g.nx, g.ny
     speed = 0.0
     for role in ("rod", "soil"):
         try:
