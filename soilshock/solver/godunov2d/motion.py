@@ -14,6 +14,7 @@ from numba import prange
 from ...kernel import unmanaged, unmanaged_parallel
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import BOTTOM, LEFT, RIGHT, TOP
+from ..core.boundaries import BC_FREE
 from .data import F_ULX, F_ULY, F_URX, F_URY
 from .faces import i_face_line, j_face_line, moves_through, moves_with_material
 from .slideline import slide_line
@@ -50,13 +51,42 @@ def _gather_column(VX, VY, cnt, faces, i, nx, ny):
 
 
 @unmanaged
-def _mean_column(VX, VY, cnt, cnty, i, ny):
-    """The nodes (i, j) of one column: the mean of their faces' velocities; the column's anchors."""
+def _mean_column(VX, VY, cnt, cnty, faces, i, nx, ny):
+    """The nodes (i, j) of one column: the mean of their faces' velocities; the anchors of its row and column.
+
+    A node that only free surfaces across one grid direction hold (its i-faces, a surface whose
+    normal is along x, or its j-faces) is an anchor along that direction only: along the surface
+    its motion is not the material's but the grid's, redistributed as an interior node's.  Moved
+    along the surface with the material, such a node left the nodes beside it behind: the sand's
+    surface column beside a rod rose 1 mm (two 0.5 mm cells) against the next column in 80 us
+    and its cells folded (verification.md 8.2).
+    """
+    CI = faces.CI
+    CJ = faces.CJ
     for j in range(NG, NG + ny + 1):
+        cnty[i, j] = cnt[i, j]
         if cnt[i, j] > 0.0:
             VX[i, j] /= cnt[i, j]
             VY[i, j] /= cnt[i, j]
-        cnty[i, j] = cnt[i, j]
+            free_i = 0
+            free_j = 0
+            other = 0
+            for jj in (j - 1, j):
+                if NG <= jj < NG + ny and moves_with_material(CI[i, jj]):
+                    if CI[i, jj] == BC_FREE:
+                        free_i += 1
+                    else:
+                        other += 1
+            for ii in (i - 1, i):
+                if NG <= ii < NG + nx and moves_with_material(CJ[ii, j]):
+                    if CJ[ii, j] == BC_FREE:
+                        free_j += 1
+                    else:
+                        other += 1
+            if other == 0 and free_j == 0 and free_i > 0:
+                cnty[i, j] = 0.0
+            elif other == 0 and free_i == 0 and free_j > 0:
+                cnt[i, j] = 0.0
 
 
 @unmanaged
@@ -127,7 +157,7 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
     if js >= 0 and not slide_line(prm, mats, nodes, cells, faces, states, work, False):
         return False
     for i in prange(i0, i0 + nx + 1):
-        _mean_column(VX, VY, cnt, cnty, i, ny)
+        _mean_column(VX, VY, cnt, cnty, faces, i, nx, ny)
     if js >= 0:
         # the slide line's lower row moves normally with its material surfaces (y: the mean of
         # their contact velocities; where the soil flows across, the nodes are redistributed as
