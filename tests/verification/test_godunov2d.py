@@ -230,6 +230,25 @@ def test_an_interface_and_a_free_surface_follow_the_material_as_in_1d(predictor,
     assert s2.cons[:, :, 0][rod_cells].sum() == pytest.approx(m_rod, rel=1e-14)  # nothing crosses the surfaces
 
 
+def test_a_free_surface_moves_with_the_material_across_it_and_with_the_grid_along_it():
+    """A block of the Table 1 medium beside void (its free surface at x = 0, normal along x), sliding along
+    the surface at 20 m/s while pushed across it at 50 m/s: the surface's nodes follow the material in x,
+    but along the surface (y) they keep level with the interior nodes beside them, which the grid holds
+    (Euler in y). Moved along it with the material, they left their neighbours behind by 20 m/s x t (the
+    sand's surface column beside the rod folded so: verification.md 8.2)."""
+    block = SideState(1000.0, u=-50.0, v=20.0)
+    sim = Simulation2D("planar", TABLE1, (-0.02, 0.1, 60), (0.0, 0.05, 25),
+                       [Region2D(-1, 0.0, -1, 1, None, void=True), Region2D(0.0, 1, -1, 1, block)],
+                       boundaries={"left": Boundary("wall"), "right": Boundary("transmitting"),
+                                   "bottom": Boundary("transmitting"), "top": Boundary("transmitting")},
+                       motion="surfaces")
+    i = int(np.argmin(np.abs(sim.X[:, 0])))   # the surface's node column
+    assert sim.X[i, 0] == pytest.approx(0.0, abs=1e-12)
+    sim.run(20e-6)
+    assert sim.X[i, 5] == pytest.approx(-50.0 * 20e-6, rel=1e-3)          # across: with the material
+    assert np.max(np.abs(sim.Y[i, 1:-1] - sim.Y[i + 1, 1:-1])) <= 1e-12   # along: level with its neighbours
+
+
 def test_a_2d_run_that_goes_bad_names_the_cell_the_step_and_the_time():
     """Nodes driven to cross each other (a prescribed motion that folds the grid): the run stops, named."""
     from soilshock.solver import SimulationError
