@@ -113,6 +113,9 @@ from numba.core import imputils as _imputils
 from numba.core.caching import IndexDataCacheFile as _IndexDataCacheFile
 from numba.core import types as _types
 from numba.core.registry import CPUDispatcher
+from numba.core.codegen import JITCodeLibrary as _JITCodeLibrary
+from numba.core.compiler import Compiler as _Compiler
+from numba.core.compiler_lock import require_global_compiler_lock as _require_lock
 
 #: the folders whose sources the compiled kernels are made of
 _KERNEL_SOURCES = ("kernel.py", "materials", "riemann", "mesh", "solver")
@@ -217,7 +220,61 @@ class _InternalKernel(Kernel):
         return twin(*args, **kws)
 
 
-def _jit(fn, by_address=False, internal=False, twin_of=None, **options):
+class _LinkedOnlyLibrary(_JITCodeLibrary):
+    """The code library of a kernel whose own machine code nothing runs: one LLVM inlines
+    (``inline_kernel``) or a helper that stays a call (``unmanaged``), which only compiled code calls.
+
+    Its callers link its optimized module into theirs (numba's ``add_linking_library``) and
+    generate the code there; numba's own library would also generate its machine code (MCJIT's
+    ``finalize_object``), for nothing.  :meth:`finalize` does what numba's does up to that point --
+    links the modules of its callees, optimizes the whole (so what its callers link is the IR they
+    linked before, and their code is the same) -- and keeps that module for linking
+    (``_shared_module``, its functions ``linkonce_odr`` as numba's ``_get_module_for_linking`` makes
+    them); what this process loads is a module with only the function's environment word (numba
+    writes the environment's address into it, ``set_env``), a few bytes of machine code.  The
+    cache stores the two as numba stores any library (the object code and the module for
+    linking) and loads them unchanged.
+    """
+
+    def finalize(self):
+        _require_lock()
+        self._raise_if_finalized()
+        seen = set()
+        for library in self._linking_libraries:   # (as CPUCodeLibrary.finalize)
+            if library not in seen:
+                self._reload_init.update(library._reload_init)
+                seen.add(library)
+                self._final_module.link_in(library._get_module_for_linking(), preserve=True)
+        self._optimize_final_module()
+        mod = self._final_module
+        for fn in mod.functions:
+            if not fn.is_declaration and fn.linkage == _llvm.Linkage.external:
+                fn.linkage = "linkonce_odr"
+        self._shared_module = mod
+        env = self._codegen._create_empty_module(self.name)
+        for gv in mod.global_variables:
+            if gv.name.startswith("_ZN08NumbaEnv") and not gv.is_declaration:
+                g = _ir.GlobalVariable(env, cgutils.voidptr_t, name=gv.name)
+                g.linkage = "common"
+                g.initializer = cgutils.get_null_value(g.type.pointee)
+        self._final_module = _llvm.parse_assembly(str(env))
+        self._final_module.name = mod.name
+        self._finalize_final_module()
+
+
+class _LinkedOnlyCompiler(_Compiler):
+    """numba's compiler, with a :class:`_LinkedOnlyLibrary` for the function's code."""
+
+    def compile_extra(self, func):
+        if self.state.library is None:
+            lib = self.state.targetctx.codegen().create_library(func.__qualname__)
+            lib.enable_object_caching()   # (as numba's NativeLowering makes it)
+            lib.__class__ = _LinkedOnlyLibrary
+            self.state.library = lib
+        return super().compile_extra(func)
+
+
+def _jit(fn, by_address=False, internal=False, twin_of=None, linked_only=False, **options):
     """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
     setting is changed only while the function is decorated), as a :class:`Kernel`
     (``internal``: an :class:`_InternalKernel`, compiled without numba's Python wrapper)."""
@@ -226,7 +283,8 @@ def _jit(fn, by_address=False, internal=False, twin_of=None, **options):
         _numba_config.CACHE_DIR = CACHE_DIR
     try:
         if internal:
-            d = njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, **options)(fn)
+            extra = {"pipeline_class": _LinkedOnlyCompiler} if linked_only else {}
+            d = njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, **extra, **options)(fn)
             d.__class__ = _InternalKernel
             d._twin_options = options
         else:
@@ -253,11 +311,22 @@ def inline_kernel(fn):
 
     Without reference counting, as ``unmanaged``: it allocates no arrays.
     """
-    return _jit(fn, internal=True, _nrt=False, forceinline=True)
+    return _jit(fn, internal=True, linked_only=True, _nrt=False, forceinline=True)
 
 
 def unmanaged(fn):
-    """Compile ``fn`` as a kernel without reference counting (see the module docstring)."""
+    """Compile ``fn`` as a kernel without reference counting (see the module docstring).
+
+    Without numba's Python wrapper and without machine code of its own (:class:`_LinkedOnlyLibrary`):
+    its callers link its code.  Called from Python (a test, a material's curve), it runs a twin
+    with the wrapper; a kernel both Python and kernels call in a run is :func:`unmanaged_entry`.
+    """
+    return _jit(fn, internal=True, linked_only=True, _nrt=False, forceinline=False)
+
+
+def unmanaged_entry(fn):
+    """``unmanaged`` with numba's Python wrapper: a kernel Python calls (a step, a set-up pass, a material
+    function the case checks call too), compiled once for both (a twin would compile its body again)."""
     return _jit(fn, _nrt=False, forceinline=False)
 
 

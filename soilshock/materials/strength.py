@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from typing import ClassVar, Literal
 
-from ..kernel import unmanaged
+from ..kernel import unmanaged, unmanaged_entry
 from ..units import Dimensionless, Pressure
 from . import layout as L
 from .kinds import KindSpec, param
@@ -148,7 +148,7 @@ def shear_modulus(mat):
     return mat[L.SHEAR_MODULUS]
 
 
-@unmanaged
+@unmanaged_entry
 def yield_stress(mat, p):
     """Yield limit Y(p) in terms of the Mises intensity sqrt(3/2 S:S), Pa."""
     kind = int(mat[L.STRENGTH_KIND])
@@ -165,7 +165,7 @@ def yield_stress(mat, p):
     return cap if y > cap else y
 
 
-@unmanaged
+@unmanaged_entry
 def longitudinal_speed2(mat, rho, c2):
     """a^2 = c^2 + 4 mu / (3 rho), eq. (2.3)."""
     return c2 + 4.0 * mat[L.SHEAR_MODULUS] / (3.0 * rho)

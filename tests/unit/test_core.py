@@ -233,14 +233,14 @@ def test_the_kernel_cache_follows_every_kernel_source(tmp_path):
 
 _APART_MODULE = """
 import numpy as np
-from soilshock.kernel import unmanaged, unmanaged_apart
+from soilshock.kernel import unmanaged_apart, unmanaged_entry
 
 @unmanaged_apart
 def far(x, out):
     out[0] = 2.0 * x[0] + x[1]
     return out[0] > 0.0
 
-@unmanaged
+@unmanaged_entry
 def near(x, out):
     ok = far(x, out)
     return out[0] + (1.0 if ok else -1.0)

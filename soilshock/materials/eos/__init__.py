@@ -55,7 +55,7 @@ import math
 import pkgutil
 from types import ModuleType
 
-from ...kernel import unmanaged
+from ...kernel import unmanaged, unmanaged_entry
 from .. import layout as L
 from ..kinds import EOSKind
 
@@ -165,7 +165,7 @@ def _unloading_speed2(mat, rho_star, cl2):
     return C0 * C0 + cl2
 
 
-@unmanaged
+@unmanaged_entry
 def pressure_c2(mat, rho, rho_star):
     """Pressure and sound speed squared c^2 = dp/drho on the branch in use.
 

@@ -40,6 +40,7 @@ import math
 from numba import prange
 
 from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_apart_entry, unmanaged_parallel
+from ...kernel import unmanaged_entry
 from ...materials import layout as L
 from ...mesh.geometry1d import cell_volume, swept_area
 from ...mesh.ghosts import NG
@@ -670,7 +671,7 @@ def godunov_step(prm, mats, faces, cells, states, work):
     return OK
 
 
-@unmanaged
+@unmanaged_entry
 def godunov_step_order2(prm, mats, faces, cells, states, work):
     """:func:`godunov_step` at second order: the face states (:func:`reconstruct`), then the step.
 

@@ -27,7 +27,7 @@ import math
 
 from numba import prange
 
-from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_parallel
+from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_entry, unmanaged_parallel
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import fill_ghost_cells, fill_ghost_nodes, polygon_volume
@@ -91,7 +91,7 @@ def _column_dt(cfl, nu, nodes, cells, i):
     return dt
 
 
-@unmanaged
+@unmanaged_entry
 def smallest_column_dt(dts, nx):
     """The smallest of the columns' CFL steps dts[NG .. NG + nx - 1] (in order: the same for any threads)."""
     dt = 1e300
