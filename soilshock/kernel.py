@@ -102,6 +102,7 @@ import pickle
 import shutil
 import tempfile
 from pathlib import Path
+from types import FunctionType as _FunctionType
 
 import numba
 from llvmlite import binding as _llvm
@@ -216,7 +217,7 @@ class _InternalKernel(Kernel):
     def __call__(self, *args, **kws):
         twin = self.__dict__.get("_python_twin")
         if twin is None:
-            twin = self._python_twin = _jit(self.py_func, twin_of=self, **self._twin_options)
+            twin = self._python_twin = _jit(self.py_func, twin_of=self, spec=self._spec, **self._twin_options)
         return twin(*args, **kws)
 
 
@@ -274,10 +275,11 @@ class _LinkedOnlyCompiler(_Compiler):
         return super().compile_extra(func)
 
 
-def _jit(fn, by_address=False, internal=False, twin_of=None, linked_only=False, **options):
+def _jit(fn, by_address=False, internal=False, twin_of=None, linked_only=False, spec=(), **options):
     """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
     setting is changed only while the function is decorated), as a :class:`Kernel`
-    (``internal``: an :class:`_InternalKernel`, compiled without numba's Python wrapper)."""
+    (``internal``: an :class:`_InternalKernel`, compiled without numba's Python wrapper;
+    ``spec``: the constants of a :func:`specialised` copy, for its cache files' names)."""
     saved = _numba_config.CACHE_DIR
     if CACHE_DIR is not None:
         _numba_config.CACHE_DIR = CACHE_DIR
@@ -291,14 +293,97 @@ def _jit(fn, by_address=False, internal=False, twin_of=None, linked_only=False, 
             d = njit(cache=True, no_cfunc_wrapper=True, **options)(fn)
             d.__class__ = Kernel  # (numba's decorator takes no dispatcher class; Kernel adds no state)
         d._by_address = by_address
-        if twin_of is not None:  # the twin's own cache files, beside the internal kernel's
+        d._spec = spec
+        d._jit_args = dict(by_address=by_address, internal=internal, linked_only=linked_only, **options)
+        # a specialised copy and a twin have cache files of their own beside the kernel's (numba's index
+        # tells versions apart by their signature and bytecode, which theirs share)
+        suffix = (f"-{hashlib.sha1(repr(spec).encode()).hexdigest()[:12]}" if spec else "") + \
+            ("-python" if twin_of is not None else "")
+        if suffix:
             c = d._cache
             c._cache_file = _IndexDataCacheFile(cache_path=c._cache_path,
-                                                filename_base=c._impl.filename_base + "-python",
+                                                filename_base=c._impl.filename_base + suffix,
                                                 source_stamp=c._impl.locator.get_source_stamp())
         return d
     finally:
         _numba_config.CACHE_DIR = saved
+
+
+# ---- kernels compiled for the kinds a case uses -----------------------------------------------------
+
+#: (kernel, its constants) -> its specialised copy
+_SPECIALISED: dict = {}
+#: kernel -> the names its code and that of every kernel it calls read (a superset: attributes too)
+_TREE_NAMES: dict = {}
+
+
+def _names_read(code) -> set:
+    names = set(code.co_names)
+    for c in code.co_consts:
+        if hasattr(c, "co_names"):
+            names |= _names_read(c)
+    return names
+
+
+def _callees(k):
+    g = k.py_func.__globals__
+    return [g[n] for n in _names_read(k.py_func.__code__) if isinstance(g.get(n), Kernel) and g[n] is not k]
+
+
+def _tree_names(k) -> frozenset:
+    names = _TREE_NAMES.get(k)
+    if names is None:
+        _TREE_NAMES[k] = frozenset()   # (a cycle: its own names are added below)
+        found = set(_names_read(k.py_func.__code__))
+        for c in _callees(k):
+            found |= _tree_names(c)
+        names = _TREE_NAMES[k] = frozenset(found)
+    return names
+
+
+def specialised(kernel, **consts):
+    """``kernel`` compiled with the module constants ``consts`` instead of its modules' values.
+
+    For the kinds a case uses (the boundary forms of a 1D step, ``riemann.boundary.BOUNDARY_FORMS``;
+    its decay solver, ``riemann.dispatch.DECAY_KINDS``): a kernel tests ``if STRESS in
+    BOUNDARY_FORMS:`` where it would call the kind's kernel, numba removes the branches whose
+    condition is a constant before it types the function (its ``dead_branch_prune``), so the kernels
+    of a kind the constant leaves out are not compiled; with the module's value (every kind) the
+    condition holds and the code is the code without the test.  The copy is made of every kernel
+    whose tree of callees (through the names of its module) reads one of the constants: the
+    function's code with its module's globals, the constants and the copies of its callees in place
+    (``types.FunctionType``); every other kernel is shared.  Each copy is a kernel of its own, with
+    its own cache files and slots (the constants in their names); the results are those of the
+    kernel itself wherever the kinds are in ``consts`` (a kind left out makes the face fail, it is
+    never computed otherwise).
+    """
+    return _specialise(kernel, tuple(sorted(consts.items())))
+
+
+def _specialise(k, spec):
+    if not isinstance(k, Kernel):
+        return k
+    names = _tree_names(k)
+    rel = tuple((n, v) for n, v in spec if n in names)
+    if not rel:
+        return k
+    key = (k, rel)
+    d = _SPECIALISED.get(key)
+    if d is None:
+        f = k.py_func
+        g = dict(f.__globals__)
+        g.update(rel)
+        for name in _names_read(f.__code__):
+            v = f.__globals__.get(name)
+            if isinstance(v, Kernel) and v is not k:
+                g[name] = _specialise(v, rel)
+        nf = _FunctionType(f.__code__, g, f.__name__, f.__defaults__, f.__closure__)
+        nf.__qualname__ = f.__qualname__
+        nf.__doc__ = f.__doc__
+        nf.__kwdefaults__ = f.__kwdefaults__
+        d = _SPECIALISED[key] = _jit(nf, spec=rel, **k._jit_args)
+        d._generic = k
+    return d
 
 
 def kernel(fn):
@@ -410,8 +495,8 @@ class _Slot:
         if self.restype is None:
             if self.target is None:
                 with open(os.path.join(CACHE_DIR, "slots", self.name), "rb") as fh:
-                    module, qualname, self.argtypes = pickle.load(fh)
-                self.target = getattr(importlib.import_module(module), qualname)
+                    module, qualname, self.argtypes, spec = pickle.load(fh)
+                self.target = _specialise(getattr(importlib.import_module(module), qualname), spec)
             self.target.compile(self.argtypes)
             cres = self.target.overloads[self.argtypes]
             addr = cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name)
@@ -424,7 +509,8 @@ class _Slot:
 
 def _slot_for(target, argtypes):
     """The slot of ``target`` compiled for ``argtypes`` (made and recorded if new)."""
-    key = f"{target.py_func.__module__}:{target.py_func.__qualname__}{argtypes}"
+    spec = target._spec
+    key = f"{target.py_func.__module__}:{target.py_func.__qualname__}{spec if spec else ''}{argtypes}"
     name = (f"{_SLOT_PREFIX}{target.py_func.__qualname__}_"
             f"{hashlib.sha1(key.encode()).hexdigest()[:16]}")
     slot = _SLOTS.get(name)
@@ -437,7 +523,7 @@ def _slot_for(target, argtypes):
         os.makedirs(os.path.dirname(path), exist_ok=True)
         tmp = f"{path}.{os.getpid()}"
         with open(tmp, "wb") as fh:
-            pickle.dump((target.py_func.__module__, target.py_func.__qualname__, argtypes), fh)
+            pickle.dump((target.py_func.__module__, target.py_func.__qualname__, argtypes, spec), fh)
         os.replace(tmp, path)
     return slot
 

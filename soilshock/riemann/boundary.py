@@ -41,6 +41,9 @@ SYMMETRY = 4    # r = 0 of a cylinder or sphere, the axis in 2D: a wall
 VELOCITY = 5    # prescribed normal velocity (a piston: constant or a history)
 BOUNDARY_KINDS = {"wall": WALL, "free": FREE, "pressure": STRESS, "transmitting": TRANSMIT,
                   "symmetry": SYMMETRY, "velocity": VELOCITY}
+#: the kinds :func:`boundary_decay` is compiled for: every one, except in a step compiled for the kinds of
+#: one case (``kernel.specialised``: the forms it does not use are not compiled; a face of another kind fails)
+BOUNDARY_FORMS = (WALL, FREE, STRESS, TRANSMIT, SYMMETRY, VELOCITY)
 from .nonlinear import _max_density, _wave_speeds, density_at_stress, path_stress, wave_function
 from .shear import shear_impedance
 
@@ -179,15 +182,31 @@ def boundary_decay(kind, bkind, q, work, mat, side, sigma_b, out):
     STRESS face, the normal velocity (along +r, +x or +y) of a VELOCITY face.
     The 1D and 2D schemes both call this.
     """
+    # (each ``X in BOUNDARY_FORMS`` is a constant: numba keeps only one of its branches, kernel.specialised)
     if bkind == WALL or bkind == SYMMETRY:
-        wall_boundary(kind, q, work, mat, side, out)
+        if WALL in BOUNDARY_FORMS or SYMMETRY in BOUNDARY_FORMS:
+            wall_boundary(kind, q, work, mat, side, out)
+        else:
+            out[Q.OUT_FLAG] = Q.FLAG_FAILED
     elif bkind == FREE:
-        stress_boundary(kind, q, mat, side, 0.0, out)
+        if FREE in BOUNDARY_FORMS:
+            stress_boundary(kind, q, mat, side, 0.0, out)
+        else:
+            out[Q.OUT_FLAG] = Q.FLAG_FAILED
     elif bkind == STRESS:
-        stress_boundary(kind, q, mat, side, sigma_b, out)
+        if STRESS in BOUNDARY_FORMS:
+            stress_boundary(kind, q, mat, side, sigma_b, out)
+        else:
+            out[Q.OUT_FLAG] = Q.FLAG_FAILED
     elif bkind == VELOCITY:
-        velocity_boundary(kind, q, mat, side, sigma_b, out)
+        if VELOCITY in BOUNDARY_FORMS:
+            velocity_boundary(kind, q, mat, side, sigma_b, out)
+        else:
+            out[Q.OUT_FLAG] = Q.FLAG_FAILED
     else:  # transmitting: the acoustic decay with a copy of the state
-        for k in range(Q.NQ):
-            work[k] = q[k]
-        linearized(q, work, mat, mat, out)
+        if TRANSMIT in BOUNDARY_FORMS:
+            for k in range(Q.NQ):
+                work[k] = q[k]
+            linearized(q, work, mat, mat, out)
+        else:
+            out[Q.OUT_FLAG] = Q.FLAG_FAILED

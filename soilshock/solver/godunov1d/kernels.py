@@ -40,7 +40,7 @@ import math
 from numba import prange
 
 from ...kernel import inline_kernel, unmanaged, unmanaged_apart, unmanaged_apart_entry, unmanaged_parallel
-from ...kernel import unmanaged_entry
+from ...kernel import specialised, unmanaged_entry
 from ...materials import layout as L
 from ...mesh.geometry1d import cell_volume, swept_area
 from ...mesh.ghosts import NG
@@ -680,6 +680,14 @@ def godunov_step_order2(prm, mats, faces, cells, states, work):
     """
     reconstruct(prm, mats, faces, cells, states)
     return godunov_step(prm, mats, faces, cells, states, work)
+
+
+def for_case(step, bc_kind, kind):
+    """``step`` (:func:`godunov_step`, :func:`godunov_step_order2`) compiled for one simulation's boundary
+    kinds ``bc_kind`` and predictor ``kind`` (kernel.specialised): the boundary forms and the decay solver
+    it does not use are not compiled (docs/verification.md 7: the default run's compile)."""
+    return specialised(step, BOUNDARY_FORMS=tuple(sorted({int(b) for b in bc_kind})),
+                       DECAY_KINDS=(int(decay_solver.py_func(kind)),))
 
 
 #: where the chunked sweep records a failure: the sweep position of face f's decay is 2 f, of cell i's

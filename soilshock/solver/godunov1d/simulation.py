@@ -30,6 +30,7 @@ from ..core.threads import threads_for, use_threads
 from ..core.stepcall import StepCall
 from .kernels import (conservative_from_primitive, godunov_step, godunov_step_chunks, godunov_step_order2,
                       reconstruct, refresh_aux, stable_dt)
+from .kernels import for_case
 
 #: the fewest cells per thread for which the chunked sweep on several threads pays (below it one
 #: sweep on one core is faster: the chunks' start decays and their fork and join cost about this much)
@@ -156,8 +157,9 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         conservative_from_primitive(self.nu, self.face_data, self.cell_data)
         self._dt_next = None
         self._chunk_data = None
-        # (second order: the face states first)
-        self._step_call = StepCall(godunov_step_order2 if self.order == 2 else godunov_step)
+        # (second order: the face states first; compiled for this simulation's boundary kinds and predictor)
+        self._step_call = StepCall(for_case(godunov_step_order2 if self.order == 2 else godunov_step, self.bc_kind,
+                                            self.kind))
         self._one_sweep = n < 2 * CELLS_PER_THREAD   # too small for the chunked sweep on any number of threads
         self._params_key: tuple | None = None
         self._params_rest: tuple = ()
