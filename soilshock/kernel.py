@@ -205,10 +205,12 @@ class Kernel(CPUDispatcher):
         # a second run): a caller it cached reads them, and they must be declared before its code loads
         _declare_recorded_slots()
         if _GC_PAUSED:   # a kernel compiled (or loaded) for the one being compiled: its young garbage
+            known = len(self.overloads)
             try:
                 return super().compile(sig)
             finally:
-                _gc.collect(1)
+                if len(self.overloads) != known:   # (not for a call typed again: a look-up)
+                    _gc.collect(1)
         if not _gc.isenabled():   # (a program that runs without the collector)
             return super().compile(sig)
         # Python's cyclic collector off while numba compiles: its full collections scanned every object
