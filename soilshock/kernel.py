@@ -56,23 +56,38 @@ made the linearized 1D step about 2x slower), and so do the EOS functions
 :class:`Kernel` itself: a plain ``njit(cache=True)`` one loaded from its
 cache would not fill the slots (it stops with "kernel ... not loaded").
 
-The kernels LLVM inlines and those apart are only called from compiled code:
-they are compiled without numba's Python wrapper (``no_cpython_wrapper``, as
-numba compiles its own ``@overload`` functions), the code that unpacks every
-argument from Python objects -- for the named containers of arrays of a 2D
-kernel, half of its module (:class:`_InternalKernel`; the optimized modules
-of the plate's first run 8.1 -> 6.3 MB of IR, its compile some 2-3 s shorter,
-the 1D one unchanged; with the kernels apart, against the code before them:
-default 1D case 27.0, 23.3 -> 18.9, 17.1 s, the plate 45.0, 43.8 -> 25.1,
-26.1 s of CPU time).  Called from Python
-(a test), such a kernel runs a twin compiled with the wrapper, cached apart.
+The kernels LLVM inlines, those apart and the ``unmanaged`` helpers are only
+called from compiled code: they are compiled without numba's Python wrapper
+(``no_cpython_wrapper``, as numba compiles its own ``@overload`` functions),
+the code that unpacks every argument from Python objects -- for the named
+containers of arrays of a 2D kernel, half of its module (:class:`_InternalKernel`;
+the optimized modules of the plate's first run 8.1 -> 6.3 MB of IR, its compile
+some 2-3 s shorter, the 1D one unchanged; with the kernels apart, against the
+code before them: default 1D case 27.0, 23.3 -> 18.9, 17.1 s, the plate 45.0,
+43.8 -> 25.1, 26.1 s of CPU time).  Called from Python (a test, a material's
+curve), such a kernel runs a twin compiled with the wrapper, cached apart; a
+kernel that Python and kernels both call in a run (``pressure_c2``, a step that
+:class:`~soilshock.solver.core.stepcall.StepCall` resolves) is ``unmanaged_entry``,
+compiled once with its wrapper.  The kernels LLVM inlines and the ``unmanaged``
+helpers generate no machine code of their own either (:class:`_LinkedOnlyLibrary`):
+nothing runs it, their callers link their optimized module and generate the
+code there -- the same IR as before, so the same code (the default 1D run's
+compile 13.8-15.1 -> 12.2-12.7 s with the wrapper gone from the helpers).
+
+A kernel can be compiled for the kinds one case uses (:func:`specialised`): a
+module constant such as ``riemann.boundary.BOUNDARY_FORMS`` lists the kinds,
+``if STRESS in BOUNDARY_FORMS:`` guards the call of each kind's kernel, and
+numba drops the branch of a constant condition before it types the function,
+so a kind left out is never compiled (the 1D step: its boundary forms and its
+decay solver, ``godunov1d.kernels.for_case``).  And Python's cyclic collector
+is off while a tree of kernels compiles (:meth:`Kernel.compile`).
 
 ``forceinline`` is set on every kernel, True or False: numba passes a
 caller's setting on to the callees it compiles for it that do not set their
 own, and a big callee (a decay) inlined everywhere would be compiled into
 every caller.
 
-``unmanaged``: a compiled function that allocates no arrays: the equations
+``unmanaged`` (and ``unmanaged_entry``): a compiled function that allocates no arrays: the equations
 of state, strength and plastic return (they read parameter vectors) and the
 1D step (it updates the arrays it is given).  It is compiled without numba's
 reference counting (``_nrt=False``).  A numba function increfs its
