@@ -278,6 +278,63 @@ def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
     assert second == ["4.25", "1", "False"]
 
 
+_SPECIALISED_MODULE = """
+from soilshock.kernel import specialised, unmanaged, unmanaged_apart, unmanaged_entry
+
+KINDS = (0, 1)
+
+@unmanaged
+def heavy(x):
+    return 2.0 * x
+
+@unmanaged_apart
+def light(x):
+    return x + 1.0
+
+@unmanaged
+def pick(k, x):
+    if k == 0:
+        if 0 in KINDS:
+            return heavy(x)
+        return -1.0          # a kind left out: the caller sees it fail
+    if 1 in KINDS:
+        return light(x)
+    return -2.0
+
+@unmanaged_entry
+def top(k, x):
+    return pick(k, x)
+
+if __name__ == "__main__":
+    only1 = specialised(top, KINDS=(1,))
+    print(only1(1, 3.0), only1(0, 3.0), len(heavy.overloads), only1.stats.cache_hits.get(only1.signatures[0], 0))
+    print(top(0, 3.0), top(1, 3.0), len(heavy.overloads))   # the generic kernel: every kind
+"""
+
+
+def test_a_specialised_kernel_compiles_only_its_kinds_and_is_cached(tmp_path):
+    """``kernel.specialised``: a copy of a kernel with a module constant replaced, in it and in the
+    kernels it calls; the branches the constant rules out are not compiled (a kind left out takes
+    the failing branch), the generic kernel keeps every kind, and the copy (its callee apart too)
+    is loaded from its own cache files in a new process."""
+    import os
+    import subprocess
+    import sys
+
+    (tmp_path / "spec_mod.py").write_text(_SPECIALISED_MODULE)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
+           "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
+
+    def run():
+        out = subprocess.run([sys.executable, str(tmp_path / "spec_mod.py")], env=env, capture_output=True,
+                             text=True, check=True)
+        return out.stdout.split()
+
+    assert run() == ["4.0", "-1.0", "0", "0", "6.0", "4.0", "1"]
+    # the copy loaded from the cache (and the generic one, whose cached code holds heavy's)
+    assert run() == ["4.0", "-1.0", "0", "1", "6.0", "4.0", "0"]
+
+
 def test_step_call_resolves_once_and_follows_new_containers():
     """StepCall (core/stepcall.py) calls the compiled version directly while the containers are the same
     objects, and goes back to numba's dispatcher for new ones; the results are the dispatcher's."""
