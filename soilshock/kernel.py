@@ -71,8 +71,10 @@ kernel that Python and kernels both call in a run (``pressure_c2``, a step that
 compiled once with its wrapper.  The kernels LLVM inlines and the ``unmanaged``
 helpers generate no machine code of their own either (:class:`_LinkedOnlyLibrary`):
 nothing runs it, their callers link their optimized module and generate the
-code there -- the same IR as before, so the same code (the default 1D run's
-compile 13.8-15.1 -> 12.2-12.7 s with the wrapper gone from the helpers).
+code there (the default 1D run's compile 13.8-15.1 -> 12.2-12.7 s with the
+wrapper gone from the helpers).  Without the wrapper, which called it too, LLVM
+inlines a helper into its callers more often (the nonlinear decay's module 146
+-> 125 calls); the decays ran as fast or 1-3 % faster.
 
 A kernel can be compiled for the kinds one case uses (:func:`specialised`): a
 module constant such as ``riemann.boundary.BOUNDARY_FORMS`` lists the kinds,
@@ -268,8 +270,7 @@ class _LinkedOnlyLibrary(_JITCodeLibrary):
     Its callers link its optimized module into theirs (numba's ``add_linking_library``) and
     generate the code there; numba's own library would also generate its machine code (MCJIT's
     ``finalize_object``), for nothing.  :meth:`finalize` does what numba's does up to that point --
-    links the modules of its callees, optimizes the whole (so what its callers link is the IR they
-    linked before, and their code is the same) -- and keeps that module for linking
+    links the modules of its callees, optimizes the whole -- and keeps that module for linking
     (``_shared_module``, its functions ``linkonce_odr`` as numba's ``_get_module_for_linking`` makes
     them); what this process loads is a module with only the function's environment word (numba
     writes the environment's address into it, ``set_env``), a few bytes of machine code.  The
