@@ -56,23 +56,40 @@ made the linearized 1D step about 2x slower), and so do the EOS functions
 :class:`Kernel` itself: a plain ``njit(cache=True)`` one loaded from its
 cache would not fill the slots (it stops with "kernel ... not loaded").
 
-The kernels LLVM inlines and those apart are only called from compiled code:
-they are compiled without numba's Python wrapper (``no_cpython_wrapper``, as
-numba compiles its own ``@overload`` functions), the code that unpacks every
-argument from Python objects -- for the named containers of arrays of a 2D
-kernel, half of its module (:class:`_InternalKernel`; the optimized modules
-of the plate's first run 8.1 -> 6.3 MB of IR, its compile some 2-3 s shorter,
-the 1D one unchanged; with the kernels apart, against the code before them:
-default 1D case 27.0, 23.3 -> 18.9, 17.1 s, the plate 45.0, 43.8 -> 25.1,
-26.1 s of CPU time).  Called from Python
-(a test), such a kernel runs a twin compiled with the wrapper, cached apart.
+The kernels LLVM inlines, those apart and the ``unmanaged`` helpers are only
+called from compiled code: they are compiled without numba's Python wrapper
+(``no_cpython_wrapper``, as numba compiles its own ``@overload`` functions),
+the code that unpacks every argument from Python objects -- for the named
+containers of arrays of a 2D kernel, half of its module (:class:`_InternalKernel`;
+the optimized modules of the plate's first run 8.1 -> 6.3 MB of IR, its compile
+some 2-3 s shorter, the 1D one unchanged; with the kernels apart, against the
+code before them: default 1D case 27.0, 23.3 -> 18.9, 17.1 s, the plate 45.0,
+43.8 -> 25.1, 26.1 s of CPU time).  Called from Python (a test, a material's
+curve), such a kernel runs a twin compiled with the wrapper, cached apart; a
+kernel that Python and kernels both call in a run (``pressure_c2``, a step that
+:class:`~soilshock.solver.core.stepcall.StepCall` resolves) is ``unmanaged_entry``,
+compiled once with its wrapper.  The kernels LLVM inlines and the ``unmanaged``
+helpers generate no machine code of their own either (:class:`_LinkedOnlyLibrary`):
+nothing runs it, their callers link their optimized module and generate the
+code there (the default 1D run's compile 13.8-15.1 -> 12.2-12.7 s with the
+wrapper gone from the helpers).  Without the wrapper, which called it too, LLVM
+inlines a helper into its callers more often (the nonlinear decay's module 146
+-> 125 calls); the decays ran as fast or 1-3 % faster.
+
+A kernel can be compiled for the kinds one case uses (:func:`specialised`): a
+module constant such as ``riemann.boundary.BOUNDARY_FORMS`` lists the kinds,
+``if STRESS in BOUNDARY_FORMS:`` guards the call of each kind's kernel, and
+numba drops the branch of a constant condition before it types the function,
+so a kind left out is never compiled (the 1D step: its boundary forms and its
+decay solver, ``godunov1d.kernels.for_case``).  And Python's cyclic collector
+is off while a tree of kernels compiles (:meth:`Kernel.compile`).
 
 ``forceinline`` is set on every kernel, True or False: numba passes a
 caller's setting on to the callees it compiles for it that do not set their
 own, and a big callee (a decay) inlined everywhere would be compiled into
 every caller.
 
-``unmanaged``: a compiled function that allocates no arrays: the equations
+``unmanaged`` (and ``unmanaged_entry``): a compiled function that allocates no arrays: the equations
 of state, strength and plastic return (they read parameter vectors) and the
 1D step (it updates the arrays it is given).  It is compiled without numba's
 reference counting (``_nrt=False``).  A numba function increfs its
@@ -95,6 +112,7 @@ compiled: when that was with reference counting, the 1D nonlinear step ran
 from __future__ import annotations
 
 import ctypes
+import gc as _gc
 import hashlib
 import importlib
 import os
@@ -102,6 +120,7 @@ import pickle
 import shutil
 import tempfile
 from pathlib import Path
+from types import FunctionType as _FunctionType
 
 import numba
 from llvmlite import binding as _llvm
@@ -113,6 +132,9 @@ from numba.core import imputils as _imputils
 from numba.core.caching import IndexDataCacheFile as _IndexDataCacheFile
 from numba.core import types as _types
 from numba.core.registry import CPUDispatcher
+from numba.core.codegen import JITCodeLibrary as _JITCodeLibrary
+from numba.core.compiler import Compiler as _Compiler
+from numba.core.compiler_lock import require_global_compiler_lock as _require_lock
 
 #: the folders whose sources the compiled kernels are made of
 _KERNEL_SOURCES = ("kernel.py", "materials", "riemann", "mesh", "solver")
@@ -174,6 +196,10 @@ def _prune(root: str, current: str) -> None:
 CACHE_DIR = _choose_cache_dir()
 
 
+#: True while a compile runs with the cyclic collector off (Kernel.compile)
+_GC_PAUSED = False
+
+
 class Kernel(CPUDispatcher):
     """numba's dispatcher, compiling for the plain types of its arguments when called from a kernel.
 
@@ -191,10 +217,30 @@ class Kernel(CPUDispatcher):
                                          {k: _types.unliteral(v) for k, v in kws.items()})
 
     def compile(self, sig):
+        global _GC_PAUSED
         # the slots another process recorded since this one started (an MPI rank, a test's subprocess,
         # a second run): a caller it cached reads them, and they must be declared before its code loads
         _declare_recorded_slots()
-        return super().compile(sig)
+        if _GC_PAUSED:   # a kernel compiled (or loaded) for the one being compiled: its young garbage
+            known = len(self.overloads)
+            try:
+                return super().compile(sig)
+            finally:
+                if len(self.overloads) != known:   # (not for a call typed again: a look-up)
+                    _gc.collect(1)
+        if not _gc.isenabled():   # (a program that runs without the collector)
+            return super().compile(sig)
+        # Python's cyclic collector off while numba compiles: its full collections scanned every object
+        # of the process again and again (default run 10.9-11.7 -> 10.0-10.4 s, the first 2D run
+        # 24.4 -> 21.7 s); the young generations are collected after each kernel, so the peak memory
+        # stays what it was (327 MB for the default run, against 382 MB with no collection at all)
+        _gc.disable()
+        _GC_PAUSED = True
+        try:
+            return super().compile(sig)
+        finally:
+            _GC_PAUSED = False
+            _gc.enable()
 
     def add_overload(self, cres):
         super().add_overload(cres)
@@ -213,34 +259,172 @@ class _InternalKernel(Kernel):
     def __call__(self, *args, **kws):
         twin = self.__dict__.get("_python_twin")
         if twin is None:
-            twin = self._python_twin = _jit(self.py_func, twin_of=self, **self._twin_options)
+            twin = self._python_twin = _jit(self.py_func, twin_of=self, spec=self._spec, **self._twin_options)
         return twin(*args, **kws)
 
 
-def _jit(fn, by_address=False, internal=False, twin_of=None, **options):
+class _LinkedOnlyLibrary(_JITCodeLibrary):
+    """The code library of a kernel whose own machine code nothing runs: one LLVM inlines
+    (``inline_kernel``) or a helper that stays a call (``unmanaged``), which only compiled code calls.
+
+    Its callers link its optimized module into theirs (numba's ``add_linking_library``) and
+    generate the code there; numba's own library would also generate its machine code (MCJIT's
+    ``finalize_object``), for nothing.  :meth:`finalize` does what numba's does up to that point --
+    links the modules of its callees, optimizes the whole -- and keeps that module for linking
+    (``_shared_module``, its functions ``linkonce_odr`` as numba's ``_get_module_for_linking`` makes
+    them); what this process loads is a module with only the function's environment word (numba
+    writes the environment's address into it, ``set_env``), a few bytes of machine code.  The
+    cache stores the two as numba stores any library (the object code and the module for
+    linking) and loads them unchanged.
+    """
+
+    def finalize(self):
+        _require_lock()
+        self._raise_if_finalized()
+        seen = set()
+        for library in self._linking_libraries:   # (as CPUCodeLibrary.finalize)
+            if library not in seen:
+                self._reload_init.update(library._reload_init)
+                seen.add(library)
+                self._final_module.link_in(library._get_module_for_linking(), preserve=True)
+        self._optimize_final_module()
+        mod = self._final_module
+        for fn in mod.functions:
+            if not fn.is_declaration and fn.linkage == _llvm.Linkage.external:
+                fn.linkage = "linkonce_odr"
+        self._shared_module = mod
+        env = self._codegen._create_empty_module(self.name)
+        for gv in mod.global_variables:
+            if gv.name.startswith("_ZN08NumbaEnv") and not gv.is_declaration:
+                g = _ir.GlobalVariable(env, cgutils.voidptr_t, name=gv.name)
+                g.linkage = "common"
+                g.initializer = cgutils.get_null_value(g.type.pointee)
+        self._final_module = _llvm.parse_assembly(str(env))
+        self._final_module.name = mod.name
+        self._finalize_final_module()
+
+
+class _LinkedOnlyCompiler(_Compiler):
+    """numba's compiler, with a :class:`_LinkedOnlyLibrary` for the function's code."""
+
+    def compile_extra(self, func):
+        if self.state.library is None:
+            lib = self.state.targetctx.codegen().create_library(func.__qualname__)
+            lib.enable_object_caching()   # (as numba's NativeLowering makes it)
+            lib.__class__ = _LinkedOnlyLibrary
+            self.state.library = lib
+        return super().compile_extra(func)
+
+
+def _jit(fn, by_address=False, internal=False, twin_of=None, linked_only=False, spec=(), **options):
     """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
     setting is changed only while the function is decorated), as a :class:`Kernel`
-    (``internal``: an :class:`_InternalKernel`, compiled without numba's Python wrapper)."""
+    (``internal``: an :class:`_InternalKernel`, compiled without numba's Python wrapper;
+    ``spec``: the constants of a :func:`specialised` copy, for its cache files' names)."""
     saved = _numba_config.CACHE_DIR
     if CACHE_DIR is not None:
         _numba_config.CACHE_DIR = CACHE_DIR
     try:
         if internal:
-            d = njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, **options)(fn)
+            extra = {"pipeline_class": _LinkedOnlyCompiler} if linked_only else {}
+            d = njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, **extra, **options)(fn)
             d.__class__ = _InternalKernel
             d._twin_options = options
         else:
             d = njit(cache=True, no_cfunc_wrapper=True, **options)(fn)
             d.__class__ = Kernel  # (numba's decorator takes no dispatcher class; Kernel adds no state)
         d._by_address = by_address
-        if twin_of is not None:  # the twin's own cache files, beside the internal kernel's
+        d._spec = spec
+        d._jit_args = dict(by_address=by_address, internal=internal, linked_only=linked_only, **options)
+        # a specialised copy and a twin have cache files of their own beside the kernel's (numba's index
+        # tells versions apart by their signature and bytecode, which theirs share)
+        suffix = (f"-{hashlib.sha1(repr(spec).encode()).hexdigest()[:12]}" if spec else "") + \
+            ("-python" if twin_of is not None else "")
+        if suffix:
             c = d._cache
             c._cache_file = _IndexDataCacheFile(cache_path=c._cache_path,
-                                                filename_base=c._impl.filename_base + "-python",
+                                                filename_base=c._impl.filename_base + suffix,
                                                 source_stamp=c._impl.locator.get_source_stamp())
         return d
     finally:
         _numba_config.CACHE_DIR = saved
+
+
+# ---- kernels compiled for the kinds a case uses -----------------------------------------------------
+
+#: (kernel, its constants) -> its specialised copy
+_SPECIALISED: dict = {}
+#: kernel -> the names its code and that of every kernel it calls read (a superset: attributes too)
+_TREE_NAMES: dict = {}
+
+
+def _names_read(code) -> set:
+    names = set(code.co_names)
+    for c in code.co_consts:
+        if hasattr(c, "co_names"):
+            names |= _names_read(c)
+    return names
+
+
+def _callees(k):
+    g = k.py_func.__globals__
+    return [g[n] for n in _names_read(k.py_func.__code__) if isinstance(g.get(n), Kernel) and g[n] is not k]
+
+
+def _tree_names(k) -> frozenset:
+    names = _TREE_NAMES.get(k)
+    if names is None:
+        _TREE_NAMES[k] = frozenset()   # (a cycle: its own names are added below)
+        found = set(_names_read(k.py_func.__code__))
+        for c in _callees(k):
+            found |= _tree_names(c)
+        names = _TREE_NAMES[k] = frozenset(found)
+    return names
+
+
+def specialised(kernel, **consts):
+    """``kernel`` compiled with the module constants ``consts`` instead of its modules' values.
+
+    For the kinds a case uses (the boundary forms of a 1D step, ``riemann.boundary.BOUNDARY_FORMS``;
+    its decay solver, ``riemann.dispatch.DECAY_KINDS``): a kernel tests ``if STRESS in
+    BOUNDARY_FORMS:`` where it would call the kind's kernel, numba removes the branches whose
+    condition is a constant before it types the function (its ``dead_branch_prune``), so the kernels
+    of a kind the constant leaves out are not compiled; with the module's value (every kind) the
+    condition holds and the code is the code without the test.  The copy is made of every kernel
+    whose tree of callees (through the names of its module) reads one of the constants: the
+    function's code with its module's globals, the constants and the copies of its callees in place
+    (``types.FunctionType``); every other kernel is shared.  Each copy is a kernel of its own, with
+    its own cache files and slots (the constants in their names); the results are those of the
+    kernel itself wherever the kinds are in ``consts`` (a kind left out makes the face fail, it is
+    never computed otherwise).
+    """
+    return _specialise(kernel, tuple(sorted(consts.items())))
+
+
+def _specialise(k, spec):
+    if not isinstance(k, Kernel):
+        return k
+    names = _tree_names(k)
+    rel = tuple((n, v) for n, v in spec if n in names)
+    if not rel:
+        return k
+    key = (k, rel)
+    d = _SPECIALISED.get(key)
+    if d is None:
+        f = k.py_func
+        g = dict(f.__globals__)
+        g.update(rel)
+        for name in _names_read(f.__code__):
+            v = f.__globals__.get(name)
+            if isinstance(v, Kernel) and v is not k:
+                g[name] = _specialise(v, rel)
+        nf = _FunctionType(f.__code__, g, f.__name__, f.__defaults__, f.__closure__)
+        nf.__qualname__ = f.__qualname__
+        nf.__doc__ = f.__doc__
+        nf.__kwdefaults__ = f.__kwdefaults__
+        d = _SPECIALISED[key] = _jit(nf, spec=rel, **k._jit_args)
+        d._generic = k
+    return d
 
 
 def kernel(fn):
@@ -253,11 +437,22 @@ def inline_kernel(fn):
 
     Without reference counting, as ``unmanaged``: it allocates no arrays.
     """
-    return _jit(fn, internal=True, _nrt=False, forceinline=True)
+    return _jit(fn, internal=True, linked_only=True, _nrt=False, forceinline=True)
 
 
 def unmanaged(fn):
-    """Compile ``fn`` as a kernel without reference counting (see the module docstring)."""
+    """Compile ``fn`` as a kernel without reference counting (see the module docstring).
+
+    Without numba's Python wrapper and without machine code of its own (:class:`_LinkedOnlyLibrary`):
+    its callers link its code.  Called from Python (a test, a material's curve), it runs a twin
+    with the wrapper; a kernel both Python and kernels call in a run is :func:`unmanaged_entry`.
+    """
+    return _jit(fn, internal=True, linked_only=True, _nrt=False, forceinline=False)
+
+
+def unmanaged_entry(fn):
+    """``unmanaged`` with numba's Python wrapper: a kernel Python calls (a step, a set-up pass, a material
+    function the case checks call too), compiled once for both (a twin would compile its body again)."""
     return _jit(fn, _nrt=False, forceinline=False)
 
 
@@ -341,8 +536,8 @@ class _Slot:
         if self.restype is None:
             if self.target is None:
                 with open(os.path.join(CACHE_DIR, "slots", self.name), "rb") as fh:
-                    module, qualname, self.argtypes = pickle.load(fh)
-                self.target = getattr(importlib.import_module(module), qualname)
+                    module, qualname, self.argtypes, spec = pickle.load(fh)
+                self.target = _specialise(getattr(importlib.import_module(module), qualname), spec)
             self.target.compile(self.argtypes)
             cres = self.target.overloads[self.argtypes]
             addr = cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name)
@@ -355,7 +550,8 @@ class _Slot:
 
 def _slot_for(target, argtypes):
     """The slot of ``target`` compiled for ``argtypes`` (made and recorded if new)."""
-    key = f"{target.py_func.__module__}:{target.py_func.__qualname__}{argtypes}"
+    spec = target._spec
+    key = f"{target.py_func.__module__}:{target.py_func.__qualname__}{spec if spec else ''}{argtypes}"
     name = (f"{_SLOT_PREFIX}{target.py_func.__qualname__}_"
             f"{hashlib.sha1(key.encode()).hexdigest()[:16]}")
     slot = _SLOTS.get(name)
@@ -368,7 +564,7 @@ def _slot_for(target, argtypes):
         os.makedirs(os.path.dirname(path), exist_ok=True)
         tmp = f"{path}.{os.getpid()}"
         with open(tmp, "wb") as fh:
-            pickle.dump((target.py_func.__module__, target.py_func.__qualname__, argtypes), fh)
+            pickle.dump((target.py_func.__module__, target.py_func.__qualname__, argtypes, spec), fh)
         os.replace(tmp, path)
     return slot
 
