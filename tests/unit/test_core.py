@@ -255,23 +255,29 @@ if __name__ == "__main__":
 """
 
 
-def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
-    """``unmanaged_apart``: the caller holds no copy of the callee's code (it calls the address in a
-    slot), and the caller loaded from the cache in a new process finds the callee's address; the
-    callee (compiled without numba's Python wrapper) still runs when called from Python."""
+def _module_runner(tmp_path, name: str, source: str):
+    """A function that runs the module ``source`` (written as tmp_path/name.py) in a fresh Python process
+    with its own numba cache in tmp_path, and returns what it printed, split into words."""
     import os
     import subprocess
     import sys
 
-    (tmp_path / "apart_mod.py").write_text(_APART_MODULE)
+    (tmp_path / f"{name}.py").write_text(source)
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
            "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
 
     def run():
-        out = subprocess.run([sys.executable, str(tmp_path / "apart_mod.py")], env=env, capture_output=True,
+        out = subprocess.run([sys.executable, str(tmp_path / f"{name}.py")], env=env, capture_output=True,
                              text=True, check=True)
         return out.stdout.split()
+    return run
 
+
+def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
+    """``unmanaged_apart``: the caller holds no copy of the callee's code (it calls the address in a
+    slot), and the caller loaded from the cache in a new process finds the callee's address; the
+    callee (compiled without numba's Python wrapper) still runs when called from Python."""
+    run = _module_runner(tmp_path, "apart_mod", _APART_MODULE)
     first = run()
     assert first == ["4.25", "0", "apart", "False"]
     second = run()                   # the caller and the callee loaded from the cache
@@ -317,19 +323,7 @@ def test_a_specialised_kernel_compiles_only_its_kinds_and_is_cached(tmp_path):
     kernels it calls; the branches the constant rules out are not compiled (a kind left out takes
     the failing branch), the generic kernel keeps every kind, and the copy (its callee apart too)
     is loaded from its own cache files in a new process."""
-    import os
-    import subprocess
-    import sys
-
-    (tmp_path / "spec_mod.py").write_text(_SPECIALISED_MODULE)
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
-           "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
-
-    def run():
-        out = subprocess.run([sys.executable, str(tmp_path / "spec_mod.py")], env=env, capture_output=True,
-                             text=True, check=True)
-        return out.stdout.split()
-
+    run = _module_runner(tmp_path, "spec_mod", _SPECIALISED_MODULE)
     assert run() == ["4.0", "-1.0", "0", "0", "6.0", "4.0", "1"]
     # the copy loaded from the cache (and the generic one, whose cached code holds heavy's)
     assert run() == ["4.0", "-1.0", "0", "1", "6.0", "4.0", "0"]

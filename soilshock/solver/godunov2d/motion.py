@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from numba import prange
 
-from ...kernel import unmanaged, unmanaged_parallel
+from ...kernel import inline_kernel, unmanaged, unmanaged_parallel
 from ...mesh.ghosts import NG
-from ...mesh.grid2d import BOTTOM, LEFT, RIGHT, TOP
+from ...mesh.grid2d import BOTTOM, FACE_NONE, LEFT, RIGHT, TOP
 from ..core.boundaries import BC_FREE
 from .data import F_ULX, F_ULY, F_URX, F_URY
 from .faces import i_face_line, j_face_line, moves_through, moves_with_material
@@ -50,6 +50,20 @@ def _gather_column(VX, VY, cnt, faces, i, nx, ny):
         cnt[i, j] = n
 
 
+@inline_kernel
+def _surface_kinds(code_a, code_b):
+    """Of two faces' codes: (how many are free surfaces, how many other material surfaces)."""
+    free = 0
+    other = 0
+    for code in (code_a, code_b):
+        if moves_with_material(code):
+            if code == BC_FREE:
+                free += 1
+            else:
+                other += 1
+    return free, other
+
+
 @unmanaged
 def _mean_column(VX, VY, cnt, cnty, faces, i, nx, ny):
     """The nodes (i, j) of one column: the mean of their faces' velocities; the anchors of its row and column.
@@ -68,21 +82,12 @@ def _mean_column(VX, VY, cnt, cnty, faces, i, nx, ny):
         if cnt[i, j] > 0.0:
             VX[i, j] /= cnt[i, j]
             VY[i, j] /= cnt[i, j]
-            free_i = 0
-            free_j = 0
-            other = 0
-            for jj in (j - 1, j):
-                if NG <= jj < NG + ny and moves_with_material(CI[i, jj]):
-                    if CI[i, jj] == BC_FREE:
-                        free_i += 1
-                    else:
-                        other += 1
-            for ii in (i - 1, i):
-                if NG <= ii < NG + nx and moves_with_material(CJ[ii, j]):
-                    if CJ[ii, j] == BC_FREE:
-                        free_j += 1
-                    else:
-                        other += 1
+            # (the node's i-faces below and above it, its j-faces left and right of it)
+            free_i, other_i = _surface_kinds(CI[i, j - 1] if j > NG else FACE_NONE,
+                                             CI[i, j] if j < NG + ny else FACE_NONE)
+            free_j, other_j = _surface_kinds(CJ[i - 1, j] if i > NG else FACE_NONE,
+                                             CJ[i, j] if i < NG + nx else FACE_NONE)
+            other = other_i + other_j
             if other == 0 and free_j == 0 and free_i > 0:
                 cnty[i, j] = 0.0
             elif other == 0 and free_i == 0 and free_j > 0:
