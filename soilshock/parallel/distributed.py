@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..solver.core.exactsum import partial_sums, rounded
-from ..solver.godunov2d.simulation import Simulation2D, side_force_limbs
+from ..solver.godunov2d.simulation import Simulation2D, side_face_boxes, side_force_limbs
 from .tile import TileSimulation2D, tile_parts
 from .tiling import Tiling, make_tiling
 
@@ -107,30 +107,26 @@ class Node:
     def _totals(self):
         """The exact sums of mass and momentum of the tile's own cells, added up as integers on rank 0
         (one reduce of 3 x NLIMB int64): the serial run's totals to the last bit (core/exactsum.py)."""
-        from mpi4py import MPI
-
         from ..solver.core.threads import threads_for
 
         own = self._local("cons", "cells", self.tiling.owned_of(self.rank, "cells"))
-        part = partial_sums(own, 3, threads_for(self.tile.threads))
-        whole = np.zeros_like(part) if self.rank == 0 else None
-        self.comm.Reduce(part, whole, op=MPI.SUM, root=0)
-        return None if whole is None else tuple(rounded(whole))
+        return self._reduced(partial_sums(own, 3, threads_for(self.tile.threads)))
 
     def _side_forces(self):
         """The side forces of the faces the tile owns, their exact sums added up on rank 0 (one reduce)."""
-        from mpi4py import MPI
-
         t = self.tiling
         bi, _, bj, _ = t.box(self.rank)
-        sides = ((0, 1, 0, t.ny, "iface"), (t.nx, t.nx + 1, 0, t.ny, "iface"), (0, t.nx, 0, 1, "jface"),
-                 (0, t.nx, t.ny, t.ny + 1, "jface"))
         boxes = []
-        for i0, i1, j0, j1, kind in sides:   # the side's faces the tile owns, in its own indices
-            o = t.owned_of(self.rank, kind)
+        for k, (i0, i1, j0, j1) in enumerate(side_face_boxes(t.nx, t.ny)):   # the side's faces the tile owns,
+            o = t.owned_of(self.rank, "iface" if k < 2 else "jface")         # in its own indices
             a0, a1, b0, b1 = max(i0, o[0]), min(i1, o[1]), max(j0, o[2]), min(j1, o[3])
             boxes.append((a0 - bi, a1 - bi, b0 - bj, b1 - bj) if a0 < a1 and b0 < b1 else (0, 0, 0, 0))
-        part = side_force_limbs(self.tile, boxes)
+        return self._reduced(side_force_limbs(self.tile, boxes))
+
+    def _reduced(self, part):
+        """Exact sums' limbs of every tile added up on rank 0 and rounded there (None on the other ranks)."""
+        from mpi4py import MPI
+
         whole = np.zeros_like(part) if self.rank == 0 else None
         self.comm.Reduce(part, whole, op=MPI.SUM, root=0)
         return None if whole is None else tuple(rounded(whole))

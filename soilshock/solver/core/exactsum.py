@@ -37,11 +37,6 @@ _MASK = (1 << _BITS) - 1
 _CARRY_EVERY = 1 << 28
 
 
-def accumulator(ncomp: int) -> np.ndarray:
-    """An empty accumulator of ``ncomp`` sums."""
-    return np.zeros((ncomp, NLIMB), dtype=np.int64)
-
-
 @unmanaged
 def _carry(acc, k):
     """Propagate the carries of sum k: every limb but the top one in [0, 2^32), the top one signed."""

@@ -30,9 +30,9 @@ from __future__ import annotations
 
 from operator import is_
 
-_tuple_new = tuple.__new__   # a NamedTuple from a tuple without its Python-level __new__
-
 import numpy as np
+
+_tuple_new = tuple.__new__   # a NamedTuple from a tuple without its Python-level __new__
 
 
 class StepCall:

@@ -28,9 +28,8 @@ from ..core.steploop import StepLoop
 from . import data as D
 from ..core.threads import threads_for, use_threads
 from ..core.stepcall import StepCall
-from .kernels import (conservative_from_primitive, godunov_step, godunov_step_chunks, godunov_step_order2,
+from .kernels import (conservative_from_primitive, for_case, godunov_step, godunov_step_chunks, godunov_step_order2,
                       reconstruct, refresh_aux, stable_dt)
-from .kernels import for_case
 
 #: the fewest cells per thread for which the chunked sweep on several threads pays (below it one
 #: sweep on one core is faster: the chunks' start decays and their fork and join cost about this much)
@@ -180,9 +179,9 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
         Several threads where the grid is large enough to pay (CELLS_PER_THREAD
         cells per thread); the result is the same bit for bit either way.
         """
-        n = self.cells
-        if n < 2 * CELLS_PER_THREAD:   # (first: this runs every step)
+        if self._one_sweep:
             return None
+        n = self.cells
         threads = threads_for(self.threads)
         nch = min(threads, n // CELLS_PER_THREAD)
         if nch < 2:

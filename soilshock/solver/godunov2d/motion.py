@@ -11,21 +11,29 @@ from __future__ import annotations
 
 from numba import prange
 
-from ...kernel import inline_kernel, unmanaged, unmanaged_parallel
+from ...kernel import unmanaged, unmanaged_parallel
 from ...mesh.ghosts import NG
-from ...mesh.grid2d import BOTTOM, FACE_NONE, LEFT, RIGHT, TOP
+from ...mesh.grid2d import BOTTOM, LEFT, RIGHT, TOP
 from ..core.boundaries import BC_FREE
 from .data import F_ULX, F_ULY, F_URX, F_URY
 from .faces import i_face_line, j_face_line, moves_through, moves_with_material
 from .slideline import slide_line
 
 
+#: what _gather_column leaves in work.cnty for _mean_column: along which grid direction a node's own
+#: motion is the material's (ANCHORED_BOTH, or only across the free surfaces that alone hold it)
+ANCHORED_BOTH = 0.0
+ANCHORED_X_ONLY = 1.0   # only free i-faces hold it (a surface whose normal is along x)
+ANCHORED_Y_ONLY = 2.0   # only free j-faces hold it
+
+
 @unmanaged
-def _gather_column(VX, VY, cnt, faces, i, nx, ny):
+def _gather_column(VX, VY, cnt, cnty, faces, i, nx, ny):
     """The nodes (i, j) of one column: the sums of their Lagrangian faces' mean contact velocities, and how many.
 
     In the order of a serial sweep over the faces: the i-faces (i, j - 1) and (i, j), then the
-    j-faces (i - 1, j) and (i, j) (a slide face is the slide line's: not here).
+    j-faces (i - 1, j) and (i, j) (a slide face is the slide line's: not here).  ``cnty`` receives
+    along which directions the node is an anchor (ANCHORED_*, for :func:`_mean_column`).
     """
     CI = faces.CI
     CJ = faces.CJ
@@ -35,62 +43,58 @@ def _gather_column(VX, VY, cnt, faces, i, nx, ny):
         vx = 0.0
         vy = 0.0
         n = 0.0
+        free_i = 0
+        free_j = 0
+        other = 0
         for jj in (j - 1, j):
             if NG <= jj < NG + ny and moves_with_material(CI[i, jj]):
                 vx += 0.5 * (FI[i, jj, F_ULX] + FI[i, jj, F_URX])
                 vy += 0.5 * (FI[i, jj, F_ULY] + FI[i, jj, F_URY])
                 n += 1.0
+                if CI[i, jj] == BC_FREE:
+                    free_i += 1
+                else:
+                    other += 1
         for ii in (i - 1, i):
             if NG <= ii < NG + nx and moves_with_material(CJ[ii, j]):
                 vx += 0.5 * (FJ[ii, j, F_ULX] + FJ[ii, j, F_URX])
                 vy += 0.5 * (FJ[ii, j, F_ULY] + FJ[ii, j, F_URY])
                 n += 1.0
+                if CJ[ii, j] == BC_FREE:
+                    free_j += 1
+                else:
+                    other += 1
         VX[i, j] = vx
         VY[i, j] = vy
         cnt[i, j] = n
-
-
-@inline_kernel
-def _surface_kinds(code_a, code_b):
-    """Of two faces' codes: (how many are free surfaces, how many other material surfaces)."""
-    free = 0
-    other = 0
-    for code in (code_a, code_b):
-        if moves_with_material(code):
-            if code == BC_FREE:
-                free += 1
-            else:
-                other += 1
-    return free, other
+        if other == 0 and free_j == 0 and free_i > 0:
+            cnty[i, j] = ANCHORED_X_ONLY
+        elif other == 0 and free_i == 0 and free_j > 0:
+            cnty[i, j] = ANCHORED_Y_ONLY
+        else:
+            cnty[i, j] = ANCHORED_BOTH
 
 
 @unmanaged
-def _mean_column(VX, VY, cnt, cnty, faces, i, nx, ny):
+def _mean_column(VX, VY, cnt, cnty, i, ny):
     """The nodes (i, j) of one column: the mean of their faces' velocities; the anchors of its row and column.
 
     A node that only free surfaces across one grid direction hold (its i-faces, a surface whose
-    normal is along x, or its j-faces) is an anchor along that direction only: along the surface
-    its motion is not the material's but the grid's, redistributed as an interior node's.  Moved
-    along the surface with the material, such a node left the nodes beside it behind: the sand's
-    surface column beside a rod rose 1 mm (two 0.5 mm cells) against the next column in 80 us
-    and its cells folded (verification.md 8.2).
+    normal is along x, or its j-faces; ``cnty`` as :func:`_gather_column` left it) is an anchor
+    along that direction only: along the surface its motion is not the material's but the grid's,
+    redistributed as an interior node's.  Moved along the surface with the material, such a node
+    left the nodes beside it behind: the sand's surface column beside a rod rose 1 mm (two 0.5 mm
+    cells) against the next column in 80 us and its cells folded (verification.md 8.2).
     """
-    CI = faces.CI
-    CJ = faces.CJ
     for j in range(NG, NG + ny + 1):
+        along = cnty[i, j]
         cnty[i, j] = cnt[i, j]
         if cnt[i, j] > 0.0:
             VX[i, j] /= cnt[i, j]
             VY[i, j] /= cnt[i, j]
-            # (the node's i-faces below and above it, its j-faces left and right of it)
-            free_i, other_i = _surface_kinds(CI[i, j - 1] if j > NG else FACE_NONE,
-                                             CI[i, j] if j < NG + ny else FACE_NONE)
-            free_j, other_j = _surface_kinds(CJ[i - 1, j] if i > NG else FACE_NONE,
-                                             CJ[i, j] if i < NG + nx else FACE_NONE)
-            other = other_i + other_j
-            if other == 0 and free_j == 0 and free_i > 0:
+            if along == ANCHORED_X_ONLY:
                 cnty[i, j] = 0.0
-            elif other == 0 and free_i == 0 and free_j > 0:
+            elif along == ANCHORED_Y_ONLY:
                 cnt[i, j] = 0.0
 
 
@@ -158,15 +162,15 @@ def surface_node_velocities(prm, mats, nodes, cells, faces, states, work):
         if j_face_line(prm, mats, nodes, cells, faces, states, i, False, True, scratch) >= 0:
             return False
     for i in prange(i0, i0 + nx + 1):
-        _gather_column(VX, VY, cnt, faces, i, nx, ny)
+        _gather_column(VX, VY, cnt, cnty, faces, i, nx, ny)
     if js >= 0 and not slide_line(prm, mats, nodes, cells, faces, states, work, False):
         return False
     for i in prange(i0, i0 + nx + 1):
-        _mean_column(VX, VY, cnt, cnty, faces, i, nx, ny)
+        _mean_column(VX, VY, cnt, cnty, i, ny)
     if js >= 0:
         # the slide line's lower row moves normally with its material surfaces (y: the mean of
-        # their contact velocities; where the soil flows across, the nodes are redistributed as
-        # interior ones); along the line its nodes are redistributed like interior ones.
+        # their contact velocities; where the soil flows across, see below); along the line its
+        # nodes are redistributed like interior ones.
         # A node another Lagrangian face holds (the rod's corner, on its end face) moves with
         # that face: the mean with the slide faces would carry the corner out with the soil
         # that flows around it.  Along the line, a node that

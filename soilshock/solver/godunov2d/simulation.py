@@ -84,6 +84,11 @@ class Region2D:
         return w
 
 
+def side_face_boxes(nx: int, ny: int) -> tuple[tuple[int, int, int, int], ...]:
+    """(i0, i1, j0, j1) of the faces of the left, right (i-faces) and bottom, top (j-faces) sides of a grid."""
+    return (0, 1, 0, ny), (nx, nx + 1, 0, ny), (0, nx, 0, 1), (0, nx, ny, ny + 1)
+
+
 def side_force_limbs(sim, boxes) -> np.ndarray:
     """The exact sums (limbs, core/exactsum.py) of -Sigma A over the faces of each side that hold material.
 
@@ -423,9 +428,7 @@ class Simulation2D(DeclaredFields, StepLoop):
         Each the integral of -Sigma over the side's faces that hold material (compression positive),
         an exact sum rounded once (core/exactsum.py): MPI tiles each sum the faces they own.
         """
-        nx, ny = self.shape
-        boxes = ((0, 1, 0, ny), (nx, nx + 1, 0, ny), (0, nx, 0, 1), (0, nx, ny, ny + 1))
-        left, right, bottom, top = rounded(side_force_limbs(self, boxes))
+        left, right, bottom, top = rounded(side_force_limbs(self, side_face_boxes(*self.shape)))
         return left, right, bottom, top
 
     def volumes(self) -> np.ndarray:
