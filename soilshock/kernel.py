@@ -82,7 +82,9 @@ module constant such as ``riemann.boundary.BOUNDARY_FORMS`` lists the kinds,
 numba drops the branch of a constant condition before it types the function,
 so a kind left out is never compiled (the 1D step: its boundary forms and its
 decay solver, ``godunov1d.kernels.for_case``).  And Python's cyclic collector
-is off while a tree of kernels compiles (:meth:`Kernel.compile`).
+is off while a tree of kernels compiles (:meth:`Kernel.compile`).  On a first run the biggest
+kernels apart (the decays) can compile in background processes while this one compiles their
+callers from their declared signatures (:func:`compile_in_background`).
 
 ``forceinline`` is set on every kernel, True or False: numba passes a
 caller's setting on to the callees it compiles for it that do not set their
@@ -130,7 +132,10 @@ from numba.core import cgutils
 from numba.core import config as _numba_config
 from numba.core import imputils as _imputils
 from numba.core.caching import IndexDataCacheFile as _IndexDataCacheFile
+from numba.core import event as _event
+from numba.core import sigutils as _sigutils
 from numba.core import types as _types
+from numba.core import typing as _typing
 from numba.core.registry import CPUDispatcher
 from numba.core.codegen import JITCodeLibrary as _JITCodeLibrary
 from numba.core.compiler import Compiler as _Compiler
@@ -198,6 +203,8 @@ CACHE_DIR = _choose_cache_dir()
 
 #: True while a compile runs with the cyclic collector off (Kernel.compile)
 _GC_PAUSED = False
+#: the depth of Kernel.compile calls outside the collector's pause (0: no compile of this process runs)
+_COMPILE_DEPTH = 0
 
 
 class Kernel(CPUDispatcher):
@@ -212,12 +219,8 @@ class Kernel(CPUDispatcher):
     Python never see literals.)
     """
 
-    def get_call_template(self, args, kws):
-        return super().get_call_template(tuple(_types.unliteral(a) for a in args),
-                                         {k: _types.unliteral(v) for k, v in kws.items()})
-
     def compile(self, sig):
-        global _GC_PAUSED
+        global _GC_PAUSED, _COMPILE_DEPTH
         # the slots another process recorded since this one started (an MPI rank, a test's subprocess,
         # a second run): a caller it cached reads them, and they must be declared before its code loads
         _declare_recorded_slots()
@@ -228,6 +231,19 @@ class Kernel(CPUDispatcher):
             finally:
                 if len(self.overloads) != known:   # (not for a call typed again: a look-up)
                     _gc.collect(1)
+        _COMPILE_DEPTH += 1
+        try:
+            entry = self._compile_collecting(sig)
+        finally:
+            _COMPILE_DEPTH -= 1
+        if _COMPILE_DEPTH == 0 and _UNFILLED:
+            # the code compiled reads the slots of kernels a background process compiles: they are
+            # filled before any of it can run (Python runs it once this returns)
+            _fill_background_slots()
+        return entry
+
+    def _compile_collecting(self, sig):
+        global _GC_PAUSED
         if not _gc.isenabled():   # (a program that runs without the collector)
             return super().compile(sig)
         # Python's cyclic collector off while numba compiles: its full collections scanned every object
@@ -241,6 +257,27 @@ class Kernel(CPUDispatcher):
         finally:
             _GC_PAUSED = False
             _gc.enable()
+
+    def get_call_template(self, args, kws):
+        args = tuple(_types.unliteral(a) for a in args)
+        kws = {k: _types.unliteral(v) for k, v in kws.items()}
+        if _BACKGROUND and not kws and args not in self.overloads:
+            job = _BACKGROUND.get((self, args))
+            if job is not None:   # typed from its declared signature: its code is compiled in the background
+                pysig, args = self._compiler.fold_argument_types(args, kws)
+                template = _typing.make_concrete_template(
+                    f"CallTemplate({self.py_func.__name__})", key=self.py_func.__name__,
+                    signatures=[job.signature] + self.nopython_signatures)
+                return template, pysig, args, {}
+        return super().get_call_template(args, kws)
+
+    def get_overload(self, sig):
+        args = tuple(_sigutils.normalize_signature(sig)[0])
+        if _BACKGROUND and args not in self.overloads:
+            job = _BACKGROUND.get((self, args))
+            if job is not None:   # (the key of the call through its slot, _Background)
+                return job.key
+        return super().get_overload(sig)
 
     def add_overload(self, cres):
         super().add_overload(cres)
@@ -585,10 +622,17 @@ _declare_recorded_slots()
 
 
 def _fill_slots_of(library):
-    """Fill the slots the code of ``library`` reads (its own and that of the kernels linked into it)."""
+    """Fill the slots the code of ``library`` reads (its own and that of the kernels linked into it).
+
+    A slot of a kernel a background process compiles (:func:`compile_in_background`) is filled at
+    the end of the outermost compile instead (:func:`_fill_background_slots`)."""
     mod = library._shared_module if library._shared_module is not None else library._final_module
     for gv in mod.global_variables:
         if gv.name.startswith(_SLOT_PREFIX):
+            if gv.name in _BACKGROUND_SLOTS:
+                if gv.name not in _UNFILLED:
+                    _UNFILLED.append(gv.name)
+                continue
             slot = _SLOTS.get(gv.name)
             if slot is None:
                 _declare_recorded_slots()
@@ -604,7 +648,14 @@ def _call_by_address(dispatcher, cres):
     slot = _slot_for(dispatcher, argtypes)
     slot.fill()
     fndesc = cres.fndesc
-    restype = cres.signature.return_type
+    imp = _slot_call(slot, cres.signature.return_type, argtypes)
+    sel = dispatcher.targetctx._defns[cres.entry_point]
+    sel.versions = [(s, imp if s == fndesc.argtypes else v) for s, v in sel.versions]
+    sel._cache.clear()
+
+
+def _slot_call(slot, restype, argtypes):
+    """The lowering of a call of the kernel of ``slot``: through the slot's word."""
 
     def imp(context, builder, sig, args):
         fn = _load_slot(context, builder, slot, restype, argtypes)
@@ -613,10 +664,8 @@ def _call_by_address(dispatcher, cres):
             context.call_conv.return_status_propagate(builder, status)
         return _imputils.fix_returning_optional(context, builder, sig, status, res)
 
-    imp.signature = fndesc.argtypes
-    sel = dispatcher.targetctx._defns[cres.entry_point]
-    sel.versions = [(s, imp if s == fndesc.argtypes else v) for s, v in sel.versions]
-    sel._cache.clear()
+    imp.signature = argtypes
+    return imp
 
 
 def _load_slot(context, builder, slot, restype, argtypes):
@@ -632,3 +681,177 @@ def _load_slot(context, builder, slot, restype, argtypes):
             builder, RuntimeError, (f"kernel {slot.name} not loaded (soilshock.kernel.Kernel)",))
     fnty = context.call_conv.get_function_type(restype, argtypes)
     return builder.bitcast(ptr, fnty.as_pointer())
+
+
+# ---- the big kernels apart compiled by a second process, beside the first run's other compiles -------
+#
+# A first run compiles its kernels one after the other under numba's compiler lock, on one core.  A
+# kernel apart (``unmanaged_apart``) is called through its slot, so its callers need its signature,
+# not its code: with its return type declared, a caller is typed and compiled while a background
+# process compiles the kernel itself into the cache (compile_in_background); the slot is filled, from
+# the cache, when the outermost compile of this process ends and before any of its code runs.  The
+# code is the one this process would have compiled (the same function, signature and options; numba's
+# cache key is the same) -- only where it was compiled differs.  If the background process fails or
+# is slow, this process compiles the kernel itself (nothing is lost but the time).
+
+#: (kernel, argument types) -> _Background: a kernel being compiled by a background process
+_BACKGROUND: dict = {}
+#: slot name -> _Background
+_BACKGROUND_SLOTS: dict = {}
+#: names of the slots compiled code of this process reads whose kernel compiles in the background
+_UNFILLED: list = []
+#: the background processes of this process (terminated at its exit)
+_WORKERS: list = []
+#: seconds a compile waits for a background kernel before it compiles the kernel itself
+BACKGROUND_TIMEOUT = 300.0
+#: False: no background compiles (an MPI run: its ranks take the machine's cores; parallel.Session)
+BACKGROUND = True
+
+
+class _BackgroundKey:
+    """The implementation key of a call of a kernel compiled in the background (numba's ``_defns``)."""
+
+    def __init__(self, name):
+        self.name = name
+
+    def __repr__(self):
+        return f"<background {self.name}>"
+
+
+class _Background:
+    """One kernel and signature compiled by a background process: its slot, and how to wait for it."""
+
+    def __init__(self, target, argtypes, restype, proc, marker):
+        self.target = target
+        self.argtypes = argtypes
+        self.restype = restype
+        self.signature = _typing.signature(restype, *argtypes)
+        self.proc = proc
+        self.marker = marker
+        self.slot = _slot_for(target, argtypes)
+        self.key = _BackgroundKey(self.slot.name)
+        target.targetctx._defns[self.key].append(_slot_call(self.slot, restype, argtypes), argtypes)
+
+    def wait(self) -> None:
+        """Until the background process has compiled it (its marker), has ended, or the timeout."""
+        import time
+        t_end = time.monotonic() + BACKGROUND_TIMEOUT
+        while not os.path.exists(self.marker):
+            if self.proc.poll() is not None or time.monotonic() > t_end:
+                return
+            time.sleep(0.002)
+
+
+def _background_cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def _in_cache(target, argtypes) -> bool:
+    c = target._cache
+    try:
+        key = c._index_key(argtypes, target.targetctx.codegen())
+        return key in c._cache_file._load_index()
+    except Exception:   # (an unreadable index: as if absent)
+        return False
+
+
+def compile_in_background(targets, workers: int | None = None) -> int:
+    """Compile kernels apart in background processes while this one goes on (a first run's compile).
+
+    ``targets``: (kernel apart, argument types, return type) in the order of their size, largest
+    first.  With C cores free for this process, the first ``min(len(targets), C - 1)`` (or
+    ``workers``) not yet compiled or cached go to one background process each; a kernel of this
+    process that calls one is typed from the declared signature and compiled meanwhile, and its
+    slot is filled when the outermost compile ends (the wait counts as compile time: it is inside
+    a ``numba:compile`` event).  Nothing happens without a kernel cache (the background process
+    hands the code over through it), on one core, in an MPI run (:data:`BACKGROUND`) or with
+    ``SOILSHOCK_BACKGROUND_COMPILE=0``.
+    Returns the number of processes started.
+    """
+    import subprocess
+    import sys
+    if (not BACKGROUND or CACHE_DIR is None or os.environ.get("SOILSHOCK_BACKGROUND_COMPILE", "1") == "0"
+            or _numba_config.DISABLE_JIT):
+        return 0
+    todo = [(k, tuple(a), r) for k, a, r in targets
+            if (k, tuple(a)) not in _BACKGROUND and tuple(a) not in k.overloads and not _in_cache(k, tuple(a))]
+    running = sum(1 for proc, _ in _WORKERS if proc.poll() is None)
+    n = min(len(todo), max(_background_cores() - 1 - running, 0) if workers is None else workers)
+    if n <= 0:
+        return 0
+    _prune_background_folders()
+    folder = tempfile.mkdtemp(prefix="background-", dir=CACHE_DIR)
+    for i, (k, a, r) in enumerate(todo[:n]):
+        job = os.path.join(folder, f"{i}.job")
+        marker = os.path.join(folder, f"{i}.done")
+        with open(job, "wb") as fh:
+            pickle.dump((CACHE_DIR, k.py_func.__module__, k.py_func.__qualname__, a, k._spec, marker), fh)
+        proc = subprocess.Popen([sys.executable, "-c", "import sys; from soilshock import kernel; "
+                                 "kernel._background_main(sys.argv[1])", job],
+                                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        _WORKERS.append((proc, folder))
+        b = _Background(k, a, r, proc, marker)
+        _BACKGROUND[(k, a)] = b
+        _BACKGROUND_SLOTS[b.slot.name] = b
+    return n
+
+
+def _prune_background_folders(age: float = 3600.0) -> None:
+    """Remove the job folders of background compiles an hour old (of a process killed before its exit)."""
+    import time
+    try:
+        for p in Path(CACHE_DIR).glob("background-*"):
+            if time.time() - p.stat().st_mtime > age:
+                shutil.rmtree(p, ignore_errors=True)
+    except OSError:
+        pass
+
+
+def _fill_background_slots() -> None:
+    """Wait for the background kernels the code compiled here reads, and fill their slots from the cache."""
+    while _UNFILLED:
+        name = _UNFILLED.pop()
+        b = _BACKGROUND_SLOTS.pop(name, None)
+        if b is None:
+            _SLOTS[name].fill()
+            continue
+        with _event.trigger_event("numba:compile", data=dict(dispatcher=b.target, args=b.argtypes,
+                                                             return_type=b.restype)):
+            b.wait()
+        del _BACKGROUND[(b.target, b.argtypes)]
+        restype = b.slot.fill()   # (loaded from the cache; compiled here if the background process failed)
+        if restype != b.restype:
+            raise RuntimeError(f"kernel {b.target.py_func.__qualname__} returns {restype}, not the declared "
+                               f"{b.restype} its callers were compiled for (kernel.compile_in_background)")
+
+
+def _background_main(job: str) -> None:
+    """The background process: compile one kernel for one signature into the cache, then mark it done."""
+    with open(job, "rb") as fh:
+        cache, module, qualname, argtypes, spec, marker = pickle.load(fh)
+    if cache != CACHE_DIR:   # (another kernel cache than the one the code is handed over in: nothing to do)
+        return
+    target = _specialise(getattr(importlib.import_module(module), qualname), spec)
+    target.compile(argtypes)   # (numba has saved it in the cache when this returns)
+    with open(marker, "w"):
+        pass
+
+
+def _end_background() -> None:
+    for proc, folder in _WORKERS:
+        if proc.poll() is None:
+            proc.terminate()   # (numba writes its cache files whole, then renames them)
+            try:
+                proc.wait(5)
+            except Exception:
+                pass
+        shutil.rmtree(folder, ignore_errors=True)
+    _WORKERS.clear()
+
+
+import atexit as _atexit   # noqa: E402
+
+_atexit.register(_end_background)

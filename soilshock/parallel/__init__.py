@@ -49,6 +49,8 @@ class Session:
         self.tiles = tiles
         self.local_ranks = comm.Split_type(MPI.COMM_TYPE_SHARED).Get_size()
         self.leader = None
+        from .. import kernel
+        kernel.BACKGROUND = False   # (the ranks take the cores: no compile of a first run in the background)
 
     @property
     def worker(self) -> bool:

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 
-from ..kernel import unmanaged, unmanaged_inline
+from numba.core import types as _types
+
+from ..kernel import compile_in_background, unmanaged, unmanaged_inline
 
 from . import state as Q
 from .linearized import linearized
 from .nonlinear import nonlinear
+from .sample import sample_decay
 
 LINEARIZED = 0
 NONLINEAR = 1
@@ -34,3 +37,26 @@ def decay(kind, ql, qr, matl, matr, out):
             linearized(ql, qr, matl, matr, out)
         else:
             out[Q.OUT_FLAG] = Q.FLAG_FAILED
+
+
+_VECTOR = _types.float64[::1]
+#: the argument types of a decay kernel (ql, qr, matl, matr, out), as every step calls it
+DECAY_ARGS = (_VECTOR,) * 5
+#: those of sample_decay (ql, qr, matl, matr, out, xi, res)
+SAMPLE_ARGS = (_VECTOR,) * 5 + (_types.float64, _VECTOR)
+
+
+def compile_decays_in_background(kinds) -> int:
+    """Start compiling, in background processes, the decay kernels a step of decay ``kinds`` calls.
+
+    The decays are kernels apart that return nothing (their results are in ``out``): the steps that
+    call them compile meanwhile (kernel.compile_in_background).  The nonlinear decay is most of the
+    compile of a first 1D run (6 s of a 10 s compile on this machine, docs/verification.md 7.5), and
+    the largest first: on two cores it alone goes to the second one.  (Every predictor calls the
+    linearized decay; sample_decay samples the decay at moving faces.)  Returns the processes started.
+    """
+    targets = []
+    if NONLINEAR in kinds:
+        targets.append((nonlinear, DECAY_ARGS, _types.none))
+    targets += [(sample_decay, SAMPLE_ARGS, _types.none), (linearized, DECAY_ARGS, _types.none)]
+    return compile_in_background(targets)

@@ -284,6 +284,62 @@ def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
     assert second == ["4.25", "1", "False"]
 
 
+_BACKGROUND_KERNELS = """
+from soilshock.kernel import unmanaged_apart, unmanaged_entry
+
+@unmanaged_apart
+def far(x, out):
+    out[0] = 2.0 * x[0] + x[1]
+    return out[0] > 0.0
+
+@unmanaged_entry
+def near(x, out):
+    ok = far(x, out)
+    return out[0] + (1.0 if ok else -1.0)
+"""
+
+_BACKGROUND_MODULE = """
+import sys
+import numpy as np
+from numba import types
+from soilshock import kernel
+from bg_kernels import far, near
+
+V = types.float64[::1]
+declared = types.int64 if "wrong" in sys.argv else types.boolean
+if "unimportable" in sys.argv:   # a kernel the background process cannot import: it fails at once
+    far.py_func.__module__ = "no_such_module"
+started = kernel.compile_in_background([(far, (V, V), declared)], workers=1)
+try:
+    r = near(np.array([1.5, 0.25]), np.zeros(1))
+except RuntimeError as e:
+    print("refused", "declared" in str(e))
+    raise SystemExit
+code = kernel._WORKERS[0][0].wait() if kernel._WORKERS else "-"
+print(started, r, code, far.stats.cache_hits.get((V, V), 0), far.stats.cache_misses.get((V, V), 0))
+"""
+
+
+def test_a_kernel_apart_compiles_in_a_background_process_and_its_callers_meanwhile(tmp_path):
+    """``kernel.compile_in_background``: the caller is compiled from the callee's declared signature
+    while another process compiles the callee into the cache; the callee is then loaded from the cache
+    (a cache hit, no compile here) and the result is the one of the kernels compiled here.  A second
+    run finds everything cached and starts no process.  A wrong declared return type is refused, and a
+    background process that fails leaves the compile to this one."""
+    (tmp_path / "bg_kernels.py").write_text(_BACKGROUND_KERNELS)
+    run = _module_runner(tmp_path, "bg_mod", _BACKGROUND_MODULE)
+    assert run() == ["1", "4.25", "0", "1", "0"]
+    assert run() == ["0", "4.25", "-", "1", "0"]        # (far loaded from the cache, no process)
+    import shutil
+    shutil.rmtree(tmp_path / "cache")
+    assert _module_runner(tmp_path, "bg_mod2", _BACKGROUND_MODULE.replace(
+        '"wrong" in sys.argv', "True"))() == ["refused", "True"]
+    shutil.rmtree(tmp_path / "cache")
+    # the background process fails (exit code 1): this process compiles the callee itself (a cache miss)
+    assert _module_runner(tmp_path, "bg_mod3", _BACKGROUND_MODULE.replace(
+        '"unimportable" in sys.argv', "True"))() == ["1", "4.25", "1", "0", "1"]
+
+
 _SPECIALISED_MODULE = """
 from soilshock.kernel import specialised, unmanaged, unmanaged_apart, unmanaged_entry
 

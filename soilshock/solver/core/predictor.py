@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from ...kernel import inline_kernel, unmanaged
 from ...riemann import state as Q
-from ...riemann.dispatch import KERNEL_SOLVERS, LINEARIZED, NONLINEAR
+from ...riemann.dispatch import KERNEL_SOLVERS, LINEARIZED, NONLINEAR, compile_decays_in_background
 from ...riemann.nonlinear import linear_waves_suffice
 
 ADAPTIVE = 2  # nonlinear decay only where the jump is large
@@ -20,8 +20,8 @@ ADAPTIVE = 2  # nonlinear decay only where the jump is large
 #: name in case files -> kernel code
 PREDICTORS = {**KERNEL_SOLVERS, "adaptive": ADAPTIVE}
 
-__all__ = ["ADAPTIVE", "LINEARIZED", "NONLINEAR", "PREDICTORS", "acoustic_is_taken", "decay_solver",
-           "jump_is_small"]
+__all__ = ["ADAPTIVE", "LINEARIZED", "NONLINEAR", "PREDICTORS", "acoustic_is_taken", "compile_in_background",
+           "decay_solver", "jump_is_small"]
 
 
 @unmanaged
@@ -62,3 +62,11 @@ def acoustic_is_taken(kind, tol, left, right, sl, sr, sig, flag):
 def decay_solver(kind):
     """The decay kernel (riemann.dispatch code) of predictor ``kind`` where the acoustic one is not taken."""
     return kind if kind != ADAPTIVE else NONLINEAR
+
+
+def compile_in_background(predictor: str) -> int:
+    """Start compiling the decay kernels of ``predictor`` (a name of PREDICTORS) in background processes,
+    if they are neither compiled nor cached (a first run; riemann.dispatch.compile_decays_in_background).
+    The simulations call it as they are built, a run before its case is (its set-up compiles too)."""
+    kind = PREDICTORS[predictor]
+    return compile_decays_in_background((LINEARIZED,) if kind == LINEARIZED else (NONLINEAR,))

@@ -30,7 +30,7 @@ from ...riemann import state as Q
 from ..core.boundaries import BOUNDARIES, Boundary, check_boundary
 from ..core.cellstate import AUX_P, NAUX
 from ..core.fields import DeclaredFields
-from ..core.predictor import PREDICTORS
+from ..core.predictor import PREDICTORS, compile_in_background
 from ..core.status import FACE_CODES, status_message
 from ..core.steploop import StepLoop
 from ..core.exactsum import NLIMB, exact_sums, partial_sums, rounded
@@ -149,6 +149,7 @@ class Simulation2D(DeclaredFields, StepLoop):
             raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES_2D)}, got {self.geometry!r}")
         if self.predictor not in PREDICTORS:
             raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
+        compile_in_background(self.predictor)   # (a first run: the decays on another core)
         if not (0 < self.cfl <= 1):
             raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
         for side, b in self.boundaries.items():
