@@ -226,10 +226,36 @@ def _say_what_stays(out: Path) -> None:
         print(f"  output written so far stays readable: {', '.join(files)} in {folder}", file=sys.stderr)
 
 
+def _compile_decays_early(case_path: str | None, overrides: list[str]) -> None:
+    """Start the background compile of the case's decays before the case is validated (its checks
+    compile the EOS kernels: a first run's second core starts a second sooner).  The predictor is
+    read from the case file and the overrides as they stand; anything unclear starts nothing (the
+    validation that follows says what is wrong, and the run starts the compile it needs)."""
+    from .parallel import launched
+
+    if launched():   # (an MPI run: its ranks take the cores)
+        return
+    try:
+        from .io.case import SolverOptions, apply_overrides, read_case_dict
+        from .problems.table1 import default_case_path
+        from .solver.core.predictor import PREDICTORS, compile_in_background
+
+        raw, _ = read_case_dict(default_case_path() if case_path is None else Path(case_path))
+        raw, _ = apply_overrides(raw, overrides or [])
+        solver = raw.get("solver") or {}
+        predictor = solver.get("predictor", SolverOptions.model_fields["predictor"].default)
+        scheme = solver.get("scheme", SolverOptions.model_fields["scheme"].default)
+        if scheme == "godunov" and predictor in PREDICTORS:
+            compile_in_background(predictor)
+    except Exception:   # (a case that does not read: its validation reports it)
+        pass
+
+
 def cmd_run(args) -> int:
     from .runner import run_case
 
     _threads(args)
+    _compile_decays_early(args.case, args.set)
     case = _load_run_case(args.case, args.set)
     stop = _positive_int("--stop-after", args.stop_after)
     _announce_cost(case)
