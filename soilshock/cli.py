@@ -245,7 +245,11 @@ def _compile_decays_early(case_path: str | None, overrides: list[str]) -> None:
         solver = raw.get("solver") or {}
         predictor = solver.get("predictor", SolverOptions.model_fields["predictor"].default)
         scheme = solver.get("scheme", SolverOptions.model_fields["scheme"].default)
-        if scheme == "godunov" and predictor in PREDICTORS:
+        from .problems.registry import find
+
+        ptype = find((raw.get("problem") or {}).get("type"))
+        # (a 2D simulation starts its own, with its face lines, once its containers exist)
+        if scheme == "godunov" and predictor in PREDICTORS and ptype is not None and ptype.dimension == 1:
             compile_in_background(predictor)
     except Exception:   # (a case that does not read: its validation reports it)
         pass

@@ -758,44 +758,51 @@ def _in_cache(target, argtypes) -> bool:
         return False
 
 
-def compile_in_background(targets, workers: int | None = None) -> int:
+def compile_in_background(groups, workers: int | None = None) -> int:
     """Compile kernels apart in background processes while this one goes on (a first run's compile).
 
-    ``targets``: (kernel apart, argument types, return type) in the order of their size, largest
-    first.  With C cores free for this process, the first ``min(len(targets), C - 1)`` (or
-    ``workers``) not yet compiled or cached go to one background process each; a kernel of this
-    process that calls one is typed from the declared signature and compiled meanwhile, and its
-    slot is filled when the outermost compile ends (the wait counts as compile time: it is inside
-    a ``numba:compile`` event).  Nothing happens without a kernel cache (the background process
+    ``groups``: lists of (kernel apart, argument types, return type), each list for one background
+    process, which compiles them in its order (a kernel that calls another of its list finds it
+    compiled); the largest group first.  With C cores free for this process, the first
+    ``min(len(groups), C - 1)`` (or ``workers``) groups, without their kernels already compiled,
+    cached or in the background, go to one process each.  A kernel of this process that calls one
+    of theirs is typed from the declared signature and compiled meanwhile, and its slot is filled
+    when the outermost compile ends (the wait counts as compile time: it is inside a
+    ``numba:compile`` event).  Nothing happens without a kernel cache (the background process
     hands the code over through it), on one core, in an MPI run (:data:`BACKGROUND`) or with
-    ``SOILSHOCK_BACKGROUND_COMPILE=0``.
-    Returns the number of processes started.
+    ``SOILSHOCK_BACKGROUND_COMPILE=0``.  Returns the number of processes started.
     """
     import subprocess
     import sys
     if (not BACKGROUND or CACHE_DIR is None or os.environ.get("SOILSHOCK_BACKGROUND_COMPILE", "1") == "0"
             or _numba_config.DISABLE_JIT):
         return 0
-    todo = [(k, tuple(a), r) for k, a, r in targets
-            if (k, tuple(a)) not in _BACKGROUND and tuple(a) not in k.overloads and not _in_cache(k, tuple(a))]
+    todo = []
+    for group in groups:
+        group = [(k, tuple(a), r) for k, a, r in group
+                 if (k, tuple(a)) not in _BACKGROUND and tuple(a) not in k.overloads and not _in_cache(k, tuple(a))]
+        if group:
+            todo.append(group)
     running = sum(1 for proc, _ in _WORKERS if proc.poll() is None)
     n = min(len(todo), max(_background_cores() - 1 - running, 0) if workers is None else workers)
     if n <= 0:
         return 0
     _prune_background_folders()
     folder = tempfile.mkdtemp(prefix="background-", dir=CACHE_DIR)
-    for i, (k, a, r) in enumerate(todo[:n]):
-        job = os.path.join(folder, f"{i}.job")
-        marker = os.path.join(folder, f"{i}.done")
+    for g, group in enumerate(todo[:n]):
+        job = os.path.join(folder, f"{g}.job")
+        markers = [os.path.join(folder, f"{g}-{i}.done") for i in range(len(group))]
         with open(job, "wb") as fh:
-            pickle.dump((CACHE_DIR, k.py_func.__module__, k.py_func.__qualname__, a, k._spec, marker), fh)
+            pickle.dump((CACHE_DIR, [(k.py_func.__module__, k.py_func.__qualname__, a, k._spec, m)
+                                     for (k, a, r), m in zip(group, markers)]), fh)
         proc = subprocess.Popen([sys.executable, "-c", "import sys; from soilshock import kernel; "
                                  "kernel._background_main(sys.argv[1])", job],
                                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         _WORKERS.append((proc, folder))
-        b = _Background(k, a, r, proc, marker)
-        _BACKGROUND[(k, a)] = b
-        _BACKGROUND_SLOTS[b.slot.name] = b
+        for (k, a, r), m in zip(group, markers):
+            b = _Background(k, a, r, proc, m)
+            _BACKGROUND[(k, a)] = b
+            _BACKGROUND_SLOTS[b.slot.name] = b
     return n
 
 
@@ -829,15 +836,16 @@ def _fill_background_slots() -> None:
 
 
 def _background_main(job: str) -> None:
-    """The background process: compile one kernel for one signature into the cache, then mark it done."""
+    """The background process: compile its kernels, each for its signature, into the cache; mark each done."""
     with open(job, "rb") as fh:
-        cache, module, qualname, argtypes, spec, marker = pickle.load(fh)
+        cache, items = pickle.load(fh)
     if cache != CACHE_DIR:   # (another kernel cache than the one the code is handed over in: nothing to do)
         return
-    target = _specialise(getattr(importlib.import_module(module), qualname), spec)
-    target.compile(argtypes)   # (numba has saved it in the cache when this returns)
-    with open(marker, "w"):
-        pass
+    for module, qualname, argtypes, spec, marker in items:
+        target = _specialise(getattr(importlib.import_module(module), qualname), spec)
+        target.compile(argtypes)   # (numba has saved it in the cache when this returns)
+        with open(marker, "w"):
+            pass
 
 
 def _end_background() -> None:

@@ -46,17 +46,18 @@ DECAY_ARGS = (_VECTOR,) * 5
 SAMPLE_ARGS = (_VECTOR,) * 5 + (_types.float64, _VECTOR)
 
 
-def compile_decays_in_background(kinds) -> int:
-    """Start compiling, in background processes, the decay kernels a step of decay ``kinds`` calls.
+def decay_targets(kinds) -> list:
+    """The decay kernels apart a step of decay ``kinds`` calls, largest first, as (kernel, argument types,
+    return type) for kernel.compile_in_background (they return nothing: the results are in ``out``).
+    Every predictor calls the linearized decay; sample_decay samples the decay at moving faces."""
+    targets = [(nonlinear, DECAY_ARGS, _types.none)] if NONLINEAR in kinds else []
+    return targets + [(sample_decay, SAMPLE_ARGS, _types.none), (linearized, DECAY_ARGS, _types.none)]
 
-    The decays are kernels apart that return nothing (their results are in ``out``): the steps that
-    call them compile meanwhile (kernel.compile_in_background).  The nonlinear decay is most of the
-    compile of a first 1D run (6 s of a 10 s compile on this machine, docs/verification.md 7.5), and
-    the largest first: on two cores it alone goes to the second one.  (Every predictor calls the
-    linearized decay; sample_decay samples the decay at moving faces.)  Returns the processes started.
-    """
-    targets = []
-    if NONLINEAR in kinds:
-        targets.append((nonlinear, DECAY_ARGS, _types.none))
-    targets += [(sample_decay, SAMPLE_ARGS, _types.none), (linearized, DECAY_ARGS, _types.none)]
-    return compile_in_background(targets)
+
+def compile_decays_in_background(kinds) -> int:
+    """Start compiling the decay kernels of decay ``kinds`` in background processes, one each, the
+    largest first (kernel.compile_in_background): the steps that call them compile meanwhile.  The
+    nonlinear decay is most of the compile of a first 1D run (about 6 of 10 s on this machine,
+    docs/verification.md 7.5): on two cores it alone goes to the second one.  Returns the
+    processes started."""
+    return compile_in_background([[t] for t in decay_targets(kinds)])

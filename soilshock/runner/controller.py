@@ -570,8 +570,8 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
     out = Path(out_dir)
     t0 = time.perf_counter()
     watch = Progress.watch_compilation(progress)
-    if simulation is None and case.solver.scheme == "godunov":   # (before the set-up, which compiles too)
-        compile_in_background(case.solver.predictor)
+    if simulation is None and case.solver.scheme == "godunov" and problem_type(case).dimension == 1:
+        compile_in_background(case.solver.predictor)   # (before the set-up, which compiles too; 2D: its own)
     with watch:
         sim = problem_type(case).build(case) if simulation is None else simulation
         if wrap_simulation is not None:

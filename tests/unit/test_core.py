@@ -309,7 +309,7 @@ V = types.float64[::1]
 declared = types.int64 if "wrong" in sys.argv else types.boolean
 if "unimportable" in sys.argv:   # a kernel the background process cannot import: it fails at once
     far.py_func.__module__ = "no_such_module"
-started = kernel.compile_in_background([(far, (V, V), declared)], workers=1)
+started = kernel.compile_in_background([[(far, (V, V), declared)]], workers=1)
 try:
     r = near(np.array([1.5, 0.25]), np.zeros(1))
 except RuntimeError as e:

@@ -21,7 +21,7 @@ ADAPTIVE = 2  # nonlinear decay only where the jump is large
 PREDICTORS = {**KERNEL_SOLVERS, "adaptive": ADAPTIVE}
 
 __all__ = ["ADAPTIVE", "LINEARIZED", "NONLINEAR", "PREDICTORS", "acoustic_is_taken", "compile_in_background",
-           "decay_solver", "jump_is_small"]
+           "decay_kinds", "decay_solver", "jump_is_small"]
 
 
 @unmanaged
@@ -64,9 +64,16 @@ def decay_solver(kind):
     return kind if kind != ADAPTIVE else NONLINEAR
 
 
-def compile_in_background(predictor: str) -> int:
-    """Start compiling the decay kernels of ``predictor`` (a name of PREDICTORS) in background processes,
-    if they are neither compiled nor cached (a first run; riemann.dispatch.compile_decays_in_background).
-    The simulations call it as they are built, a run before its case is (its set-up compiles too)."""
+def decay_kinds(predictor: str) -> tuple:
+    """The decay solvers (riemann.dispatch codes) a step of ``predictor`` (a name of PREDICTORS) calls
+    where the acoustic decay is not taken."""
     kind = PREDICTORS[predictor]
-    return compile_decays_in_background((LINEARIZED,) if kind == LINEARIZED else (NONLINEAR,))
+    return (LINEARIZED,) if kind == LINEARIZED else (NONLINEAR,)
+
+
+def compile_in_background(predictor: str) -> int:
+    """Start compiling the decay kernels of ``predictor`` in background processes, if they are neither
+    compiled nor cached (a first run; riemann.dispatch.compile_decays_in_background).  The 1D
+    simulations call it as they are built, a 1D run before its case is (its set-up compiles too);
+    a 2D simulation compiles its face lines with them (godunov2d.faces)."""
+    return compile_decays_in_background(decay_kinds(predictor))

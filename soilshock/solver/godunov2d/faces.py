@@ -23,13 +23,13 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from ...kernel import inline_kernel, unmanaged_apart
+from ...kernel import compile_in_background, inline_kernel, unmanaged_apart
 from ...materials import layout as L
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import FACE_INTERFACE, FACE_NONE, FACE_SLIDE, polygon_volume
 from ...riemann import state as Q
 from ...riemann.boundary import boundary_decay
-from ...riemann.dispatch import decay
+from ...riemann.dispatch import decay, decay_targets
 from ...riemann.linearized import acoustic_contact, tension_limit
 from ...riemann.sample import FACE_RHO, FACE_SIGMA, FACE_U, acoustic_sample, sample_decay
 from ...riemann.shear import shear_decay, shear_impedance
@@ -434,3 +434,23 @@ def moves_through(kind):
 def moves_with_material(code):
     """Is a face of this code a material surface (an interface, a free, loaded or driven side)?"""
     return code == FACE_INTERFACE or moves_through(code)
+
+
+def compile_face_lines_in_background(prm, mats, nodes, cells, faces, states, work, decay_kinds,
+                                     slide_line=None) -> int:
+    """Start compiling the face lines, the decays they call (riemann.dispatch.decay_targets) and the
+    kernel ``slide_line`` if one is given (it inlines the face's flux as they do) in one background
+    process (kernel.compile_in_background), for the containers of one simulation: a first 2D run
+    compiles its other kernels meanwhile.  The signatures are those the step and the node motion
+    call them with (the containers as they are, a grid line's index, two flags, a scratch of decay
+    vectors; the slide line: the work arrays and a flag); a face line returns the first failing
+    face of the line or -1, the slide line whether it succeeded.  Returns the processes started."""
+    from numba import typeof
+    from numba.core import types
+
+    common = (typeof(prm), typeof(mats), typeof(nodes), typeof(cells), typeof(faces), typeof(states))
+    line = common + (types.int64, types.boolean, types.boolean, typeof(work.scratch))
+    group = decay_targets(decay_kinds) + [(i_face_line, line, types.int64), (j_face_line, line, types.int64)]
+    if slide_line is not None:
+        group.append((slide_line, common + (typeof(work), types.boolean), types.boolean))
+    return compile_in_background([group])

@@ -30,7 +30,7 @@ from ...riemann import state as Q
 from ..core.boundaries import BOUNDARIES, Boundary, check_boundary
 from ..core.cellstate import AUX_P, NAUX
 from ..core.fields import DeclaredFields
-from ..core.predictor import PREDICTORS, compile_in_background
+from ..core.predictor import PREDICTORS, decay_kinds
 from ..core.status import FACE_CODES, status_message
 from ..core.steploop import StepLoop
 from ..core.exactsum import NLIMB, exact_sums, partial_sums, rounded
@@ -38,6 +38,8 @@ from ..core.threads import threads_for, use_threads
 from . import data as D
 from .kernels import (conservative_from_primitive, godunov2d_step, reconstruct, refresh_aux, smallest_column_dt,
                       stable_dt)
+from .faces import compile_face_lines_in_background
+from .slideline import slide_line
 from .motion import surface_node_velocities
 
 #: first-order face velocities (StepParams.divergence_free), as Simulation1D's
@@ -149,7 +151,6 @@ class Simulation2D(DeclaredFields, StepLoop):
             raise ValueError(f"geometry must be one of {', '.join(GEOMETRIES_2D)}, got {self.geometry!r}")
         if self.predictor not in PREDICTORS:
             raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
-        compile_in_background(self.predictor)   # (a first run: the decays on another core)
         if not (0 < self.cfl <= 1):
             raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
         for side, b in self.boundaries.items():
@@ -283,6 +284,10 @@ class Simulation2D(DeclaredFields, StepLoop):
         self.mid, self.W, self.cons, self.aux = (interior(a) for a in self.cell_data)
         self.CI, self.SI, self.VI, self.FI, self.CJ, self.SJ, self.VJ, self.FJ = (interior(a) for a in self.faces)
         self.kind = PREDICTORS[self.predictor]
+        # a first run: the face lines and the decays on another core (before the first compile here)
+        compile_face_lines_in_background(self._params(0.0), self.mats, self.nodes_data, self.cell_data, self.faces,
+                                         self.states, self.work, decay_kinds(self.predictor),
+                                         slide_line if self.slide_j >= 0 else None)
         self.t = 0.0
         self.step = 0
         self.dt_first: float | None = None
