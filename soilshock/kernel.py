@@ -353,6 +353,36 @@ class _LinkedOnlyCompiler(_Compiler):
         return super().compile_extra(func)
 
 
+class _LockedCacheFile(_IndexDataCacheFile):
+    """numba's index and data files of a kernel's cache, read and written under a lock of their folder.
+
+    numba's ``save`` reads the index, picks the first free data file number, writes the index and
+    then the data: two processes saving two signatures of one kernel at once (a background compile
+    and this process, MPI ranks) could both pick number 1, and the index of one would name the
+    other's code.  Under an exclusive lock (``flock`` of ``.soilshock-lock`` in the folder) the
+    read-modify-write is whole, and a load (shared lock) never sees an index whose data file is
+    not written yet."""
+
+    def _locked(self, how, op, *args):
+        try:
+            import fcntl
+        except ImportError:   # (no flock: as numba does it)
+            return op(*args)
+        try:
+            fh = open(os.path.join(self._cache_path, ".soilshock-lock"), "a")
+        except OSError:
+            return op(*args)
+        with fh:
+            fcntl.flock(fh, how(fcntl))
+            return op(*args)
+
+    def save(self, key, data):
+        return self._locked(lambda f: f.LOCK_EX, super().save, key, data)
+
+    def load(self, key):
+        return self._locked(lambda f: f.LOCK_SH, super().load, key)
+
+
 def _jit(fn, by_address=False, internal=False, twin_of=None, linked_only=False, spec=(), **options):
     """``njit(cache=True, **options)(fn)`` with its cache in :data:`CACHE_DIR` (numba's global
     setting is changed only while the function is decorated), as a :class:`Kernel`
@@ -377,11 +407,9 @@ def _jit(fn, by_address=False, internal=False, twin_of=None, linked_only=False, 
         # tells versions apart by their signature and bytecode, which theirs share)
         suffix = (f"-{hashlib.sha1(repr(spec).encode()).hexdigest()[:12]}" if spec else "") + \
             ("-python" if twin_of is not None else "")
-        if suffix:
-            c = d._cache
-            c._cache_file = _IndexDataCacheFile(cache_path=c._cache_path,
-                                                filename_base=c._impl.filename_base + suffix,
-                                                source_stamp=c._impl.locator.get_source_stamp())
+        c = d._cache
+        c._cache_file = _LockedCacheFile(cache_path=c._cache_path, filename_base=c._impl.filename_base + suffix,
+                                         source_stamp=c._impl.locator.get_source_stamp())
         return d
     finally:
         _numba_config.CACHE_DIR = saved
