@@ -422,7 +422,13 @@ def _local_pool(workers: int):
     from concurrent.futures import ProcessPoolExecutor
 
     # spawn: a fresh interpreter per worker (no forked numba/threads state); kernels load from the cache
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_pool_worker_start)
+
+
+def _pool_worker_start() -> None:
+    """A local pool's worker compiles nothing in the background (the workers take the cores already)."""
+    os.environ["SOILSHOCK_BACKGROUND_COMPILE"] = "0"
 
 
 def _execute(tasks: list[dict], *, workers: int, scheduler, on_done: Callable[[int, dict], None]) -> None:
