@@ -46,7 +46,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..solver import Simulation2D
 
 #: the columns of forces.csv
-FORCE_COLUMNS = ("t [s]", "contact force [N]", "section force [N]", "penetration [m]")
+FORCE_COLUMNS = ("t [s]", "contact force [N]", "section force [N]", "penetration [m]", "rod velocity [m/s]")
 
 
 @dataclass
@@ -77,6 +77,7 @@ class RodImpact:
     edge_cell: float | None = None  # [m] radial cell size at r = rod_radius, growing by edge_growth per cell to
                                     # ``cell`` on both sides (None: uniform); resolves the relief at the rod's corner
     edge_growth: float = 1.15
+    stop_at_rest: bool = False   # end the run when the rod's mean velocity (in the soil's frame) has fallen to zero
 
     @property
     def section_distance(self) -> float:
@@ -93,6 +94,9 @@ class ForceHistory:
     contact: list[float] = field(default_factory=list)   # force on the rod's end face [N], compression > 0
     section: list[float] = field(default_factory=list)   # force across the rod five diameters from its end [N]
     penetration: list[float] = field(default_factory=list)  # displacement of the contact on the axis [m]
+    velocity: list[float] = field(default_factory=list)  # the rod's mean velocity along x (its momentum over its
+                                                          # mass) in the soil's frame [m/s]
+    rod_stress_ratio: float = 0.0   # the largest von Mises stress in the rod over its yield stress, so far
     stopped: str | None = None   # why the run ended before t_end (the SimulationError's message), if it did
     simulation: "Simulation2D | None" = field(default=None, repr=False)   # the run, as it ended
 
@@ -120,9 +124,12 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
         X, Y = np.meshgrid(np.linspace(x0, g.x1, g.nx + 1), g.y, indexing="ij")
         nodes = (X, Y)
     u_rod, u_soil = (0.0, -case.velocity) if case.inverse else (case.velocity, 0.0)
-    regions = [Region2D(x0 - 1, 0.0, -1.0, r_rod, SideState(steel.reference_density, u=u_rod), material=steel),
-               Region2D(x0 - 1, 0.0, r_rod, 1.0, None, void=True),
-               Region2D(0.0, 1.0, -1.0, 1.0, SideState(sand.reference_density, u=u_soil), material=sand)]
+    # (the regions reach beyond the grid on every side but the rod's radius and the soil's surface x = 0)
+    beyond = 1.0 + g.x1 - x0 + g.y1
+    regions = [Region2D(x0 - beyond, 0.0, -beyond, r_rod, SideState(steel.reference_density, u=u_rod), material=steel),
+               Region2D(x0 - beyond, 0.0, r_rod, g.y1 + beyond, None, void=True),
+               Region2D(0.0, g.x1 + beyond, -beyond, g.y1 + beyond, SideState(sand.reference_density, u=u_soil),
+                        material=sand)]
     return Simulation2D("axisymmetric", sand, (x0, g.x1, g.nx), (0.0, g.y1, ny), regions,
                         boundaries={"left": Boundary(case.rear), "right": Boundary("transmitting"),
                                     "top": Boundary("transmitting")},
@@ -224,13 +231,34 @@ def force_recorder(case: RodImpact, hist: ForceHistory, every: int = 1):
     # of the direct impact's reading (fixed in the soil's frame), its penetration relative to the soil
     v_frame = case.velocity if case.inverse else 0.0
 
+    yield_rod = case.materials()[0].yield_stress(0.0)
+
     def record(s):
         if s.step == 1 or s.step % every == 0:
             hist.t.append(s.t)
             hist.contact.append(contact_force(s))
             hist.section.append(section_force(s, x_section - v_frame * s.t, rod))
             hist.penetration.append(float(s.X[i_contact, 0]) + v_frame * s.t)
+            velocity, ratio = rod_motion(s, rod, yield_rod)
+            hist.velocity.append(velocity + v_frame)
+            hist.rod_stress_ratio = max(hist.rod_stress_ratio, ratio)
     return record
+
+
+def rod_motion(sim: "Simulation2D", rod: str, yield_stress: float) -> tuple[float, float]:
+    """The rod's mean velocity along x (its momentum over its mass) [m/s], and its largest von Mises stress
+    over ``yield_stress`` (sqrt(3 J2), J2 = (s_xx² + s_yy² + s_tt²)/2 + s_xy²; below 1 the rod is elastic
+    everywhere: no plastic strain)."""
+    from ..solver import godunov2d as G2
+
+    rod_id = next(k for k, m in enumerate(sim.materials) if m.name == rod)
+    cells = sim.mid == rod_id
+    c = sim.cons[cells]
+    velocity = float(np.sum(c[:, 1]) / np.sum(c[:, 0]))
+    W = sim.W[cells]
+    j2 = 0.5 * (W[:, G2.SXX] ** 2 + W[:, G2.SYY] ** 2 + W[:, G2.STT] ** 2) + W[:, G2.SXY] ** 2
+    ratio = float(np.sqrt(3.0 * np.max(j2)) / yield_stress) if yield_stress > 0 and len(W) else 0.0
+    return velocity, ratio
 
 
 def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistory:
@@ -261,6 +289,7 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      section=prob.section, slide=prob.slide_line, rear=prob.rear, threads=case.solver.threads,
                      order=case.solver.order, slide_friction=prob.slide_friction, inverse=prob.inverse,
                      tension_cutoff=case.solver.tension_cutoff, edge_cell=prob.edge_cell, edge_growth=prob.edge_growth,
+                     stop_at_rest=prob.stop_at_rest,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 
@@ -314,6 +343,9 @@ class RodImpactProblem(Section):
     section: Length | None = Field(None, gt=0, description="distance from the rod's end of the section whose "
                                    "force is recorded (default five diameters, the paper's)")
     time: Time = Field(25e-6, gt=0, description="end time of the run")
+    stop_at_rest: bool = Field(False, strict=True, description="end the run (completed) once the rod's mean "
+                               "velocity in the soil's frame has fallen to zero: the rod has come to rest (time is "
+                               "then the longest the run may take)")
 
     @model_validator(mode="after")
     def _check(self):
@@ -452,7 +484,16 @@ class RodForces:
     @property
     def rows(self) -> dict[str, list]:
         h = self.hist
-        return {"t": h.t, "contact": h.contact, "section": h.section, "penetration": h.penetration}
+        return {"t": h.t, "contact": h.contact, "section": h.section, "penetration": h.penetration,
+                "velocity": h.velocity}
+
+    def run_over(self) -> str | None:
+        """With ``stop_at_rest``: why the run ends at this step (the rod's mean velocity has fallen to zero)."""
+        h = self.hist
+        if self.problem.stop_at_rest and len(h.velocity) > 1 and h.velocity[-1] <= 0.0:
+            return (f"the rod came to rest (its mean velocity fell to zero) at a penetration of "
+                    f"{h.penetration[-1] * 1e3:.4g} mm")
+        return None
 
     def header(self) -> dict:
         pb = self.problem
@@ -474,7 +515,9 @@ class RodForces:
         k = max(range(len(h.contact)), key=lambda i: h.contact[i])
         return [f"contact force: first {h.contact[0] / 1e3:.4g} kN, largest {h.contact[k] / 1e3:.4g} kN at "
                 f"{format_time(h.t[k])}, last {h.contact[-1] / 1e3:.4g} kN; penetration "
-                f"{h.penetration[-1] * 1e3:.3g} mm"]
+                f"{h.penetration[-1] * 1e3:.3g} mm; the rod's velocity {h.velocity[-1]:.4g} m/s; its largest von "
+                f"Mises stress {h.rod_stress_ratio:.3g} of its yield stress"
+                + (" (no plastic strain)" if h.rod_stress_ratio < 1.0 else " (it yields)")]
 
     def plot(self, path: Path, title: str) -> Path:
         return plot_forces(path, self.hist, title, self.problem.section_distance * 1e3)
@@ -483,7 +526,9 @@ class RodForces:
 def read_forces(path: str | Path) -> dict[str, list[float]]:
     """The columns of a rod impact's forces.csv by short name (t, contact, section, penetration)."""
     cols = read_history(path)
-    return dict(zip(("t", "contact", "section", "penetration"), (cols[c] for c in FORCE_COLUMNS)))
+    # (a file written before the rod velocity was recorded has no such column)
+    return {k: cols[c] for k, c in zip(("t", "contact", "section", "penetration", "velocity"), FORCE_COLUMNS)
+            if c in cols}
 
 
 def plot_forces(path: Path, hist: ForceHistory, title: str, section_mm: float) -> Path:

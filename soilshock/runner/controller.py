@@ -58,7 +58,7 @@ from ..problems.registry import problem_type
 from ..solver.core.predictor import compile_in_background
 from ..solver import SimulationError
 from .folder import FolderInUse, RunFolder
-from .trackers import TIME_RTOL, Checkpoints, Progress, RunEnd, Tracker, format_time
+from .trackers import TIME_RTOL, Checkpoints, EndOfRun, Progress, RunEnd, Tracker, format_time
 
 __all__ = ["Run", "RunResult", "run_case", "restart", "snapshot_plan", "format_time", "explain_failure",
            "Interrupted", "FolderInUse", "DiskFullError"]
@@ -428,12 +428,15 @@ class Run:
         stops = sorted({t for tr in self.trackers for t in tr.stop_times(self)})
         self._signal = None
         self._stopping = False
+        self._ended = None
         old_handlers = self._handle_signals()
         self._w0 = time.perf_counter()
         self.progress.stepping_begins(sim)
         try:
             if sim.step < self.limit:
                 sim.run(self.t_end, stop_times=stops, on_step=on_step, max_steps=self.limit)
+        except EndOfRun as exc:   # (the problem's own end, at the end of a step: completed)
+            self._ended = f"ended at step {sim.step}, t = {format_time(sim.t)}: {exc}"
         except SimulationError as exc:
             self._stopping = True
             self._wall = time.perf_counter() - self._w0
@@ -475,8 +478,11 @@ class Run:
         return sim.step - step0
 
     def end(self) -> RunEnd:
-        """How the stepping ended: completed, or stopped (by ``solver.max_steps`` or on request)."""
+        """How the stepping ended: completed (at the end, or at the problem's own end: trackers.EndOfRun), or
+        stopped (by ``solver.max_steps`` or on request)."""
         sim = self.sim
+        if getattr(self, "_ended", None):
+            return RunEnd("completed", "", self._ended)
         if sim.t >= self.t_end * (1 - TIME_RTOL):
             return RunEnd("completed")
         max_steps = self.case.solver.max_steps

@@ -94,6 +94,11 @@ class RunEnd:
         return self.status == "completed"
 
 
+class EndOfRun(Exception):
+    """Raised by a tracker's ``step`` to end the run there, completed: the problem's own end (a rod come to
+    rest). Its text is the run's note of why it ended (the summary, results.h5)."""
+
+
 @dataclass
 class Cadence:
     """Every ``steps`` steps and/or every ``seconds`` of wall time (0: not by that measure)."""
@@ -751,8 +756,10 @@ class History(Tracker):
 
     def resume(self, run, state) -> None:
         self.run = run
+        n = len(next(iter(state.values()), []))
         for key, column in self.recorder.rows.items():
-            column[:] = [float(v) for v in state[key]]
+            # (a column the run's checkpoint was written without, by an older version: not a number)
+            column[:] = [float(v) for v in state[key]] if key in state else [math.nan] * n
         self._append_open()
 
     def step(self, sim) -> None:
@@ -766,6 +773,11 @@ class History(Tracker):
             self.written = n
             # every row goes to the file at once (a kill keeps it); the free space checked now and then
             self.flush(check_space=self.flush_cadence.take(sim.step))
+        # the problem's own end of the run (optional ``run_over()`` of the recorder: why, or None)
+        over = getattr(rec, "run_over", None)
+        reason = over() if over is not None else None
+        if reason:
+            raise EndOfRun(reason)
 
     def flush(self, check_space: bool = True) -> None:
         from ..io.space import ensure_space, guard

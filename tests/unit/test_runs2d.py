@@ -133,3 +133,38 @@ def test_the_cli_says_what_a_failed_2d_run_left(tmp_path, capsys):
                  "--set", "problem.slide_line=false"])
     err = capsys.readouterr().err
     assert code == 1 and "simulation failed" in err and "forces.csv" in err and "stays readable" in err
+
+
+def test_a_rod_stopped_by_the_soil_ends_the_run_at_rest_and_its_velocity_balances_the_contact_force(tmp_path):
+    """``stop_at_rest``: a short rod at 10 m/s comes to rest in the sand; the run ends there, completed,
+    saying why, before its end time.  The rod's recorded mean velocity is its momentum balance with the
+    recorded contact force (its side slips freely, its rear is free): v(t) = v0 - (1/m) int F dt, m the
+    rod's mass, to 1e-4 of v0 (the force is read at the end of each step)."""
+    import math
+
+    case = load_case(FIG4, ["problem.rod_length='20 mm'", "problem.section='10 mm'", "problem.velocity='10 m/s'",
+                            "problem.cell='2 mm'", "problem.soil_depth='40 mm'", "problem.time='2 ms'",
+                            "output.times=[]", "problem.stop_at_rest=true"])
+    res = run_case(case, tmp_path, progress=False, figure=False)
+    assert res.completed and res.t < 1e-3
+    assert any("the rod came to rest" in n for n in res.notes)
+    assert "no plastic strain" in res.summary()       # (steel's yield stress is 1200 MPa)
+    f = read_forces(tmp_path / "forces.csv")
+    t, F, v = (np.array(f[k]) for k in ("t", "contact", "velocity"))
+    assert v[-1] <= 0.0 < v[-2]
+    m = 7800.0 * math.pi * 0.010 ** 2 * 0.020
+    tt, FF = np.concatenate([[0.0], t]), np.concatenate([[F[0]], F])
+    impulse = np.cumsum(0.5 * (FF[1:] + FF[:-1]) * np.diff(tt))
+    assert np.max(np.abs(v - (10.0 - impulse / m))) < 1e-4 * 10.0
+
+
+def test_a_target_deeper_and_wider_than_a_metre_is_soil_to_its_last_cell():
+    """The regions of the set-up reach beyond the grid whatever its size (they stopped at 1 m: 'cell (400, 0)
+    ... lies in no region' for a 1.5 m deep target)."""
+    from soilshock.problems.rod_impact import rod_impact_simulation
+
+    sim = rod_impact_simulation(RodImpact(cell=5e-3, rod_length=0.02, section=0.01, sand_depth=1.2,
+                                          sand_radius=1.1))
+    sand = sim.materials.index(next(m for m in sim.materials if m.name == "sand"))
+    assert sim.mid.shape == (244, 221) and sim.slide_j == 2   # (the slide line's empty row of cells)
+    assert np.all(np.delete(sim.mid[4:, :], sim.slide_j, axis=1) == sand)
