@@ -89,3 +89,21 @@ def test_force_velocity_example_tabulates_and_draws_a_rod_sweep(tmp_path, capsys
     assert "| 2mm | A + B V^2 | A = " in out and "| 2mm | B V + C V^2 | B = " in out
     assert "| 300 | 2mm -> 2mm again | +0.00 | +0.00 |" in out  # a grid against itself: no spread
     assert (tmp_path / "fv.png").stat().st_size > 20_000
+
+
+def test_penetration_example_runs_to_rest_and_draws_its_histories(tmp_path, capsys):
+    """examples/rod_impact/penetration.toml (a short, slow rod here: the whole rod takes minutes) ends at
+    rest, and penetration.py tabulates and draws its forces.csv."""
+    from soilshock.runner import run_case
+
+    case = load_case(ROOT / "examples" / "rod_impact" / "penetration.toml",
+                     ["problem.rod_length='20 mm'", "problem.section='10 mm'", "problem.velocity='10 m/s'",
+                      "problem.cell='2 mm'", "problem.soil_depth='40 mm'", "problem.soil_radius='40 mm'",
+                      "output.times=[]"])
+    res = run_case(case, tmp_path / "run", progress=False, figure=False)
+    assert res.completed and res.t < 1e-3
+    pen = _module(ROOT / "examples" / "rod_impact" / "penetration.py")
+    assert pen.main([str(tmp_path / "run"), "--out", str(tmp_path / "pen.png")]) == 0
+    line = capsys.readouterr().out.splitlines()[1].split()
+    assert line[:2] == ["10", "m/s"] and line[8] == "True"          # at rest
+    assert (tmp_path / "pen.png").stat().st_size > 20_000

@@ -1,0 +1,87 @@
+"""The whole rod penetrating sand until it stops: the histories of one or more runs of penetration.toml.
+
+    soilshock run examples/rod_impact/penetration.toml --out pen100
+    soilshock run examples/rod_impact/penetration.toml --set 'problem.velocity="200 m/s"' \\
+        --set 'problem.soil_depth="2500 mm"' --out pen200
+    python examples/rod_impact/penetration.py pen100 pen200 [--out penetration.png]
+
+Reads each run folder's forces.csv and draws, against time, the contact force on the rod's end,
+the rod's mean velocity and the penetration, one line per run (its impact velocity and cell in
+the legend); prints per run the impact velocity, the cell, the final depth, the time the rod
+came to rest (or where the run ended), the largest contact force and its quasi-steady mean
+over the middle half of the penetration.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from soilshock.plot import save_figure
+from soilshock.problems.rod_impact import read_forces
+
+
+def header(path: Path) -> dict[str, str]:
+    """The '# key: value' lines of a history CSV (what the run was)."""
+    out = {}
+    for line in path.read_text().splitlines():
+        if not line.startswith("#"):
+            break
+        key, _, value = line[1:].partition(":")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def summary(folder: Path) -> dict:
+    """The numbers of one run: velocity [m/s], cell [m], depth [m], end time [s], peak and mean force [N]."""
+    f = read_forces(folder / "forces.csv")
+    head = header(folder / "forces.csv")
+    t, F, p = (np.asarray(f[k]) for k in ("t", "contact", "penetration"))
+    v = np.asarray(f["velocity"]) if "velocity" in f else np.full_like(t, np.nan)
+    middle = (p >= 0.25 * p[-1]) & (p <= 0.75 * p[-1])
+    return {"velocity": float(head["velocity [m/s]"]), "cell": float(head["cell [m]"]), "depth": float(p[-1]),
+            "t_end": float(t[-1]), "at_rest": bool(v[-1] <= 0.0), "peak": float(F.max()),
+            "mean": float(np.mean(F[middle])) if middle.any() else float("nan"), "t": t, "F": F, "v": v, "p": p}
+
+
+def draw(runs: list[dict], out: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
+    for r in runs:
+        label = f"{r['velocity']:g} m/s, {r['cell'] * 1e3:g} mm cells"
+        axes[0].plot(r["t"] * 1e3, r["F"] / 1e3, lw=0.8, label=label)
+        axes[1].plot(r["t"] * 1e3, r["v"], lw=0.8, label=label)
+        axes[2].plot(r["t"] * 1e3, r["p"] * 1e3, lw=0.8, label=label)
+    axes[0].set_ylabel("contact force [kN]")
+    axes[1].set_ylabel("rod velocity [m/s]")
+    axes[2].set_ylabel("penetration [mm]")
+    axes[2].set_xlabel("t [ms]")
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle("A 20 x 1000 mm steel rod penetrating sand until it stops")
+    return save_figure(fig, out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("runs", nargs="+", help="run folders of penetration.toml (each with its forces.csv)")
+    ap.add_argument("--out", default="penetration.png", help="the figure's file")
+    args = ap.parse_args(argv)
+    runs = [summary(Path(f)) for f in args.runs]
+    print(f"{'velocity':>9} {'cell':>6} {'depth':>9} {'ended at':>9} {'at rest':>8} {'peak F':>8} {'mean F':>8}")
+    for r in runs:
+        print(f"{r['velocity']:>5g} m/s {r['cell'] * 1e3:>3g} mm {r['depth'] * 1e3:>6.1f} mm "
+              f"{r['t_end'] * 1e3:>6.2f} ms {str(r['at_rest']):>8} {r['peak'] / 1e3:>5.1f} kN {r['mean'] / 1e3:>5.1f} kN")
+    print("wrote", draw(runs, Path(args.out)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
