@@ -231,7 +231,8 @@ def test_the_kernel_cache_follows_every_kernel_source(tmp_path):
     assert kernel.CACHE_DIR is None or kernel.CACHE_DIR.endswith(before)
 
 
-_APART_MODULE = """
+#: a kernel apart and its caller (the modules of the two tests below)
+_FAR_NEAR = """
 import numpy as np
 from soilshock.kernel import unmanaged_apart, unmanaged_entry
 
@@ -244,7 +245,9 @@ def far(x, out):
 def near(x, out):
     ok = far(x, out)
     return out[0] + (1.0 if ok else -1.0)
+"""
 
+_APART_MODULE = _FAR_NEAR + """
 if __name__ == "__main__":
     out = np.zeros(1)
     print(near(np.array([1.5, 0.25]), out), near.stats.cache_hits.get(near.signatures[0], 0))
@@ -284,19 +287,7 @@ def test_a_kernel_apart_is_called_by_address_and_cached(tmp_path):
     assert second == ["4.25", "1", "False"]
 
 
-_BACKGROUND_KERNELS = """
-from soilshock.kernel import unmanaged_apart, unmanaged_entry
-
-@unmanaged_apart
-def far(x, out):
-    out[0] = 2.0 * x[0] + x[1]
-    return out[0] > 0.0
-
-@unmanaged_entry
-def near(x, out):
-    ok = far(x, out)
-    return out[0] + (1.0 if ok else -1.0)
-"""
+_BACKGROUND_KERNELS = _FAR_NEAR
 
 _BACKGROUND_MODULE = """
 import sys
