@@ -29,6 +29,11 @@ FACE_INTERFACE = -2   # two materials: a Lagrangian contact (no mass crosses it)
 FACE_NONE = -3        # void on both sides
 FACE_SLIDE = -4       # a face of a slide line: its decays are taken by the slide line (non-matching nodes)
 
+#: the type of the face codes, the media's sides and the value indices (CI, SI, VI, CJ, SJ, VJ): small
+#: integers, one byte each (as int64 they were 42 of a 2D run's bytes per cell, speed2d); the kernels
+#: read them as ints (faces.i_face, j_face)
+FACE_CODE_DTYPE = np.int8
+
 # sides (bc_kind[side], bc_value[side])
 LEFT = 0     # i = 0
 RIGHT = 1    # i = nx
@@ -100,9 +105,9 @@ def _face_codes_along(mid: np.ndarray, bc_kind: np.ndarray, k_lo: int, k_hi: int
     """The codes of the faces between mid[f - 1] and mid[f] along the first axis (face_codes; whole
     arrays: a loop over the faces took 2.6 s of set-up at 10^6 cells)."""
     n, m = mid.shape
-    C = np.full((n + 1, m), FACE_NONE, dtype=np.int64)
-    S = np.zeros((n + 1, m), dtype=np.int64)
-    V = np.full((n + 1, m), -1, dtype=np.int64)
+    C = np.full((n + 1, m), FACE_NONE, dtype=FACE_CODE_DTYPE)
+    S = np.zeros((n + 1, m), dtype=FACE_CODE_DTYPE)
+    V = np.full((n + 1, m), -1, dtype=FACE_CODE_DTYPE)
     for f, cell, side, k in ((0, mid[0], -1, k_lo), (n, mid[n - 1], 1, k_hi)):   # the grid's ends
         medium = cell >= 0
         C[f, medium], S[f, medium], V[f, medium] = bc_kind[k], side, k

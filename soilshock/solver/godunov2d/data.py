@@ -90,7 +90,7 @@ class Cells(NamedTuple):
 
 
 class Faces(NamedTuple):
-    CI: np.ndarray   # i-face codes (mesh/grid2d.py FACE_*, or a boundary kind)
+    CI: np.ndarray   # i-face codes (mesh/grid2d.py FACE_*, or a boundary kind); CI .. VJ: int8 (FACE_CODE_DTYPE)
     SI: np.ndarray   # side of the medium at a boundary (+1 below/left of the face)
     VI: np.ndarray   # index of the face's value in bc_value (-1: none)
     FI: np.ndarray   # (nx + 1 + 2 NG, ny + 2 NG, NF) records
@@ -124,7 +124,7 @@ class Work(NamedTuple):
     diag: np.ndarray     # (3,) int64: status, interior i and j of the offending cell or face
     cover: np.ndarray    # (3, nx + 2 NG): the slide line's covered fractions
     frec: np.ndarray     # (1, 1, NF): a work face record of the slide line
-    cnt: np.ndarray      # node anchors along rows (node motion)
+    cnt: np.ndarray      # node anchors along rows (node motion; shaped like X with motion "surfaces", else (1, 1))
     cnty: np.ndarray     # ... along columns
     flips: np.ndarray    # (2, 2) int64: the W components a mirror ghost negates across i-sides, j-sides
     rows: np.ndarray     # (nx + 1 + 2 NG,) int64: each column's status (the parallel passes)

@@ -338,7 +338,7 @@ def i_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
         src = (states.IL, states.AIL, i, j, states.IR, states.AIR, i, j)
     else:
         src = (cells.W, cells.aux, i - 1, j, cells.W, cells.aux, i, j)
-    return _face(prm, mats, nodes, cells, (faces.CI[i, j], faces.SI[i, j], faces.VI[i, j]), faces.FI[i, j],
+    return _face(prm, mats, nodes, cells, (int(faces.CI[i, j]), int(faces.SI[i, j]), int(faces.VI[i, j])), faces.FI[i, j],
                  (i - 1, j, i, j), (nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1])), src, scratch)
 
 
@@ -358,7 +358,7 @@ def j_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
     else:
         src = (cells.W, cells.aux, i, j - 1, cells.W, cells.aux, i, j)
     # a -> b runs along +i: its clockwise normal points to -j
-    return _face(prm, mats, nodes, cells, (faces.CJ[i, j], faces.SJ[i, j], faces.VJ[i, j]), faces.FJ[i, j],
+    return _face(prm, mats, nodes, cells, (int(faces.CJ[i, j]), int(faces.SJ[i, j]), int(faces.VJ[i, j])), faces.FJ[i, j],
                  (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j])), src, scratch)
 
 

@@ -290,14 +290,21 @@ class Simulation2D(DeclaredFields, StepLoop):
 
     def _make_work(self, nx: int) -> D.Work:
         """The work arrays of the kernels for a grid of nx columns (nodes_data set already)."""
+        # the node motion's anchors only where the material surfaces move the nodes (else one dummy
+        # element each: 16 bytes per cell less)
+        anchors = self.nodes_data.X.shape if self._surfaces_move() else (1, 1)
         return D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(3, dtype=np.int64),
                       cover=np.zeros((3, nx + 2 * NG)), frec=np.zeros((1, 1, D.NF)),
-                      cnt=np.zeros_like(self.nodes_data.X), cnty=np.zeros_like(self.nodes_data.X),
+                      cnt=np.zeros(anchors), cnty=np.zeros(anchors),
                       flips=np.array(D.MIRROR_FLIPS, dtype=np.int64),
                       rows=np.zeros(nx + 1 + 2 * NG, dtype=np.int64),
                       rows_j=np.full(nx + 1 + 2 * NG, -1, dtype=np.int64),
                       rows_scratch=np.zeros((nx + 1 + 2 * NG, 4, Q.NOUT)),
                       rows_dt=np.zeros(nx + 2 * NG))
+
+    def _surfaces_move(self) -> bool:
+        """Do the material surfaces move the nodes (motion "surfaces" without a prescribed node velocity)?"""
+        return self.motion == "surfaces" and self.node_velocity is None
 
     def _make_states(self, nx: int, ny: int) -> D.FaceStates:
         """The face states of the second order for a grid of nx by ny cells (one dummy row at order 1)."""
@@ -361,7 +368,7 @@ class Simulation2D(DeclaredFields, StepLoop):
             # fixed or prescribed grid's, or the last step's), so that the material surfaces move with
             # the decays of the second order, as the 1D Lagrangian faces do
             reconstruct(self._params(dt), self.mats, self.nodes_data, self.cell_data, self.states, self.work)
-        if self.motion == "surfaces" and self.node_velocity is None:
+        if self._surfaces_move():
             # (the decays on the current grid: a step of length 1 at rest)
             ok = surface_node_velocities(self._params(1.0), self.mats, self.nodes_data, self.cell_data,
                                          self.faces, self.states, self.work)
