@@ -289,14 +289,16 @@ def _restore_declared(sim, ckpt: Checkpoint) -> None:
         raise CheckpointError(f"checkpoint {ckpt.path} (format version {version}) lacks the fields "
                               f"{', '.join(missing)} of a {type(sim).__name__} (fields version "
                               f"{sim.FIELDS_VERSION}): it was written by another version of soilshock")
+    fields_version = int(ckpt.attrs.get("fields_version", 0))
+    saved_arrays = {f.name: sim.saved_field(f.name, ckpt.arrays[f.name], fields_version) for f in fields}
     for f in fields:
         arr = sim.field_array(f.name)
-        saved = ckpt.arrays[f.name]
+        saved = saved_arrays[f.name]
         if saved.shape != arr.shape or saved.dtype != arr.dtype:
             raise CheckpointError(f"checkpoint {ckpt.path}: field {f.name} is {saved.dtype}{list(saved.shape)}, "
                                   f"the simulation has {arr.dtype}{list(arr.shape)} (another grid or case)")
         if f.role == "constant":
-            if f.name == "mats" and int(ckpt.attrs.get("fields_version", 0)) < 3:
+            if f.name == "mats" and fields_version < 3:
                 # before fields version 3 an EOS kind's packed slots were zero (eos.without_packed):
                 # the table matches its case if its parameters do
                 saved, arr = without_packed(saved), without_packed(arr)
@@ -305,7 +307,7 @@ def _restore_declared(sim, ckpt: Checkpoint) -> None:
                                       f"the one this case builds: the checkpoint is of another case")
     for f in fields:
         if f.role != "constant":
-            sim.field_array(f.name)[...] = ckpt.arrays[f.name]  # in place: the containers share the memory
+            sim.field_array(f.name)[...] = saved_arrays[f.name]  # in place: the containers share the memory
     sim.t = ckpt.t
     sim.step = ckpt.step
     sim.dt_first = ckpt.dt_first

@@ -169,6 +169,33 @@ def test_2d_restore_is_bit_for_bit(tmp_path):
     assert np.array_equal(a.W, b.W) and np.array_equal(a.FI, b.FI) and a.step == b.step
 
 
+def test_a_fields_version_3_checkpoint_of_a_2d_run_restores_bit_for_bit(tmp_path):
+    """Fields version 4 keeps M, M u_x, M u_y in cons (M s_ij and M rho* are M times W) and the face
+    codes in one byte each; a version-3 checkpoint (eight conserved slots, int64 codes) restores."""
+    from soilshock.io.checkpoint import CHECKED_ATTRS, _array_digest, _attrs_digest
+
+    a = _sim2d()
+    a.run(2e-5)
+    path = write_checkpoint(tmp_path / "c.h5", a, case_text="{}", bookkeeping={})
+    with h5py.File(path, "r+") as f:   # as version 3 wrote it, its checksums too
+        M = a.cons[:, :, :1]
+        old = {"cons": np.concatenate([a.cons, M * a.W[:, :, G2.SXX:G2.RHO_STAR + 1]], axis=2),
+               "CI": a.CI.astype(np.int64), "CJ": a.CJ.astype(np.int64)}
+        for name, arr in old.items():
+            attrs = dict(f[f"state/{name}"].attrs)
+            del f[f"state/{name}"]
+            f.create_dataset(f"state/{name}", data=arr)
+            f[f"state/{name}"].attrs.update(attrs)
+            f[f"state/{name}"].attrs["sha256"] = _array_digest(arr)
+        f.attrs["fields_version"] = 3
+        f.attrs["attrs_sha256"] = _attrs_digest({k: f.attrs[k] for k in CHECKED_ATTRS})
+    a.run(5e-5)
+    b = _sim2d()
+    restore_simulation(b, read_checkpoint(path))
+    b.run(5e-5)
+    assert np.array_equal(a.W, b.W) and np.array_equal(a.cons, b.cons) and a.step == b.step
+
+
 # --------------------------------------------------------------------- layering
 def _imports(path: pathlib.Path) -> set[str]:
     """Modules a file imports (absolute dotted names; relative ones resolved)."""

@@ -52,6 +52,11 @@ class DeclaredFields:
         """The array of field ``name`` (a writable view into the simulation)."""
         return getattr(self, name)
 
+    def saved_field(self, name: str, saved: np.ndarray, fields_version: int) -> np.ndarray:
+        """A field as a checkpoint of ``fields_version`` stored it, in this version's layout (a scheme
+        whose layout changed overrides this; as stored by default)."""
+        return saved
+
     def declared_fields(self) -> dict[str, np.ndarray]:
         """Every declared field by name (views, not copies)."""
         return {f.name: self.field_array(f.name) for f in self.FIELDS}

@@ -39,8 +39,10 @@ STT = 6       # hoop (axisymmetric) or out-of-plane (planar) deviator
 RHO_STAR = 7
 NW = 8
 
-# conserved per cell cons[i, j, k]: M, M u_x, M u_y, M s_xx, M s_yy, M s_xy, M s_tt, M rho*
-NCONS = 8
+# conserved per cell cons[i, j, k]: M, M u_x, M u_y.  The transported M s_xx, M s_yy, M s_xy, M s_tt,
+# M rho* are M times the cell's W (the corrector forms them so, M W to the last bit): the corrector
+# takes them from cons[.., 0] and W instead of five more slots (fields version 4; 40 bytes per cell)
+NCONS = 3
 
 # face record F[i, j, k] (i-faces: FI; j-faces: FJ)
 F_MASS = 0       # mass flux along +n per unit time
@@ -137,7 +139,8 @@ class Work(NamedTuple):
 MIRROR_FLIPS = ((UX, SXY), (UY, SXY))
 
 
-FIELDS_VERSION = 3  # 3: the sand's row of mats holds packed values (materials/eos/sand.py PACKED)
+FIELDS_VERSION = 4  # 3: the sand's row of mats holds packed values (materials/eos/sand.py PACKED); 4: cons
+                    # holds M, M u_x, M u_y only (NCONS), the face codes are int8 (mesh/grid2d.FACE_CODE_DTYPE)
 FIELDS = (
     FieldSpec("X", "state", "m", "node x (the axis, axisymmetric)"),
     FieldSpec("Y", "state", "m", "node y (the radius, axisymmetric)"),
@@ -145,8 +148,8 @@ FIELDS = (
     FieldSpec("VY", "state", "m/s", "node velocity y of the last step"),
     FieldSpec("W", "state", "kg/m^3, m/s, m/s, Pa, Pa, Pa, Pa, kg/m^3",
               "cell state: rho, u_x, u_y, s_xx, s_yy, s_xy, s_tt, rho*"),
-    FieldSpec("cons", "state", "per rad (axisymmetric) or m (planar): kg, kg m/s (2), kg Pa (4), kg^2/m^3",
-              "conserved sums M, M u_x, M u_y, M s_xx, M s_yy, M s_xy, M s_tt, M rho*"),
+    FieldSpec("cons", "state", "per rad (axisymmetric) or m (planar): kg, kg m/s (2)",
+              "conserved sums M, M u_x, M u_y (fields version < 4: also M s_xx, M s_yy, M s_xy, M s_tt, M rho*)"),
     FieldSpec("FI", "state", "see godunov2d/data.py F_*", "i-face records of the last step"),
     FieldSpec("FJ", "state", "see godunov2d/data.py F_*", "j-face records of the last step"),
     FieldSpec("aux", "derived", "Pa, m/s", "cached pressure and longitudinal speed"),

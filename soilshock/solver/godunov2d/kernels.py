@@ -249,11 +249,13 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         sxy = W[i, j, SXY]
         mu2 = 2.0 * mat[L.SHEAR_MODULUS]
         dtM0 = dt * M0
-        MSxx = cons[i, j, 3] + dt * dS0 + dtM0 * (mu2 * (exx - theta / 3.0) + 2.0 * wxy * sxy)
-        MSyy = cons[i, j, 4] + dt * dS1 + dtM0 * (mu2 * (eyy - theta / 3.0) - 2.0 * wxy * sxy)
-        MSxy = cons[i, j, 5] + dt * dS2 + dtM0 * (mu2 * exy + wxy * (syy - sxx))
-        MStt = cons[i, j, 6] + dt * dS3 + dtM0 * mu2 * (ett - theta / 3.0)
-        MR = cons[i, j, 7] + dt * dR
+        # M s_ij and M rho* at t^n: M0 times the cell's values, as the last corrector (or
+        # conservative_from_primitive) formed them (data.NCONS: not stored)
+        MSxx = M0 * sxx + dt * dS0 + dtM0 * (mu2 * (exx - theta / 3.0) + 2.0 * wxy * sxy)
+        MSyy = M0 * syy + dt * dS1 + dtM0 * (mu2 * (eyy - theta / 3.0) - 2.0 * wxy * sxy)
+        MSxy = M0 * sxy + dt * dS2 + dtM0 * (mu2 * exy + wxy * (syy - sxx))
+        MStt = M0 * W[i, j, STT] + dt * dS3 + dtM0 * mu2 * (ett - theta / 3.0)
+        MR = M0 * W[i, j, RHO_STAR] + dt * dR
         if not (V1 > 0.0):
             return ERR_TANGLED, j, dt_next
         st, inv_M, rho, rs, p, a2, sep = compacted_state(mat, M1, V1, MR)
@@ -296,11 +298,6 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         cons[i, j, 0] = M1
         cons[i, j, 1] = Px
         cons[i, j, 2] = Py
-        cons[i, j, 3] = M1 * nsxx
-        cons[i, j, 4] = M1 * nsyy
-        cons[i, j, 5] = M1 * nsxy
-        cons[i, j, 6] = M1 * nstt
-        cons[i, j, 7] = M1 * rs
     return OK, -1, dt_next
 
 
@@ -412,7 +409,7 @@ def refresh_aux(prm, mats, nodes, cells, work):
 
 @unmanaged
 def conservative_from_primitive(nu, nodes, cells):
-    """cons of every interior cell from W and the node positions."""
+    """cons of every interior cell from W and the node positions (M s_ij and M rho*: M times W, data.NCONS)."""
     X = nodes.X
     Y = nodes.Y
     W = cells.W
@@ -427,6 +424,3 @@ def conservative_from_primitive(nu, nodes, cells):
             cons[i, j, 0] = M
             cons[i, j, 1] = M * W[i, j, UX]
             cons[i, j, 2] = M * W[i, j, UY]
-            for k in range(4):
-                cons[i, j, 3 + k] = M * W[i, j, SXX + k]
-            cons[i, j, 7] = M * W[i, j, RHO_STAR]

@@ -23,8 +23,8 @@ import numpy as np
 from ...errors import SimulationError
 from ...materials import Material, material_table
 from ...mesh.ghosts import NG
-from ...mesh.grid2d import (BOTTOM, FACE_INTERFACE, FACE_NONE, FACE_SLIDE, SIDES, cell_volumes, face_codes,
-                            ghosted, interior)
+from ...mesh.grid2d import (BOTTOM, FACE_CODE_DTYPE, FACE_INTERFACE, FACE_NONE, FACE_SLIDE, SIDES, cell_volumes,
+                            face_codes, ghosted, interior)
 from ...riemann import SideState
 from ...riemann import state as Q
 from ..core.boundaries import BOUNDARIES, Boundary, check_boundary
@@ -301,6 +301,16 @@ class Simulation2D(DeclaredFields, StepLoop):
                       rows_j=np.full(nx + 1 + 2 * NG, -1, dtype=np.int64),
                       rows_scratch=np.zeros((nx + 1 + 2 * NG, 4, Q.NOUT)),
                       rows_dt=np.zeros(nx + 2 * NG))
+
+    def saved_field(self, name: str, saved: np.ndarray, fields_version: int) -> np.ndarray:
+        """A field of a checkpoint of an older fields version in this version's layout (data.FIELDS_VERSION):
+        before version 4 cons also held M s_ij and M rho* (M times W: dropped) and the face codes were int64."""
+        if fields_version < 4 and name == "cons" and saved.ndim == 3 and saved.shape[2] == 8:
+            return saved[:, :, :D.NCONS]
+        if fields_version < 4 and name in ("CI", "CJ") and saved.dtype == np.int64:
+            narrow = saved.astype(FACE_CODE_DTYPE)
+            return narrow if np.array_equal(narrow, saved) else saved
+        return saved
 
     def _surfaces_move(self) -> bool:
         """Do the material surfaces move the nodes (motion "surfaces" without a prescribed node velocity)?"""
