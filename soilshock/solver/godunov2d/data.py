@@ -48,7 +48,8 @@ NCONS = 3
 F_MASS = 0       # mass flux along +n per unit time
 F_PX = 1         # momentum flux, x and y
 F_PY = 2
-F_DONOR = 3      # 3..7: s_xx, s_yy, s_xy, s_tt, rho* of the donor cell
+F_TRANSPORT = 3  # 3..7: the mass flux times the donor cell's s_xx, s_yy, s_xy, s_tt, rho* (formed once a face,
+                 # not again by each of its two cells' correctors)
 F_ULX = 8        # contact velocity seen by the lower/left cell (U n + V t)
 F_ULY = 9
 F_URX = 10       # ... by the upper/right cell (U_R n + V t)

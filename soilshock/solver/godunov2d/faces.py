@@ -37,8 +37,8 @@ from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT, BC_VELOCITY
 from ..core.cellstate import AUX_A, AUX_P
 from ..core.predictor import acoustic_is_taken, decay_solver
 from ..core.radial import divergence_free_velocity
-from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
-                   F_URX, F_URY, RHO, RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
+from .data import (F_AREA, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_TRANSPORT, F_ULX,
+                   F_ULY, F_URX, F_URY, RHO, RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
 
 
 class Face(NamedTuple):
@@ -211,11 +211,11 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
     rec[F_PY] = fm * uyf - area * (sig_f * ny_ + tau_f * ty)
     di = il if fm > 0.0 else ir
     dj = jl if fm > 0.0 else jr
-    rec[F_DONOR + 0] = W[di, dj, SXX]
-    rec[F_DONOR + 1] = W[di, dj, SYY]
-    rec[F_DONOR + 2] = W[di, dj, SXY]
-    rec[F_DONOR + 3] = W[di, dj, STT]
-    rec[F_DONOR + 4] = W[di, dj, RHO_STAR]
+    rec[F_TRANSPORT + 0] = fm * W[di, dj, SXX]
+    rec[F_TRANSPORT + 1] = fm * W[di, dj, SYY]
+    rec[F_TRANSPORT + 2] = fm * W[di, dj, SXY]
+    rec[F_TRANSPORT + 3] = fm * W[di, dj, STT]
+    rec[F_TRANSPORT + 4] = fm * W[di, dj, RHO_STAR]
     rec[F_ULX] = U * nx_ + V * tx
     rec[F_ULY] = U * ny_ + V * ty
     rec[F_URX] = UR * nx_ + V * tx

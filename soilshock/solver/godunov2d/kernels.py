@@ -34,7 +34,7 @@ from ...mesh.grid2d import fill_ghost_cells, fill_ghost_nodes, polygon_volume
 from ..core.cellstate import AUX_A, AUX_P, VOID_FRACTION, compacted_state, eos_state
 from ..core.plasticity import principal_tension_cutoff, radial_return
 from ..core.status import ERR_DECAY, ERR_NAN, ERR_TANGLED, OK
-from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_ULX, F_ULY, F_URX, F_URY, RHO,
+from .data import (F_AREA, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_TRANSPORT, F_ULX, F_ULY, F_URX, F_URY, RHO,
                    RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
 from .faces import i_face_line, j_face_line
 from .muscl import reconstruct_column
@@ -49,21 +49,55 @@ def fill_ghosts(prm, nodes, cells, work):
 
 
 @inline_kernel
+def _edge(xa, ya, xb, yb, vxa, vya, vxb, vyb):
+    """One edge a -> b of a cell for its CFL step: (length, outward normal x, y, the normal speed of the edge).
+
+    The edge b -> a gives the same length and the other three negated, to the last bit (a - b is
+    -(b - a) in binary floating point, and so is every product and sum of negated terms): the
+    corrector takes a cell's bottom edge from the top edge of the cell below it so.
+    """
+    ex = xb - xa
+    ey = yb - ya
+    ln = math.sqrt(ex * ex + ey * ey)
+    if not ln > 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    nxk = ey / ln
+    nyk = -ex / ln
+    return ln, nxk, nyk, 0.5 * ((vxa + vxb) * nxk + (vya + vyb) * nyk)
+
+
+@inline_kernel
+def _edge_term(edge, ux, uy, a):
+    """An edge's part of the CFL sum: L (|u.n - w| + a) (none for an edge of no length)."""
+    ln, nxk, nyk, wn = edge
+    return ln * (abs(ux * nxk + uy * nyk - wn) + a)
+
+
+@inline_kernel
+def _dt_of_edges(cfl, A, e0, e1, e2, e3, ux, uy, a):
+    """The CFL step of one cell from its planar area and its four edges (:func:`_edge`) in order."""
+    s = 0.0
+    for e in (e0, e1, e2, e3):
+        if e[0] > 0.0:
+            s += _edge_term(e, ux, uy, a)
+    return cfl * 2.0 * A / s if s > 0.0 else 1e300
+
+
+@inline_kernel
+def _cell_edges(xs, ys, vx, vy):
+    """The four edges (:func:`_edge`) of a cell with corners xs, ys moving with vx, vy, counter-clockwise."""
+    return (_edge(xs[0], ys[0], xs[1], ys[1], vx[0], vy[0], vx[1], vy[1]),
+            _edge(xs[1], ys[1], xs[2], ys[2], vx[1], vy[1], vx[2], vy[2]),
+            _edge(xs[2], ys[2], xs[3], ys[3], vx[2], vy[2], vx[3], vy[3]),
+            _edge(xs[3], ys[3], xs[0], ys[0], vx[3], vy[3], vx[0], vy[0]))
+
+
+@inline_kernel
 def _cell_dt(cfl, xs, ys, vx, vy, ux, uy, a):
     """The CFL step of one cell: its corners xs, ys, their velocities vx, vy, its u and a (stable_dt)."""
-    s = 0.0
-    for k in range(4):
-        k1 = (k + 1) % 4
-        ex = xs[k1] - xs[k]
-        ey = ys[k1] - ys[k]
-        ln = math.sqrt(ex * ex + ey * ey)
-        if ln > 0.0:
-            nxk = ey / ln
-            nyk = -ex / ln
-            wn = 0.5 * ((vx[k] + vx[k1]) * nxk + (vy[k] + vy[k1]) * nyk)
-            s += ln * (abs(ux * nxk + uy * nyk - wn) + a)
+    e0, e1, e2, e3 = _cell_edges(xs, ys, vx, vy)
     A = polygon_volume(0, xs[0], ys[0], xs[1], ys[1], xs[2], ys[2], xs[3], ys[3])
-    return cfl * 2.0 * A / s if s > 0.0 else 1e300
+    return _dt_of_edges(cfl, A, e0, e1, e2, e3, ux, uy, a)
 
 
 @unmanaged_apart
@@ -117,6 +151,23 @@ def stable_dt(cfl, nu, nodes, cells, work):
     return smallest_column_dt(dts, nx)
 
 
+@inline_kernel
+def _mean_contact_velocity(FI, FJ, i, j):
+    """The mean of the contact velocities that cell (i, j) sees at its four faces (a nearly empty cell's
+    velocity), summed in the order of the corrector's faces: left, right, bottom, top."""
+    ux = 0.0
+    uy = 0.0
+    ux += 0.25 * FI[i, j, F_URX]
+    uy += 0.25 * FI[i, j, F_URY]
+    ux += 0.25 * FI[i + 1, j, F_ULX]
+    uy += 0.25 * FI[i + 1, j, F_ULY]
+    ux += 0.25 * FJ[i, j, F_URX]
+    uy += 0.25 * FJ[i, j, F_URY]
+    ux += 0.25 * FJ[i, j + 1, F_ULX]
+    uy += 0.25 * FJ[i, j + 1, F_ULY]
+    return ux, uy
+
+
 @unmanaged_apart
 def _correct_row(prm, mats, nodes, cells, faces, states, i):
     """The corrector of the cells (i, j) of one grid column: (status, the failing j or -1, the column's next dt).
@@ -152,6 +203,8 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
     dt_next = 1e300
     cur = -1
     mat = mats[0]
+    below = -1   # the cell whose top edge (for the CFL step) is in top
+    top = (0.0, 0.0, 0.0, 0.0)
     for j in range(NG, NG + ny):
         if mid[i, j] < 0:  # void
             continue
@@ -191,8 +244,6 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         gyx = 0.0
         gyy = 0.0
         div = 0.0
-        u_mean_x = 0.0
-        u_mean_y = 0.0
         for k in range(4):
             if k == 0:
                 Fa, fi, fj, sgn = FI, i, j, -1.0
@@ -206,11 +257,12 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
             dM -= sgn * fm
             dPx -= sgn * Fa[fi, fj, F_PX]
             dPy -= sgn * Fa[fi, fj, F_PY]
-            dS0 -= sgn * fm * Fa[fi, fj, F_DONOR + 0]
-            dS1 -= sgn * fm * Fa[fi, fj, F_DONOR + 1]
-            dS2 -= sgn * fm * Fa[fi, fj, F_DONOR + 2]
-            dS3 -= sgn * fm * Fa[fi, fj, F_DONOR + 3]
-            dR -= sgn * fm * Fa[fi, fj, F_DONOR + 4]
+            # (sgn fm) D as before speed2d is sgn (fm D) to the last bit: sgn is +-1
+            dS0 -= sgn * Fa[fi, fj, F_TRANSPORT + 0]
+            dS1 -= sgn * Fa[fi, fj, F_TRANSPORT + 1]
+            dS2 -= sgn * Fa[fi, fj, F_TRANSPORT + 2]
+            dS3 -= sgn * Fa[fi, fj, F_TRANSPORT + 3]
+            dR -= sgn * Fa[fi, fj, F_TRANSPORT + 4]
             if sgn > 0.0:  # this cell is below/left of the face
                 ufx = Fa[fi, fj, F_ULX]
                 ufy = Fa[fi, fj, F_ULY]
@@ -225,8 +277,6 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
             gyx += ufy * onx * ln
             gyy += ufy * ony * ln
             div += (ufx * onx + ufy * ony) * Fa[fi, fj, F_AREA]
-            u_mean_x += 0.25 * ufx
-            u_mean_y += 0.25 * ufy
         p_old = aux[i, j, AUX_P]
         M1 = M0 + dt * dM
         Px = cons[i, j, 1] + dt * dPx
@@ -271,8 +321,7 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         ux = Px * inv_M
         uy = Py * inv_M
         if rho < VOID_FRACTION * mat[L.RHO0]:  # a nearly empty cell: see godunov1d
-            ux = u_mean_x
-            uy = u_mean_y
+            ux, uy = _mean_contact_velocity(FI, FJ, i, j)
             Px = M1 * ux
             Py = M1 * uy
         if not (math.isfinite(ux) and math.isfinite(uy) and math.isfinite(nsxx) and math.isfinite(nsyy)
@@ -290,9 +339,20 @@ def _correct_row(prm, mats, nodes, cells, faces, states, i):
         a_new = math.sqrt(a2)
         aux[i, j, AUX_A] = a_new
         if cfl > 0.0:  # the nodes where the step moves them (X += dt VX, below), with the same velocities
-            d = _cell_dt(cfl, (xs0[0] + dt * vxs[0], xs0[1] + dt * vxs[1], xs0[2] + dt * vxs[2], xs0[3] + dt * vxs[3]),
-                         (ys0[0] + dt * vys[0], ys0[1] + dt * vys[1], ys0[2] + dt * vys[2], ys0[3] + dt * vys[3]),
-                         vxs, vys, ux, uy, a_new)
+            xn = (xs0[0] + dt * vxs[0], xs0[1] + dt * vxs[1], xs0[2] + dt * vxs[2], xs0[3] + dt * vxs[3])
+            yn = (ys0[0] + dt * vys[0], ys0[1] + dt * vys[1], ys0[2] + dt * vys[2], ys0[3] + dt * vys[3])
+            if below == j - 1:  # the bottom edge: the top edge of the cell below, reversed (_edge)
+                ln_b, nx_b, ny_b, wn_b = top
+                e0 = (ln_b, -nx_b, -ny_b, -wn_b)
+            else:
+                e0 = _edge(xn[0], yn[0], xn[1], yn[1], vxs[0], vys[0], vxs[1], vys[1])
+            e1 = _edge(xn[1], yn[1], xn[2], yn[2], vxs[1], vys[1], vxs[2], vys[2])
+            e2 = _edge(xn[2], yn[2], xn[3], yn[3], vxs[2], vys[2], vxs[3], vys[3])
+            e3 = _edge(xn[3], yn[3], xn[0], yn[0], vxs[3], vys[3], vxs[0], vys[0])
+            top = e2
+            below = j
+            A1 = polygon_volume(0, xn[0], yn[0], xn[1], yn[1], xn[2], yn[2], xn[3], yn[3])
+            d = _dt_of_edges(cfl, A1, e0, e1, e2, e3, ux, uy, a_new)   # what _cell_dt gives, to the last bit
             if d < dt_next:
                 dt_next = d
         cons[i, j, 0] = M1

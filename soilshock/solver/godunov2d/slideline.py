@@ -32,7 +32,7 @@ from ...riemann.dispatch import decay
 from ..core.boundaries import BC_FREE
 from ...materials.strength import yield_stress
 from ..core.predictor import decay_solver
-from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
+from .data import (F_AREA, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_TRANSPORT, F_ULX, F_ULY,
                    F_URX, F_URY)
 from .faces import Face, _face_frame, _load, face_flux, radial_shift, radial_velocity_increment
 
@@ -43,9 +43,9 @@ def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
 
     Returns False if its decay failed.
     a < 0: an upper face without partner, b < 0: a lower one (free surfaces).
-    The pair's mass flux is added to F_MASS and its donor terms (mass flux
-    times the donor's s_xx, s_yy, s_xy, s_tt, rho*) to F_DONOR of both
-    records; slide_line turns those into donor values at the end.  At second
+    The pair's mass flux is added to F_MASS and its transport fluxes (mass
+    flux times the donor's s_xx, s_yy, s_xy, s_tt, rho*) to F_TRANSPORT of
+    both records (slide_line rounds their sums at the end).  At second
     order the sides are the cells' face states at the line (data.FaceStates:
     the lower cell's top face, the upper cell's bottom face), without the
     equilibrium shift and the divergence-free increments.
@@ -119,7 +119,7 @@ def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
             FJ[fi, fj, F_PX] += frec[F_PX]
             FJ[fi, fj, F_PY] += frec[F_PY]
             for k in range(5):
-                FJ[fi, fj, F_DONOR + k] += fm * frec[F_DONOR + k]
+                FJ[fi, fj, F_TRANSPORT + k] += frec[F_TRANSPORT + k]
             FJ[fi, fj, F_ULX if lo else F_URX] += wgt * frec[F_ULX if lo else F_URX]
             FJ[fi, fj, F_ULY if lo else F_URY] += wgt * frec[F_ULY if lo else F_URY]
             FJ[fi, fj, F_SIGMA] += wgt * frec[F_SIGMA]
@@ -253,8 +253,11 @@ def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
     for i in range(i0, i1):
         for jr in (js, js + 1):
             fm = FJ[i, jr, F_MASS]
-            for k in range(5):  # the pairs' donor terms as the face's donor values (fm * donor = their sum)
-                FJ[i, jr, F_DONOR + k] = FJ[i, jr, F_DONOR + k] / fm if fm != 0.0 else 0.0
+            for k in range(5):
+                # the pairs' transport fluxes summed, rounded as fm times their mean donor value (the
+                # record held that mean until speed2d: the same bits; the sum itself would change the
+                # slide line's cells in their last bits)
+                FJ[i, jr, F_TRANSPORT + k] = fm * (FJ[i, jr, F_TRANSPORT + k] / fm) if fm != 0.0 else 0.0
         FJ[i, js, F_URX] = FJ[i, js, F_ULX]  # each record serves one cell: the other side is the empty row
         FJ[i, js, F_URY] = FJ[i, js, F_ULY]
         FJ[i, js + 1, F_ULX] = FJ[i, js + 1, F_URX]
