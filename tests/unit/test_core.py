@@ -177,10 +177,16 @@ def test_a_fields_version_3_checkpoint_of_a_2d_run_restores_bit_for_bit(tmp_path
     a = _sim2d()
     a.run(2e-5)
     path = write_checkpoint(tmp_path / "c.h5", a, case_text="{}", bookkeeping={})
+    a_fi = a.FI.copy()
     with h5py.File(path, "r+") as f:   # as version 3 wrote it, its checksums too
         M = a.cons[:, :, :1]
         old = {"cons": np.concatenate([a.cons, M * a.W[:, :, G2.SXX:G2.RHO_STAR + 1]], axis=2),
                "CI": a.CI.astype(np.int64), "CJ": a.CJ.astype(np.int64)}
+        for name, F in (("FI", a.FI), ("FJ", a.FJ)):   # the donors' values where version 4 has their fluxes
+            fm = F[:, :, G2.F_MASS:G2.F_MASS + 1]
+            old[name] = F.copy()
+            old[name][:, :, G2.F_TRANSPORT:G2.F_TRANSPORT + 5] = np.divide(
+                F[:, :, G2.F_TRANSPORT:G2.F_TRANSPORT + 5], fm, out=np.zeros_like(F[:, :, :5]), where=fm != 0.0)
         for name, arr in old.items():
             attrs = dict(f[f"state/{name}"].attrs)
             del f[f"state/{name}"]
@@ -192,6 +198,8 @@ def test_a_fields_version_3_checkpoint_of_a_2d_run_restores_bit_for_bit(tmp_path
     a.run(5e-5)
     b = _sim2d()
     restore_simulation(b, read_checkpoint(path))
+    fluxes = slice(G2.F_TRANSPORT, G2.F_TRANSPORT + 5)
+    assert np.allclose(b.FI[:, :, fluxes], a_fi[:, :, fluxes], rtol=1e-15, atol=0.0)
     b.run(5e-5)
     assert np.array_equal(a.W, b.W) and np.array_equal(a.cons, b.cons) and a.step == b.step
 

@@ -304,9 +304,14 @@ class Simulation2D(DeclaredFields, StepLoop):
 
     def saved_field(self, name: str, saved: np.ndarray, fields_version: int) -> np.ndarray:
         """A field of a checkpoint of an older fields version in this version's layout (data.FIELDS_VERSION):
-        before version 4 cons also held M s_ij and M rho* (M times W: dropped) and the face codes were int64."""
+        before version 4 cons also held M s_ij and M rho* (M times W: dropped), the face codes were int64,
+        and the face records held the donor's values where they now hold them times the mass flux."""
         if fields_version < 4 and name == "cons" and saved.ndim == 3 and saved.shape[2] == 8:
             return saved[:, :, :D.NCONS]
+        if fields_version < 4 and name in ("FI", "FJ") and saved.ndim == 3 and saved.shape[2] == D.NF:
+            out = saved.copy()
+            out[:, :, D.F_TRANSPORT:D.F_TRANSPORT + 5] *= saved[:, :, D.F_MASS:D.F_MASS + 1]
+            return out
         if fields_version < 4 and name in ("CI", "CJ") and saved.dtype == np.int64:
             narrow = saved.astype(FACE_CODE_DTYPE)
             return narrow if np.array_equal(narrow, saved) else saved
