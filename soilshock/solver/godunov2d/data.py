@@ -39,14 +39,17 @@ STT = 6       # hoop (axisymmetric) or out-of-plane (planar) deviator
 RHO_STAR = 7
 NW = 8
 
-# conserved per cell cons[i, j, k]: M, M u_x, M u_y, M s_xx, M s_yy, M s_xy, M s_tt, M rho*
-NCONS = 8
+# conserved per cell cons[i, j, k]: M, M u_x, M u_y.  The transported M s_xx, M s_yy, M s_xy, M s_tt,
+# M rho* are M times the cell's W (the corrector forms them so, M W to the last bit): the corrector
+# takes them from cons[.., 0] and W instead of five more slots (fields version 4; 40 bytes per cell)
+NCONS = 3
 
 # face record F[i, j, k] (i-faces: FI; j-faces: FJ)
 F_MASS = 0       # mass flux along +n per unit time
 F_PX = 1         # momentum flux, x and y
 F_PY = 2
-F_DONOR = 3      # 3..7: s_xx, s_yy, s_xy, s_tt, rho* of the donor cell
+F_TRANSPORT = 3  # 3..7: the mass flux times the donor cell's s_xx, s_yy, s_xy, s_tt, rho* (formed once a face,
+                 # not again by each of its two cells' correctors)
 F_ULX = 8        # contact velocity seen by the lower/left cell (U n + V t)
 F_ULY = 9
 F_URX = 10       # ... by the upper/right cell (U_R n + V t)
@@ -90,7 +93,7 @@ class Cells(NamedTuple):
 
 
 class Faces(NamedTuple):
-    CI: np.ndarray   # i-face codes (mesh/grid2d.py FACE_*, or a boundary kind)
+    CI: np.ndarray   # i-face codes (mesh/grid2d.py FACE_*, or a boundary kind); CI .. VJ: int8 (FACE_CODE_DTYPE)
     SI: np.ndarray   # side of the medium at a boundary (+1 below/left of the face)
     VI: np.ndarray   # index of the face's value in bc_value (-1: none)
     FI: np.ndarray   # (nx + 1 + 2 NG, ny + 2 NG, NF) records
@@ -124,7 +127,7 @@ class Work(NamedTuple):
     diag: np.ndarray     # (3,) int64: status, interior i and j of the offending cell or face
     cover: np.ndarray    # (3, nx + 2 NG): the slide line's covered fractions
     frec: np.ndarray     # (1, 1, NF): a work face record of the slide line
-    cnt: np.ndarray      # node anchors along rows (node motion)
+    cnt: np.ndarray      # node anchors along rows (node motion; shaped like X with motion "surfaces", else (1, 1))
     cnty: np.ndarray     # ... along columns
     flips: np.ndarray    # (2, 2) int64: the W components a mirror ghost negates across i-sides, j-sides
     rows: np.ndarray     # (nx + 1 + 2 NG,) int64: each column's status (the parallel passes)
@@ -137,7 +140,8 @@ class Work(NamedTuple):
 MIRROR_FLIPS = ((UX, SXY), (UY, SXY))
 
 
-FIELDS_VERSION = 3  # 3: the sand's row of mats holds packed values (materials/eos/sand.py PACKED)
+FIELDS_VERSION = 4  # 3: the sand's row of mats holds packed values (materials/eos/sand.py PACKED); 4: cons
+                    # holds M, M u_x, M u_y only (NCONS), the face codes are int8 (mesh/grid2d.FACE_CODE_DTYPE)
 FIELDS = (
     FieldSpec("X", "state", "m", "node x (the axis, axisymmetric)"),
     FieldSpec("Y", "state", "m", "node y (the radius, axisymmetric)"),
@@ -145,8 +149,8 @@ FIELDS = (
     FieldSpec("VY", "state", "m/s", "node velocity y of the last step"),
     FieldSpec("W", "state", "kg/m^3, m/s, m/s, Pa, Pa, Pa, Pa, kg/m^3",
               "cell state: rho, u_x, u_y, s_xx, s_yy, s_xy, s_tt, rho*"),
-    FieldSpec("cons", "state", "per rad (axisymmetric) or m (planar): kg, kg m/s (2), kg Pa (4), kg^2/m^3",
-              "conserved sums M, M u_x, M u_y, M s_xx, M s_yy, M s_xy, M s_tt, M rho*"),
+    FieldSpec("cons", "state", "per rad (axisymmetric) or m (planar): kg, kg m/s (2)",
+              "conserved sums M, M u_x, M u_y (fields version < 4: also M s_xx, M s_yy, M s_xy, M s_tt, M rho*)"),
     FieldSpec("FI", "state", "see godunov2d/data.py F_*", "i-face records of the last step"),
     FieldSpec("FJ", "state", "see godunov2d/data.py F_*", "j-face records of the last step"),
     FieldSpec("aux", "derived", "Pa, m/s", "cached pressure and longitudinal speed"),

@@ -37,8 +37,8 @@ from ..core.boundaries import BC_FREE, BC_STRESS, BC_TRANSMIT, BC_VELOCITY
 from ..core.cellstate import AUX_A, AUX_P
 from ..core.predictor import acoustic_is_taken, decay_solver
 from ..core.radial import divergence_free_velocity
-from .data import (F_AREA, F_DONOR, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_ULX, F_ULY,
-                   F_URX, F_URY, RHO, RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
+from .data import (F_AREA, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_TRANSPORT, F_ULX,
+                   F_ULY, F_URX, F_URY, RHO, RHO_STAR, STT, SXX, SXY, SYY, UX, UY)
 
 
 class Face(NamedTuple):
@@ -211,11 +211,11 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
     rec[F_PY] = fm * uyf - area * (sig_f * ny_ + tau_f * ty)
     di = il if fm > 0.0 else ir
     dj = jl if fm > 0.0 else jr
-    rec[F_DONOR + 0] = W[di, dj, SXX]
-    rec[F_DONOR + 1] = W[di, dj, SYY]
-    rec[F_DONOR + 2] = W[di, dj, SXY]
-    rec[F_DONOR + 3] = W[di, dj, STT]
-    rec[F_DONOR + 4] = W[di, dj, RHO_STAR]
+    rec[F_TRANSPORT + 0] = fm * W[di, dj, SXX]
+    rec[F_TRANSPORT + 1] = fm * W[di, dj, SYY]
+    rec[F_TRANSPORT + 2] = fm * W[di, dj, SXY]
+    rec[F_TRANSPORT + 3] = fm * W[di, dj, STT]
+    rec[F_TRANSPORT + 4] = fm * W[di, dj, RHO_STAR]
     rec[F_ULX] = U * nx_ + V * tx
     rec[F_ULY] = U * ny_ + V * ty
     rec[F_URX] = UR * nx_ + V * tx
@@ -338,7 +338,7 @@ def i_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
         src = (states.IL, states.AIL, i, j, states.IR, states.AIR, i, j)
     else:
         src = (cells.W, cells.aux, i - 1, j, cells.W, cells.aux, i, j)
-    return _face(prm, mats, nodes, cells, (faces.CI[i, j], faces.SI[i, j], faces.VI[i, j]), faces.FI[i, j],
+    return _face(prm, mats, nodes, cells, (int(faces.CI[i, j]), int(faces.SI[i, j]), int(faces.VI[i, j])), faces.FI[i, j],
                  (i - 1, j, i, j), (nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1])), src, scratch)
 
 
@@ -358,7 +358,7 @@ def j_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
     else:
         src = (cells.W, cells.aux, i, j - 1, cells.W, cells.aux, i, j)
     # a -> b runs along +i: its clockwise normal points to -j
-    return _face(prm, mats, nodes, cells, (faces.CJ[i, j], faces.SJ[i, j], faces.VJ[i, j]), faces.FJ[i, j],
+    return _face(prm, mats, nodes, cells, (int(faces.CJ[i, j]), int(faces.SJ[i, j]), int(faces.VJ[i, j])), faces.FJ[i, j],
                  (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j])), src, scratch)
 
 
