@@ -78,6 +78,8 @@ class RodImpact:
                                     # ``cell`` on both sides (None: uniform); resolves the relief at the rod's corner
     edge_growth: float = 1.15
     stop_at_rest: bool = False   # end the run when the rod's mean velocity (in the soil's frame) has fallen to zero
+    section_follows_rod: bool = False   # the section is read at section_distance behind the rod's current end
+                                        # (False: at the point where the end was at the start, fixed in the soil)
 
     @property
     def section_distance(self) -> float:
@@ -237,8 +239,10 @@ def force_recorder(case: RodImpact, hist: ForceHistory, every: int = 1):
         if s.step == 1 or s.step % every == 0:
             hist.t.append(s.t)
             hist.contact.append(contact_force(s))
-            hist.section.append(section_force(s, x_section - v_frame * s.t, rod))
-            hist.penetration.append(float(s.X[i_contact, 0]) + v_frame * s.t)
+            x_end = float(s.X[i_contact, 0])
+            hist.section.append(section_force(s, x_end + x_section if case.section_follows_rod
+                                              else x_section - v_frame * s.t, rod))
+            hist.penetration.append(x_end + v_frame * s.t)
             velocity, ratio = rod_motion(s, rod, yield_rod)
             hist.velocity.append(velocity + v_frame)
             hist.rod_stress_ratio = max(hist.rod_stress_ratio, ratio)
@@ -289,7 +293,7 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      section=prob.section, slide=prob.slide_line, rear=prob.rear, threads=case.solver.threads,
                      order=case.solver.order, slide_friction=prob.slide_friction, inverse=prob.inverse,
                      tension_cutoff=case.solver.tension_cutoff, edge_cell=prob.edge_cell, edge_growth=prob.edge_growth,
-                     stop_at_rest=prob.stop_at_rest,
+                     stop_at_rest=prob.stop_at_rest, section_follows_rod=prob.section_follows_rod,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 
@@ -343,6 +347,9 @@ class RodImpactProblem(Section):
     section: Length | None = Field(None, gt=0, description="distance from the rod's end of the section whose "
                                    "force is recorded (default five diameters, the paper's)")
     time: Time = Field(25e-6, gt=0, description="end time of the run")
+    section_follows_rod: bool = Field(False, strict=True, description="read the section force at `section` "
+                                      "behind the rod's current end (for a long penetration); false: where the "
+                                      "end was at the start, fixed in the soil (Fig. 4's 100 us)")
     stop_at_rest: bool = Field(False, strict=True, description="end the run (completed) once the rod's mean "
                                "velocity in the soil's frame has fallen to zero: the rod has come to rest (time is "
                                "then the longest the run may take)")
@@ -500,6 +507,7 @@ class RodForces:
         out = {"velocity [m/s]": pb.velocity, "predictor": pb.predictor, "cell [m]": pb.cell,
                "section [m from the rod's end]": pb.section_distance}
         for key, value, default in (("order", pb.order, 1), ("slide friction", pb.slide_friction, 0.0),
+                                    ("section follows the rod", pb.section_follows_rod, False),
                                     ("inverse experiment", pb.inverse, False),
                                     ("tension cut-off", pb.tension_cutoff, "faces")):
             if value != default:  # (the header of a run of the defaults stays as it was)

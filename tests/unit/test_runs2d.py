@@ -137,14 +137,14 @@ def test_the_cli_says_what_a_failed_2d_run_left(tmp_path, capsys):
 
 def test_a_rod_stopped_by_the_soil_ends_the_run_at_rest_and_its_velocity_balances_the_contact_force(tmp_path):
     """``stop_at_rest``: a short rod at 10 m/s comes to rest in the sand; the run ends there, completed,
-    saying why, before its end time.  The rod's recorded mean velocity is its momentum balance with the
+    saying why, before its end time (and with ``section_follows_rod`` the section moves with the rod).  The rod's recorded mean velocity is its momentum balance with the
     recorded contact force (its side slips freely, its rear is free): v(t) = v0 - (1/m) int F dt, m the
     rod's mass, to 1e-4 of v0 (the force is read at the end of each step)."""
     import math
 
-    case = load_case(FIG4, ["problem.rod_length='20 mm'", "problem.section='10 mm'", "problem.velocity='10 m/s'",
+    case = load_case(FIG4, ["problem.rod_length='20 mm'", "problem.section='11 mm'", "problem.velocity='10 m/s'",
                             "problem.cell='2 mm'", "problem.soil_depth='40 mm'", "problem.time='2 ms'",
-                            "output.times=[]", "problem.stop_at_rest=true"])
+                            "output.times=[]", "problem.stop_at_rest=true", "problem.section_follows_rod=true"])
     res = run_case(case, tmp_path, progress=False, figure=False)
     assert res.completed and res.t < 1e-3
     assert any("the rod came to rest" in n for n in res.notes)
@@ -156,6 +156,11 @@ def test_a_rod_stopped_by_the_soil_ends_the_run_at_rest_and_its_velocity_balance
     tt, FF = np.concatenate([[0.0], t]), np.concatenate([[F[0]], F])
     impulse = np.cumsum(0.5 * (FF[1:] + FF[:-1]) * np.diff(tt))
     assert np.max(np.abs(v - (10.0 - impulse / m))) < 1e-4 * 10.0
+    # the section 11 mm behind the moving end (a cell's centre) decelerates the 9 mm of rod beyond it: over a
+    # slow stop (90 transits of the bar wave) its mean force is 9/20 of the contact's (the momentum balance of
+    # the rod beyond the section)
+    S = np.array(f["section"])
+    assert np.mean(S) / np.mean(F) == pytest.approx(0.45, abs=0.01)
 
 
 def test_a_target_deeper_and_wider_than_a_metre_is_soil_to_its_last_cell():
