@@ -26,18 +26,14 @@ from soilshock.solver.godunov2d.kernels import _correct_row
 
 
 @unmanaged_entry
-def i_faces(prm, mats, nodes, cells, faces, states, work):
+def face_lines(prm, mats, nodes, cells, faces, states, work, along_i):
+    """The step's face lines of one direction: the i-faces (along_i), else the j-faces."""
     nx = cells.W.shape[0] - 2 * NG
-    for i in range(NG, NG + nx + 1):
-        work.rows_j[i] = i_face_line(prm, mats, nodes, cells, faces, states, i, True, False, work.rows_scratch[i])
-    return 0
-
-
-@unmanaged_entry
-def j_faces(prm, mats, nodes, cells, faces, states, work):
-    nx = cells.W.shape[0] - 2 * NG
-    for i in range(NG, NG + nx):
-        work.rows_j[i] = j_face_line(prm, mats, nodes, cells, faces, states, i, True, False, work.rows_scratch[i])
+    for i in range(NG, NG + nx + (1 if along_i else 0)):
+        if along_i:
+            work.rows_j[i] = i_face_line(prm, mats, nodes, cells, faces, states, i, True, False, work.rows_scratch[i])
+        else:
+            work.rows_j[i] = j_face_line(prm, mats, nodes, cells, faces, states, i, True, False, work.rows_scratch[i])
     return 0
 
 
@@ -71,9 +67,10 @@ def main() -> None:
         saved = [a_.copy() for a_ in (sim.cell_data.W, sim.cell_data.cons, sim.cell_data.aux)]
         t = {"i-faces": [], "j-faces": [], "corrector": []}
         for r in range(a.reps + 1):   # the first round compiles
-            for name, k in (("i-faces", i_faces), ("j-faces", j_faces), ("corrector", corrector)):
+            for name, k, extra in (("i-faces", face_lines, (True,)), ("j-faces", face_lines, (False,)),
+                                   ("corrector", corrector, ())):
                 t0 = time.process_time()
-                k(*args)
+                k(*args, *extra)
                 if r:
                     t[name].append(1e9 * (time.process_time() - t0) / cells)
             for dst, src in zip((sim.cell_data.W, sim.cell_data.cons, sim.cell_data.aux), saved):
