@@ -848,11 +848,7 @@ def _prune_background_folders(age: float = 3600.0) -> None:
 def _fill_background_slots() -> None:
     """Wait for the background kernels the code compiled here reads, and fill their slots from the cache."""
     while _UNFILLED:
-        name = _UNFILLED.pop()
-        b = _BACKGROUND_SLOTS.pop(name, None)
-        if b is None:
-            _SLOTS[name].fill()
-            continue
+        b = _BACKGROUND_SLOTS.pop(_UNFILLED.pop())   # (a name is listed only while its kernel is in the background)
         with _event.trigger_event("numba:compile", data=dict(dispatcher=b.target, args=b.argtypes,
                                                              return_type=b.restype)):
             b.wait()

@@ -19,29 +19,17 @@ from pathlib import Path
 
 import numpy as np
 
+from soilshock.io.dataset import read_history_csv
 from soilshock.plot import save_figure
-from soilshock.problems.rod_impact import read_forces
-
-
-def header(path: Path) -> dict[str, str]:
-    """The '# key: value' lines of a history CSV (what the run was)."""
-    out = {}
-    for line in path.read_text().splitlines():
-        if not line.startswith("#"):
-            break
-        key, _, value = line[1:].partition(":")
-        out[key.strip()] = value.strip()
-    return out
 
 
 def summary(folder: Path) -> dict:
     """The numbers of one run: velocity [m/s], cell [m], depth [m], end time [s], peak and mean force [N]."""
-    f = read_forces(folder / "forces.csv")
-    head = header(folder / "forces.csv")
-    t, F, p = (np.asarray(f[k]) for k in ("t", "contact", "penetration"))
-    v = np.asarray(f["velocity"]) if "velocity" in f else np.full_like(t, np.nan)
+    d = read_history_csv(folder / "forces.csv")
+    t, F, p = d.time.values, d.contact_force.values, d.penetration.values
+    v = d.rod_velocity.values if "rod_velocity" in d else np.full_like(t, np.nan)
     middle = (p >= 0.25 * p[-1]) & (p <= 0.75 * p[-1])
-    return {"velocity": float(head["velocity [m/s]"]), "cell": float(head["cell [m]"]), "depth": float(p[-1]),
+    return {"velocity": float(d.attrs["velocity"]), "cell": float(d.attrs["cell"]), "depth": float(p[-1]),
             "t_end": float(t[-1]), "at_rest": bool(v[-1] <= 0.0), "peak": float(F.max()),
             "mean": float(np.mean(F[middle])) if middle.any() else float("nan"), "t": t, "F": F, "v": v, "p": p}
 

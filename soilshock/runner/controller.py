@@ -257,6 +257,7 @@ class Run:
         self._wall: float | None = None
         self._signal: int | None = None
         self._stopping = False
+        self._ended: str | None = None   # why the problem ended the run (trackers.EndOfRun), if it did
         self.limit = case.solver.max_steps
         out = case.output
         self.checkpoints = Checkpoints(out.checkpoint_every_steps, out.checkpoint_every_seconds)
@@ -428,7 +429,6 @@ class Run:
         stops = sorted({t for tr in self.trackers for t in tr.stop_times(self)})
         self._signal = None
         self._stopping = False
-        self._ended = None
         old_handlers = self._handle_signals()
         self._w0 = time.perf_counter()
         self.progress.stepping_begins(sim)
@@ -481,7 +481,7 @@ class Run:
         """How the stepping ended: completed (at the end, or at the problem's own end: trackers.EndOfRun), or
         stopped (by ``solver.max_steps`` or on request)."""
         sim = self.sim
-        if getattr(self, "_ended", None):
+        if self._ended:
             return RunEnd("completed", "", self._ended)
         if sim.t >= self.t_end * (1 - TIME_RTOL):
             return RunEnd("completed")

@@ -67,8 +67,7 @@ def decay_solver(kind):
 def decay_kinds(predictor: str) -> tuple:
     """The decay solvers (riemann.dispatch codes) a step of ``predictor`` (a name of PREDICTORS) calls
     where the acoustic decay is not taken."""
-    kind = PREDICTORS[predictor]
-    return (LINEARIZED,) if kind == LINEARIZED else (NONLINEAR,)
+    return (int(decay_solver.py_func(PREDICTORS[predictor])),)
 
 
 def compile_in_background(predictor: str) -> int:
