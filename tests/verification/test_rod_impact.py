@@ -111,7 +111,7 @@ def test_the_rod_penetrates_and_the_section_five_diameters_up_reads_the_contact_
         earlier = np.interp(t - delay, hist.t, hist.contact)
         assert section == pytest.approx(earlier, rel=0.03), (t, section, earlier)
     assert 0.95 * 200.0 * 70e-6 < hist.penetration[-1] < 200.0 * 70e-6
-    assert hist.penetration[-1] > 3.5 * case.cell  # well past the fold
+    assert hist.penetration[-1] > 6.0 * case.cell  # past the fold below
 
 
 def test_without_the_slide_line_the_grid_folds_at_the_rods_edge():
@@ -119,7 +119,9 @@ def test_without_the_slide_line_the_grid_folds_at_the_rods_edge():
     nodes beside it do not, and the one row of soil cells between them folds."""
     hist = run_rod_impact(RodImpact(velocity=200.0, cell=2e-3, slide=False, predictor="linearized"), 80e-6)
     assert hist.stopped is not None and "smallest cell" in hist.stopped
-    assert hist.penetration[-1] < 5.0 * 2e-3  # about four cells
+    # 5.5 cells (about four before the material surfaces' cells deformed with their faces' own motion,
+    # faces.face_flux): the fold, not its exact step, is the point
+    assert hist.penetration[-1] < 6.0 * 2e-3
 
 
 def test_a_zig_zag_of_the_slide_line_ahead_of_the_rod_does_not_grow():

@@ -125,7 +125,7 @@ class FaceStates(NamedTuple):
 class Work(NamedTuple):
     scratch: np.ndarray  # (4, NOUT): ql, qr, out, sampled face values
     diag: np.ndarray     # (3,) int64: status, interior i and j of the offending cell or face
-    cover: np.ndarray    # (3, nx + 2 NG): the slide line's covered fractions
+    cover: np.ndarray    # (4, nx + 2 NG): the slide line's covered fractions
     frec: np.ndarray     # (1, 1, NF): a work face record of the slide line
     cnt: np.ndarray      # node anchors along rows (node motion; shaped like X with motion "surfaces", else (1, 1))
     cnty: np.ndarray     # ... along columns

@@ -60,6 +60,7 @@ class Face(NamedTuple):
     dsr: float
     dul: float       # increment of the sides' radial velocity u_y at the face (radial_velocity_increment)
     dur: float
+    moving: bool     # the step's face (w its grid motion), not the node motion's decay at rest
 
 
 @inline_kernel
@@ -216,6 +217,9 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
     rec[F_TRANSPORT + 2] = fm * W[di, dj, SXY]
     rec[F_TRANSPORT + 3] = fm * W[di, dj, STT]
     rec[F_TRANSPORT + 4] = fm * W[di, dj, RHO_STAR]
+    if material_surface and face.moving:
+        U = w
+        UR = w
     rec[F_ULX] = U * nx_ + V * tx
     rec[F_ULY] = U * ny_ + V * ty
     rec[F_URX] = UR * nx_ + V * tx
@@ -289,7 +293,7 @@ def _face(prm, mats, nodes, cells, codes, rec, pair, geom, src, scratch):
     """
     code, side, vi = codes
     il, jl, ir, jr = pair
-    nx_, ny_, ln, area, w, y_face = geom
+    nx_, ny_, ln, area, w, y_face, moving = geom
     rec[F_NX] = nx_
     rec[F_NY] = ny_
     rec[F_LEN] = ln
@@ -314,7 +318,7 @@ def _face(prm, mats, nodes, cells, codes, rec, pair, geom, src, scratch):
         if code < 0 or side < 0:
             dur = radial_velocity_increment(nodes.Y, cells, (ir, jr), (il, jl), (2 * ir - il, 2 * jr - jl), y_face)
     return face_flux(prm, mats, cells, Face(code, side, bvalue, il, jl, ir, jr, nx_, ny_, ln, area, w, dsl, dsr,
-                                            dul, dur), src, rec, scratch)
+                                            dul, dur, moving), src, rec, scratch)
 
 
 @inline_kernel
@@ -339,7 +343,7 @@ def i_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
     else:
         src = (cells.W, cells.aux, i - 1, j, cells.W, cells.aux, i, j)
     return _face(prm, mats, nodes, cells, (int(faces.CI[i, j]), int(faces.SI[i, j]), int(faces.VI[i, j])), faces.FI[i, j],
-                 (i - 1, j, i, j), (nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1])), src, scratch)
+                 (i - 1, j, i, j), (nx_, ny_, ln, area, w, 0.5 * (Y[i, j] + Y[i, j + 1]), moving), src, scratch)
 
 
 @inline_kernel
@@ -359,7 +363,7 @@ def j_face(prm, mats, nodes, cells, faces, states, i, j, moving, scratch):
         src = (cells.W, cells.aux, i, j - 1, cells.W, cells.aux, i, j)
     # a -> b runs along +i: its clockwise normal points to -j
     return _face(prm, mats, nodes, cells, (int(faces.CJ[i, j]), int(faces.SJ[i, j]), int(faces.VJ[i, j])), faces.FJ[i, j],
-                 (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j])), src, scratch)
+                 (i, j - 1, i, j), (-nx_, -ny_, ln, area, -w, 0.5 * (Y[i, j] + Y[i + 1, j]), moving), src, scratch)
 
 
 @inline_kernel

@@ -300,7 +300,7 @@ class Simulation2D(DeclaredFields, StepLoop):
         # element each: 16 bytes per cell less)
         anchors = self.nodes_data.X.shape if self._surfaces_move() else (1, 1)
         return D.Work(scratch=np.zeros((4, Q.NOUT)), diag=np.zeros(3, dtype=np.int64),
-                      cover=np.zeros((3, nx + 2 * NG)), frec=np.zeros((1, 1, D.NF)),
+                      cover=np.zeros((4, nx + 2 * NG)), frec=np.zeros((1, 1, D.NF)),
                       cnt=np.zeros(anchors), cnty=np.zeros(anchors),
                       flips=np.array(D.MIRROR_FLIPS, dtype=np.int64),
                       rows=np.zeros(nx + 1 + 2 * NG, dtype=np.int64),

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 
-from ...kernel import unmanaged_apart
+from ...kernel import unmanaged, unmanaged_apart
 from ...mesh.ghosts import NG
 from ...mesh.grid2d import FACE_FLOW
 from ...riemann import state as Q
@@ -34,7 +34,7 @@ from ...materials.strength import yield_stress
 from ..core.predictor import decay_solver
 from .data import (F_AREA, F_LEN, F_MASS, F_NX, F_NY, F_PX, F_PY, F_SIGMA, F_TAU, F_TRANSPORT, F_ULX, F_ULY,
                    F_URX, F_URY)
-from .faces import Face, _face_frame, _load, face_flux, radial_shift, radial_velocity_increment
+from .faces import Face, face_geometry, _face_frame, _load, face_flux, radial_shift, radial_velocity_increment
 
 
 @unmanaged_apart
@@ -111,7 +111,7 @@ def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
         frec[F_NX] = nx_
         frec[F_NY] = ny_
         if not face_flux(prm, mats, cells, Face(FACE_FLOW, 0, 0.0, a, js - 1, b, js + 1, nx_, ny_, ln, area, w,
-                                                dsl, dsr, dul, dur), src, frec, scratch):
+                                                dsl, dsr, dul, dur, moving), src, frec, scratch):
             return False
         fm = frec[F_MASS]
         for fi, fj, wgt, lo in ((a, js, fa, True), (b, js + 1, fb, False)):
@@ -187,6 +187,23 @@ def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
     return True
 
 
+@unmanaged
+def _to_grid_normal(prm, nodes, FJ, i, j, kx, ky):
+    """Replace the normal part of the velocity (FJ[i, j, kx], FJ[i, j, ky]) by the j-face's own normal speed."""
+    X = nodes.X
+    Y = nodes.Y
+    VX = nodes.VX
+    VY = nodes.VY
+    nx_ = FJ[i, j, F_NX]
+    ny_ = FJ[i, j, F_NY]
+    # face_geometry's normal runs to -j along a j-face (faces.j_face): the record's is its opposite
+    w = -face_geometry(prm.nu, prm.dt, X[i, j], Y[i, j], X[i + 1, j], Y[i + 1, j], VX[i, j], VY[i, j], VX[i + 1, j],
+                       VY[i + 1, j])[4]
+    dn = w - (FJ[i, j, kx] * nx_ + FJ[i, j, ky] * ny_)
+    FJ[i, j, kx] += dn * nx_
+    FJ[i, j, ky] += dn * ny_
+
+
 @unmanaged_apart
 def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
     """The decays and fluxes of the slide line between node rows prm.js and prm.js + 1 into FJ.
@@ -213,9 +230,8 @@ def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
             for k in range(F_NX):
                 FJ[i, jr, k] = 0.0
     for i in range(i0, i1):
-        cover[0, i] = 0.0
-        cover[1, i] = 0.0
-        cover[2, i] = 0.0
+        for k in range(4):
+            cover[k, i] = 0.0
     b = i0
     for a in range(i0, i1):
         xa0 = X[a, js] + h * VX[a, js]
@@ -236,6 +252,7 @@ def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
                 cover[1, b] += fb
                 if mid[a, js - 1] >= 0 and mid[a, js - 1] == mid[b, js + 1]:
                     cover[2, a] += fa  # soil flows across here
+                    cover[3, b] += fb
             if xb1 >= xa1:
                 break
             b += 1
@@ -258,6 +275,13 @@ def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
                 # record held that mean until speed2d: the same bits; the sum itself would change the
                 # slide line's cells in their last bits)
                 FJ[i, jr, F_TRANSPORT + k] = fm * (FJ[i, jr, F_TRANSPORT + k] / fm) if fm != 0.0 else 0.0
+        if moving:
+            # a face no soil flows across is a material surface of its cell: its normal velocity is
+            # the face's own motion, as in faces.face_flux
+            if cover[2, i] == 0.0 and mid[i, js - 1] >= 0:
+                _to_grid_normal(prm, nodes, FJ, i, js, F_ULX, F_ULY)
+            if cover[3, i] == 0.0 and mid[i, js + 1] >= 0:
+                _to_grid_normal(prm, nodes, FJ, i, js + 1, F_URX, F_URY)
         FJ[i, js, F_URX] = FJ[i, js, F_ULX]  # each record serves one cell: the other side is the empty row
         FJ[i, js, F_URY] = FJ[i, js, F_ULY]
         FJ[i, js + 1, F_ULX] = FJ[i, js + 1, F_URX]
