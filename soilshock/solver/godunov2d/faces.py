@@ -220,6 +220,11 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
     if material_surface and face.moving:
         U = w
         UR = w
+    elif flag == Q.FLAG_SEPARATED and bkind == FACE_INTERFACE:
+        if rl * al >= rr * ar:
+            UR = U
+        else:
+            U = UR
     rec[F_ULX] = U * nx_ + V * tx
     rec[F_ULY] = U * ny_ + V * ty
     rec[F_URX] = UR * nx_ + V * tx
