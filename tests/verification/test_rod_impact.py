@@ -230,3 +230,32 @@ def test_the_step_finds_the_next_cfl_step_of_a_fresh_pass_to_the_last_bit(order)
     sim.refresh()
     assert sim._dt_step is None
     assert sim.stable_dt() < before
+
+
+def test_the_rods_free_and_pushing_ends_stay_in_uniaxial_stress():
+    """A slender rod loaded on its ends by normal tractions only (free rear, free-slip contact with the
+    sand, free side) is in uniaxial stress there: its hoop and radial stresses equal, and small against
+    the axial one (Saint-Venant; on the axis they are equal by symmetry).
+
+    What this catches: the nodes of a material surface move with the mean contact velocity of their
+    faces, so a face moves with (U_k-1 + 2 U_k + U_k+1) / 4, not with its own U_k, and at the surface's
+    ends (the axis, the rod's corner) by a quarter of U_0 - U_1.  When a cell's deviator took U while
+    its density took the face's motion, the two parted in the steel's end cells, whose stresses come
+    from strains of 1e-4: after 0.5 ms |sigma_thth - sigma_yy| reached 114 MPa at the rear and 204 MPa
+    at the pushing end against an axial 40 MPa (3 and 5 times it), and grew on (520 MPa at 1 ms; the
+    200 m/s penetration stopped on it, verification.md 8.7).  Now both take the face's own motion:
+    at most 0.5 and 4 MPa (faces.face_flux, slideline._to_grid_normal).
+    """
+    case = RodImpact(velocity=100.0, rod_length=0.1, sand_depth=0.15, sand_radius=0.06, cell=5e-3)
+    hist = run_rod_impact(case, 0.5e-3)
+    assert hist.stopped is None
+    sim = hist.simulation
+    p = sim.pressures()
+    rod = sim.mid == sim.mid.max()
+    rows = np.nonzero(rod.any(axis=1))[0]
+    sig = {k: sim.W[..., k] - p for k in (G2.SXX, G2.SYY, G2.STT)}
+    axial = np.max(np.abs(sig[G2.SXX][rows, :2]))
+    assert axial > 20e6   # the rod is loaded
+    for ends in (rows[:2], rows[-2:]):   # the free rear, the end on the sand
+        shear = np.abs(sig[G2.STT][ends, :2] - sig[G2.SYY][ends, :2])
+        assert np.max(shear) < 0.25 * axial, (ends, shear / 1e6, axial / 1e6)
