@@ -11,7 +11,7 @@ A slide line along r = R (``slide``, solver.godunov2d.slideline) splits the grid
 into the rod with the sand ahead of it, and the void with the sand around.
 Along the rod's side the rod slips freely on the sand; ahead of the rod the
 sand flows out across the line. Without it the grid folds at the rod's edge
-once the rod has penetrated about four cells.
+once the rod has penetrated about five cells.
 
 Recorded every step: the contact force on the rod's end, the force across
 the rod five diameters from its end (the paper's "inverse experiment"
@@ -270,7 +270,7 @@ def run_rod_impact(case: RodImpact, t_end: float, every: int = 1) -> ForceHistor
     """Run to t_end and record the forces after every ``every`` steps (and after the first).
 
     A run that goes bad (without the slide line, the grid folds at the rod's
-    edge after about four cells of penetration) ends early: the history
+    edge after about five cells of penetration) ends early: the history
     keeps what was recorded and ``stopped`` says why, with the step and time.
     """
     from ..solver import SimulationError
@@ -329,7 +329,7 @@ class RodImpactProblem(Section):
                                                   "comes back from it)")
     slide_line: bool = Field(True, strict=True, description="a slide line along the rod's radius (free slip of "
                              "rod on soil, soil flowing across it ahead of the rod), so the rod can penetrate; "
-                             "without it the grid folds at the rod's edge after about four cells")
+                             "without it the grid folds at the rod's edge after about five cells")
     slide_friction: float = Field(0.0, ge=0, description="Coulomb friction coefficient of the rod's side on the "
                                   "soil along the slide line: |T| <= mu |Sigma|, limited by the softer side's "
                                   "shear strength (0: free slip)")

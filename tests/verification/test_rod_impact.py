@@ -242,8 +242,8 @@ def test_the_rods_free_and_pushing_ends_stay_in_uniaxial_stress():
     ends (the axis, the rod's corner) by a quarter of U_0 - U_1.  When a cell's deviator took U while
     its density took the face's motion, the two parted in the steel's end cells, whose stresses come
     from strains of 1e-4: after 0.5 ms |sigma_thth - sigma_yy| reached 114 MPa at the rear and 204 MPa
-    at the pushing end against an axial 40 MPa (3 and 5 times it), and grew on (520 MPa at 1 ms; the
-    200 m/s penetration stopped on it, verification.md 8.7).  Now both take the face's own motion:
+    at the pushing end against an axial 40 MPa (3 and 5 times it), and grew on (520 MPa at 1 ms;
+    verification.md 8.7).  Now both take the face's own motion:
     at most 0.5 and 4 MPa (faces.face_flux, slideline._to_grid_normal).
     """
     case = RodImpact(velocity=100.0, rod_length=0.1, sand_depth=0.15, sand_radius=0.06, cell=5e-3)

@@ -217,10 +217,17 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
     rec[F_TRANSPORT + 2] = fm * W[di, dj, SXY]
     rec[F_TRANSPORT + 3] = fm * W[di, dj, STT]
     rec[F_TRANSPORT + 4] = fm * W[di, dj, RHO_STAR]
+    # the velocities the cells see at this face (the corrector's strain, the node motion's mean)
     if material_surface and face.moving:
+        # no mass crosses a material surface, so its cells' densities follow the face's own motion w:
+        # their deviators must take the same normal strain.  The nodes move with the mean of their
+        # faces' U, so w is not U (by a quarter of U_0 - U_1 at a surface's ends): with U here a steel
+        # rod's end cells parted in density and deviator by hundreds of MPa (docs/models.md 15)
         U = w
         UR = w
     elif flag == Q.FLAG_SEPARATED and bkind == FACE_INTERFACE:
+        # the decay at rest for the node motion, the contact separated: the nodes follow the side of
+        # the larger impedance (its cells stay whole; the softer side's take the gap)
         if rl * al >= rr * ar:
             UR = U
         else:

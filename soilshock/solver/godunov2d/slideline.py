@@ -189,7 +189,11 @@ def _slide_pair(prm, mats, nodes, cells, faces, states, work, moving, pair):
 
 @unmanaged
 def _to_grid_normal(prm, nodes, FJ, i, j, kx, ky):
-    """Replace the normal part of the velocity (FJ[i, j, kx], FJ[i, j, ky]) by the j-face's own normal speed."""
+    """Replace the normal part of the velocity (FJ[i, j, kx], FJ[i, j, ky]) by the j-face's own normal speed.
+
+    The velocity its cell sees at a face of the line that no mass crosses: its density follows the
+    face's motion, so its deviator must take the same normal strain (faces.face_flux, docs/models.md 15).
+    """
     X = nodes.X
     Y = nodes.Y
     VX = nodes.VX
@@ -209,11 +213,13 @@ def slide_line(prm, mats, nodes, cells, faces, states, work, moving):
     """The decays and fluxes of the slide line between node rows prm.js and prm.js + 1 into FJ.
 
     The records of the two face rows hold their geometry already (faces._face);
-    work.cover (3, nx + 2 NG) receives the fraction of each lower and upper
-    face the pairs cover, and of each lower face the pairs of one material
-    cover (where mass crosses); work.frec (1, 1, NF) is a work record.
+    work.cover (4, nx + 2 NG) receives the fraction of each lower and upper
+    face the pairs cover, and of each lower and upper face the pairs of one
+    material cover (where mass crosses); work.frec (1, 1, NF) is a work record.
     ``moving`` False: on the current grid (the decays the node velocities come
     from).  ``states``: the face states of the second order.  Returns False if a decay failed.
+    In the step (``moving``), a face no mass crosses anywhere is a material surface of its cell, whose
+    velocity normal to it is then the face's own motion (:func:`_to_grid_normal`, as faces.face_flux).
     """
     js = prm.js
     X = nodes.X
