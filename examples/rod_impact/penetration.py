@@ -7,11 +7,9 @@
 
 Reads each run folder's forces.csv and draws, against time, the contact force on the rod's end,
 the rod's mean velocity and the penetration, one line per run (its impact velocity and cell in
-the legend); prints per run the impact velocity, the cell, the final depth, when and how the run
-ended ("rest": the rod came to rest; "flight": it lost its contact with the sand, which unloaded
-and sprang away from it, and moves on at the velocity printed, with the depth where the contact
-was lost; "time": the run's end time), the largest contact force and its quasi-steady mean over
-the middle half of the penetration.
+the legend); prints per run the impact velocity, the cell, the final depth, the time the rod
+came to rest (or where the run ended), the largest contact force and its quasi-steady mean
+over the middle half of the penetration.
 """
 
 from __future__ import annotations
@@ -23,7 +21,6 @@ import numpy as np
 
 from soilshock.io.dataset import read_history_csv
 from soilshock.plot import save_figure
-from soilshock.problems.rod_impact import CONTACT_LOST
 
 
 def summary(folder: Path) -> dict:
@@ -32,12 +29,8 @@ def summary(folder: Path) -> dict:
     t, F, p = d.time.values, d.contact_force.values, d.penetration.values
     v = d.rod_velocity.values if "rod_velocity" in d else np.full_like(t, np.nan)
     middle = (p >= 0.25 * p[-1]) & (p <= 0.75 * p[-1])
-    lost = F <= CONTACT_LOST * F[0]
-    first = len(lost) - int(np.argmin(lost[::-1])) if lost[-1] else len(lost)   # lost from this row on
-    ended = "rest" if v[-1] <= 0.0 else ("flight" if lost[-1] else "time")
     return {"velocity": float(d.attrs["velocity"]), "cell": float(d.attrs["cell"]), "depth": float(p[-1]),
-            "t_end": float(t[-1]), "ended": ended, "v_end": float(v[-1]),
-            "contact_lost_at": float(p[min(first, len(p) - 1)]), "peak": float(F.max()),
+            "t_end": float(t[-1]), "at_rest": bool(v[-1] <= 0.0), "peak": float(F.max()),
             "mean": float(np.mean(F[middle])) if middle.any() else float("nan"), "t": t, "F": F, "v": v, "p": p}
 
 
@@ -70,13 +63,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="penetration.png", help="the figure's file")
     args = ap.parse_args(argv)
     runs = [summary(Path(f)) for f in args.runs]
-    print(f"{'velocity':>9} {'cell':>6} {'depth':>9} {'ended at':>9} {'how':>6} {'then v':>10} {'lost at':>9} "
-          f"{'peak F':>8} {'mean F':>8}")
+    print(f"{'velocity':>9} {'cell':>6} {'depth':>9} {'ended at':>9} {'at rest':>8} {'peak F':>8} {'mean F':>8}")
     for r in runs:
-        lost = f"{r['contact_lost_at'] * 1e3:>6.1f} mm" if r["ended"] == "flight" else f"{'-':>9}"
         print(f"{r['velocity']:>5g} m/s {r['cell'] * 1e3:>3g} mm {r['depth'] * 1e3:>6.1f} mm "
-              f"{r['t_end'] * 1e3:>6.2f} ms {r['ended']:>6} {r['v_end']:>6.3g} m/s {lost} "
-              f"{r['peak'] / 1e3:>5.1f} kN {r['mean'] / 1e3:>5.1f} kN")
+              f"{r['t_end'] * 1e3:>6.2f} ms {str(r['at_rest']):>8} {r['peak'] / 1e3:>5.1f} kN {r['mean'] / 1e3:>5.1f} kN")
     print("wrote", draw(runs, Path(args.out)))
     return 0
 

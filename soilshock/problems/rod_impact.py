@@ -78,7 +78,6 @@ class RodImpact:
                                     # ``cell`` on both sides (None: uniform); resolves the relief at the rod's corner
     edge_growth: float = 1.15
     stop_at_rest: bool = False   # end the run when the rod's mean velocity (in the soil's frame) has fallen to zero
-                                 # or the rod has lost its contact with the soil (RodForces.run_over)
     section_follows_rod: bool = False   # the section is read at section_distance behind the rod's current end
                                         # (False: at the point where the end was at the start, fixed in the soil)
 
@@ -352,10 +351,8 @@ class RodImpactProblem(Section):
                                       "behind the rod's current end (for a long penetration); false: where the "
                                       "end was at the start, fixed in the soil (Fig. 4's 100 us)")
     stop_at_rest: bool = Field(False, strict=True, description="end the run (completed) once the rod's mean "
-                               "velocity in the soil's frame has fallen to zero (the rod has come to rest), or once "
-                               "the rod has lost its contact with the soil for twice its bar wave's transit time "
-                               "(the rod moves on freely: the unloaded soil ahead gives way without resistance); "
-                               "time is then the longest the run may take")
+                               "velocity in the soil's frame has fallen to zero: the rod has come to rest (time is "
+                               "then the longest the run may take)")
 
     @model_validator(mode="after")
     def _check(self):
@@ -490,12 +487,6 @@ class RodForces:
         self.problem = problem
         self.hist = ForceHistory()
         self.record = force_recorder(problem, self.hist)
-        rod = problem.materials()[0]
-        rho = rod.reference_density
-        #: how long the contact must stay lost for the rod to be in free flight: twice its bar wave's
-        #: transit (by then no stress is left in the rod to change its velocity)
-        self.flight_time = 2.0 * problem.rod_length / float(rod.longitudinal_speed(rho, rod.initial_max_density(rho)))
-        self._lost = None   # (rows seen, the row since which the contact is lost, or None)
 
     @property
     def rows(self) -> dict[str, list]:
@@ -504,30 +495,11 @@ class RodForces:
                 "velocity": h.velocity}
 
     def run_over(self) -> str | None:
-        """With ``stop_at_rest``: why the run ends at this step: the rod has come to rest (its mean velocity
-        has fallen to zero), or it has lost its contact with the soil (:func:`free_flight_since`)."""
+        """With ``stop_at_rest``: why the run ends at this step (the rod's mean velocity has fallen to zero)."""
         h = self.hist
-        if not self.problem.stop_at_rest or len(h.velocity) < 2:
-            return None
-        if h.velocity[-1] <= 0.0:
+        if self.problem.stop_at_rest and len(h.velocity) > 1 and h.velocity[-1] <= 0.0:
             return (f"the rod came to rest (its mean velocity fell to zero) at a penetration of "
                     f"{h.penetration[-1] * 1e3:.4g} mm")
-        if self._lost is None or len(h.t) < self._lost[0]:   # (first call, or a history read back on restart)
-            self._lost = (len(h.t), free_flight_since(h))
-        else:
-            n, since = self._lost
-            for k in range(n, len(h.t)):
-                if h.contact[k] > CONTACT_LOST * h.contact[0]:
-                    since = None
-                elif since is None:
-                    since = k
-            self._lost = (len(h.t), since)
-        since = self._lost[1]
-        if since is not None and h.t[-1] - h.t[since] >= self.flight_time:
-            return (f"the rod lost its contact with the soil at a penetration of {h.penetration[since] * 1e3:.4g} mm "
-                    f"({h.t[since] * 1e3:.4g} ms) and moves on freely at {h.velocity[-1]:.3g} m/s: the soil ahead "
-                    f"gives way without resistance (no gravity, no overburden and no cohesion in this model; "
-                    f"docs/verification.md 8.7)")
         return None
 
     def header(self) -> dict:
@@ -557,27 +529,6 @@ class RodForces:
 
     def plot(self, path: Path, title: str) -> Path:
         return plot_forces(path, self.hist, title, self.problem.section_distance * 1e3)
-
-
-#: a contact force at most this fraction of the first (the impact's decay, the largest) is no contact
-CONTACT_LOST = 1e-6
-
-
-def free_flight_since(hist: ForceHistory) -> int | None:
-    """The first row of the run of rows at the history's end whose contact force is lost (at most
-    CONTACT_LOST of the first), or None if the last row has a contact.
-
-    Once the rod has slowed down, the sand it compacted ahead of it unloads and springs away from it
-    (faster than the rod: it has no tensile strength, and without gravity or overburden nothing holds
-    it): the contact separates and the rod coasts on at a small velocity that no force changes any more
-    (docs/verification.md 8.7).  The run ends there rather than at rest.
-    """
-    since = None
-    for k in range(len(hist.contact) - 1, -1, -1):
-        if hist.contact[k] > CONTACT_LOST * hist.contact[0]:
-            break
-        since = k
-    return since
 
 
 def read_forces(path: str | Path) -> dict[str, list[float]]:

@@ -92,8 +92,8 @@ def test_force_velocity_example_tabulates_and_draws_a_rod_sweep(tmp_path, capsys
 
 
 def test_penetration_example_runs_to_rest_and_draws_its_histories(tmp_path, capsys):
-    """examples/rod_impact/penetration.toml (a short, slow rod here: the whole rod takes minutes) ends once
-    the rod has lost its contact with the sand, and penetration.py tabulates and draws its forces.csv."""
+    """examples/rod_impact/penetration.toml (a short, slow rod here: the whole rod takes minutes) ends at
+    rest, and penetration.py tabulates and draws its forces.csv."""
     from soilshock.runner import run_case
 
     case = load_case(ROOT / "examples" / "rod_impact" / "penetration.toml",
@@ -105,6 +105,5 @@ def test_penetration_example_runs_to_rest_and_draws_its_histories(tmp_path, caps
     pen = _module(ROOT / "examples" / "rod_impact" / "penetration.py")
     assert pen.main([str(tmp_path / "run"), "--out", str(tmp_path / "pen.png")]) == 0
     line = capsys.readouterr().out.splitlines()[1].split()
-    # the sand it compacted springs away from the slowed rod, which moves on at 2 % of its impact velocity
-    assert line[:2] == ["10", "m/s"] and line[8] == "flight" and 0.0 < float(line[9]) < 0.5
+    assert line[:2] == ["10", "m/s"] and line[8] == "True"          # at rest
     assert (tmp_path / "pen.png").stat().st_size > 20_000

@@ -10,7 +10,6 @@ import pytest
 
 from soilshock.cli import main
 from soilshock.io.case import CaseError, load_case
-from soilshock.materials import preset
 from soilshock.problems.rod_impact import FORCE_COLUMNS, RodImpact, read_forces, run_rod_impact
 from soilshock.runner import run_case
 from soilshock.solver import SimulationError
@@ -137,13 +136,11 @@ def test_the_cli_says_what_a_failed_2d_run_left(tmp_path, capsys):
 
 
 def test_a_rod_stopped_by_the_soil_ends_the_run_at_rest_and_its_velocity_balances_the_contact_force(tmp_path):
-    """``stop_at_rest``: a short rod at 10 m/s is stopped by the sand until the sand it compacted unloads
-    and springs away from it (verification.md 8.7); the run ends once the contact has been lost for twice
-    the rod's bar wave transit, completed, saying why, before its end time, with the rod moving on at
-    2 % of its impact velocity (and with ``section_follows_rod`` the section moves with the rod).  The
+    """``stop_at_rest``: a short rod at 10 m/s comes to rest in the sand; the run ends there, completed,
+    saying why, before its end time (and with ``section_follows_rod`` the section moves with the rod).  The
     rod's recorded mean velocity is its momentum balance with the recorded contact force (its side slips
     freely, its rear is free): v(t) = v0 - (1/m) int F dt, m the rod's mass, to 1e-4 of v0 (the force
-    recorded after a step acts over that step); without a contact it no longer changes."""
+    recorded after a step acts over that step)."""
     import math
 
     case = load_case(FIG4, ["problem.rod_length='20 mm'", "problem.section='11 mm'", "problem.velocity='10 m/s'",
@@ -151,15 +148,11 @@ def test_a_rod_stopped_by_the_soil_ends_the_run_at_rest_and_its_velocity_balance
                             "output.times=[]", "problem.stop_at_rest=true", "problem.section_follows_rod=true"])
     res = run_case(case, tmp_path, progress=False, figure=False)
     assert res.completed and res.t < 1e-3
-    assert any("the rod lost its contact with the soil" in n for n in res.notes)
+    assert any("the rod came to rest" in n for n in res.notes)
     assert "no plastic strain" in res.summary()       # (steel's yield stress is 1200 MPa)
     f = read_forces(tmp_path / "forces.csv")
     t, F, v = (np.array(f[k]) for k in ("t", "contact", "velocity"))
-    lost = F <= 1e-6 * F[0]
-    first = len(lost) - np.argmin(lost[::-1])    # the contact is lost from this row to the end
-    flight = 2.0 * 0.020 / preset("steel").longitudinal_speed(7800.0, preset("steel").initial_max_density(7800.0))
-    assert t[-1] - t[first] == pytest.approx(flight, abs=2.0 * (t[-1] - t[-2]))
-    assert 0.0 < v[-1] < 0.05 * 10.0 and np.ptp(v[first:]) < 1e-6 * 10.0
+    assert v[-1] <= 0.0 < v[-2]
     m = 7800.0 * math.pi * 0.010 ** 2 * 0.020
     # the force recorded after a step is the one of its fluxes (the decays at its start): constant over it
     impulse = np.cumsum(F * np.diff(np.concatenate([[0.0], t])))

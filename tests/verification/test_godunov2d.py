@@ -512,3 +512,57 @@ def test_the_parallel_passes_give_the_same_result_bit_for_bit_for_any_number_of_
     for name in ("W", "cons", "X", "Y", "FI", "FJ"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     assert np.abs(a.W[:, :, G2.UX]).max() > 1.0  # the plate did move the sand
+
+
+def test_fractured_soil_swept_by_moving_faces_keeps_its_velocities_bounded():
+    """Sand at zero stress (loose: below its reference density), opening along x so that every face between
+    its cells separates, with u_y alternating +-1 m/s from column to column, on a grid whose nodes move
+    at 50 m/s through it (the redistributed cells ahead of a penetrating rod do so at 100 m/s).  Without
+    stress only transport acts, so no velocity may exceed the largest of the start (donor cells average).
+
+    Separated faces took the decay's V (the left side's u_t) on both sides: the soil a face moved out of
+    a cell carried its left neighbour's velocity along the face, and the alternation grew: 21 m/s and
+    0.57 MPa after 300 steps; in the 200 m/s penetration the sand ahead of the rod reached 10^5 m/s and
+    the run stopped (verification.md 8.7)."""
+    from soilshock.solver import Boundary
+
+    sand = preset("sand")
+    rho = 0.97 * sand.reference_density
+    assert sand.pressure(rho) == 0.0
+    s = Simulation2D("planar", sand, (0.0, 0.2, 40), (0.0, 0.02, 4), [Region2D(-9, 9, -9, 9, SideState(rho))],
+                     boundaries={"left": Boundary("transmitting"), "right": Boundary("transmitting"),
+                                 "bottom": Boundary("wall"), "top": Boundary("wall")},
+                     node_velocity=lambda X, Y: (50.0 + 0.0 * X, 0.0 * Y), predictor="nonlinear")
+    xc, _ = s.centres()
+    s.W[:, :, G2.UX] = 5.0 * (xc - 0.1) / 0.1
+    s.W[:, :, G2.UY] = np.where(np.arange(40)[:, None] % 2 == 0, 1.0, -1.0)
+    s.from_primitive()
+    for _ in range(300):
+        s.advance(s.stable_dt())
+        assert np.max(np.abs(s.W[:, :, G2.UY])) <= 1.0 + 1e-12
+    assert np.max(s.pressures()) == 0.0
+    assert np.max(np.abs(s.W[:, :, G2.UY])) < 0.1   # and the alternation is damped
+
+
+def test_a_steel_block_leaving_sand_flies_off_unstressed():
+    """Steel moving away at 10 m/s from sand at rest: the sand takes no tension, the contact separates at
+    once and the steel, a free body, keeps its uniform motion without stress (to round-off).
+
+    The grid can follow only one side of the gap: in its middle, as the contact's nodes were, the
+    steel's end cell was stretched over half of it and the steel rang at 220 MPa, its velocity between
+    -14.4 and -9.5 m/s.  The nodes now follow the stiffer side (faces.face_flux)."""
+    from soilshock.solver import Boundary
+
+    steel, sand = preset("steel"), preset("sand")
+    regions = [Region2D(-1, 0.0, -1, 1, SideState(7800.0, u=-10.0), "x", material=steel),
+               Region2D(0.0, 1, -1, 1, SideState(sand.reference_density), "x", material=sand)]
+    s = Simulation2D("planar", sand, (-0.05, 0.05, 20), (0.0, 0.01, 2), regions,
+                     boundaries={"left": Boundary("free"), "right": Boundary("free"), "bottom": Boundary("wall"),
+                                 "top": Boundary("wall")}, predictor="nonlinear", motion="surfaces")
+    for _ in range(200):
+        s.advance(s.stable_dt())
+    st = s.mid == s.materials.index(steel)
+    assert s.X[10, 0] < -0.3e-3   # the steel's end has left its start by more than 0.3 mm
+    sigma = s.W[:, :, G2.SXX] - s.pressures()
+    assert np.max(np.abs(sigma[st])) < 1.0   # [Pa]
+    assert np.max(np.abs(s.W[:, :, G2.UX][st] + 10.0)) < 1e-9

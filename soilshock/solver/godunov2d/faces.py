@@ -184,6 +184,12 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
         flag = int(out[Q.OUT_FLAG])
     if flag == Q.FLAG_FAILED or not (math.isfinite(sig) and math.isfinite(T)):
         return False
+    # the tangential velocity at the contact on its right side: V, but where the media separated each
+    # side keeps its own (the decays give V = the left's, T = 0).  With V on the right too, the soil
+    # that a face sweeping through it moves out of a cell carried its left neighbour's velocity along
+    # the face: the difference fed back and grew tenfold every 0.04 ms in fractured sand ahead of a
+    # rod, where the redistributed faces sweep through the soil at 100 m/s (verification.md 8.7)
+    VR = utr if flag == Q.FLAG_SEPARATED else V
     if material_surface:
         fm = 0.0
         un_f = U
@@ -203,7 +209,7 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
         if w <= U:
             ut_f, tau_f = (utl, stl) if w < U - math.sqrt(mats[ml, L.SHEAR_MODULUS] / rl) else (V, T)
         else:
-            ut_f, tau_f = (utr, str_) if w > UR + math.sqrt(mats[mr, L.SHEAR_MODULUS] / rr) else (V, T)
+            ut_f, tau_f = (utr, str_) if w > UR + math.sqrt(mats[mr, L.SHEAR_MODULUS] / rr) else (VR, T)
         fm = area * rho_f * (un_f - w)
     uxf = un_f * nx_ + ut_f * tx
     uyf = un_f * ny_ + ut_f * ty
@@ -234,8 +240,8 @@ def face_flux(prm, mats, cells, face, src, rec, scratch):
             U = UR
     rec[F_ULX] = U * nx_ + V * tx
     rec[F_ULY] = U * ny_ + V * ty
-    rec[F_URX] = UR * nx_ + V * tx
-    rec[F_URY] = UR * ny_ + V * ty
+    rec[F_URX] = UR * nx_ + VR * tx
+    rec[F_URY] = UR * ny_ + VR * ty
     rec[F_SIGMA] = sig
     rec[F_TAU] = T
     return True
