@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import runpy
+import tempfile
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -21,6 +22,9 @@ def test_the_gallery_has_its_scripts():
 def test_a_gallery_script_runs_and_draws(script, monkeypatch, tmp_path, capsys):
     monkeypatch.delenv("SOILSHOCK_GALLERY", raising=False)
     monkeypatch.chdir(tmp_path)
+    # the scripts' scratch folders (_common.scratch: tempfile.mkdtemp) under the test's own folder, not
+    # left in the system's temporary folder after every run of the suite
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     monkeypatch.syspath_prepend(str(GALLERY))
     plt.close("all")
     runpy.run_path(str(script), run_name="__main__")
