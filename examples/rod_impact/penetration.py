@@ -42,7 +42,7 @@ def draw(runs: list[dict], out: Path) -> Path:
 
     fig, axes = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
     for r in runs:
-        label = f"{r['velocity']:g} m/s, {r['cell'] * 1e3:g} mm cells"
+        label = f"{r['velocity']:g} m/s, {r['cell'] * 1e3:.3g} mm cells"
         axes[0].plot(r["t"] * 1e3, r["F"] / 1e3, lw=0.8, label=label)
         axes[1].plot(r["t"] * 1e3, r["v"], lw=0.8, label=label)
         axes[2].plot(r["t"] * 1e3, r["p"] * 1e3, lw=0.8, label=label)
@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     runs = [summary(Path(f)) for f in args.runs]
     print(f"{'velocity':>9} {'cell':>6} {'depth':>9} {'ended at':>9} {'at rest':>8} {'peak F':>8} {'mean F':>8}")
     for r in runs:
-        print(f"{r['velocity']:>5g} m/s {r['cell'] * 1e3:>3g} mm {r['depth'] * 1e3:>6.1f} mm "
+        print(f"{r['velocity']:>5g} m/s {r['cell'] * 1e3:>4.3g} mm {r['depth'] * 1e3:>6.1f} mm "
               f"{r['t_end'] * 1e3:>6.2f} ms {str(r['at_rest']):>8} {r['peak'] / 1e3:>5.1f} kN {r['mean'] / 1e3:>5.1f} kN")
     print("wrote", draw(runs, Path(args.out)))
     return 0
