@@ -238,7 +238,7 @@ def _compile_decays_early(case_path: str | None, overrides: list[str]) -> None:
     try:
         from .io.case import SolverOptions, apply_overrides, read_case_dict
         from .problems.table1 import default_case_path
-        from .solver.core.predictor import PREDICTORS, compile_in_background
+        from .solver.core.predictor import PREDICTORS, compile_predictor_in_background
 
         raw, _ = read_case_dict(default_case_path() if case_path is None else Path(case_path))
         raw, _ = apply_overrides(raw, overrides or [])
@@ -250,7 +250,7 @@ def _compile_decays_early(case_path: str | None, overrides: list[str]) -> None:
         ptype = find((raw.get("problem") or {}).get("type"))
         # (a 2D simulation starts its own, with its face lines, once its containers exist)
         if scheme == "godunov" and predictor in PREDICTORS and ptype is not None and ptype.dimension == 1:
-            compile_in_background(predictor)
+            compile_predictor_in_background(predictor)
     except Exception:   # (a case that does not read: its validation reports it)
         pass
 

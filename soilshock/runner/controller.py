@@ -55,7 +55,7 @@ from ..io.checkpoint import CHECKPOINT_NAME, CheckpointError, read_checkpoint, r
 from ..io.hdf5 import case_json, now_iso
 from ..io.space import DiskFullError, ensure_space, guard, is_disk_full
 from ..problems.registry import problem_type
-from ..solver.core.predictor import compile_in_background
+from ..solver.core.predictor import compile_predictor_in_background
 from ..solver import SimulationError
 from .folder import FolderInUse, RunFolder
 from .trackers import TIME_RTOL, Checkpoints, EndOfRun, Progress, RunEnd, Tracker, format_time
@@ -577,7 +577,7 @@ def run_case(case: Case, out_dir: str | Path, *, progress: bool = True, stop_aft
     t0 = time.perf_counter()
     watch = Progress.watch_compilation(progress)
     if simulation is None and case.solver.scheme == "godunov" and problem_type(case).dimension == 1:
-        compile_in_background(case.solver.predictor)   # (before the set-up, which compiles too; 2D: its own)
+        compile_predictor_in_background(case.solver.predictor)   # (before the set-up, which compiles too; 2D: its own)
     with watch:
         sim = problem_type(case).build(case) if simulation is None else simulation
         if wrap_simulation is not None:

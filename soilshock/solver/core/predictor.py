@@ -20,8 +20,8 @@ ADAPTIVE = 2  # nonlinear decay only where the jump is large
 #: name in case files -> kernel code
 PREDICTORS = {**KERNEL_SOLVERS, "adaptive": ADAPTIVE}
 
-__all__ = ["ADAPTIVE", "LINEARIZED", "NONLINEAR", "PREDICTORS", "acoustic_is_taken", "compile_in_background",
-           "decay_kinds", "decay_solver", "jump_is_small"]
+__all__ = ["ADAPTIVE", "LINEARIZED", "NONLINEAR", "PREDICTORS", "acoustic_is_taken",
+           "compile_predictor_in_background", "decay_kinds", "decay_solver", "jump_is_small"]
 
 
 @unmanaged
@@ -70,7 +70,7 @@ def decay_kinds(predictor: str) -> tuple:
     return (int(decay_solver.py_func(PREDICTORS[predictor])),)
 
 
-def compile_in_background(predictor: str) -> int:
+def compile_predictor_in_background(predictor: str) -> int:
     """Start compiling the decay kernels of ``predictor`` in background processes, if they are neither
     compiled nor cached (a first run; riemann.dispatch.compile_decays_in_background).  The 1D
     simulations call it as they are built, a 1D run before its case is (its set-up compiles too);

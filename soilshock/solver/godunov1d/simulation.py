@@ -22,7 +22,7 @@ from ...riemann import state as Q
 from ..core.boundaries import BOUNDARIES, LAGRANGIAN_KINDS, Boundary, check_boundary
 from ..core.cellstate import AUX_P, NAUX
 from ..core.fields import DeclaredFields
-from ..core.predictor import PREDICTORS, compile_in_background
+from ..core.predictor import PREDICTORS, compile_predictor_in_background
 from ..core.status import FACE_CODES, OK, status_message
 from ..core.steploop import StepLoop
 from . import data as D
@@ -118,7 +118,7 @@ class Simulation1D(Profile1D, DeclaredFields, StepLoop):
             raise ValueError(f"tension_cutoff must be one of {', '.join(TENSION_CUTOFFS)}, got {self.tension_cutoff!r}")
         if self.predictor not in PREDICTORS:
             raise ValueError(f"predictor must be one of {', '.join(PREDICTORS)}, got {self.predictor!r}")
-        compile_in_background(self.predictor)   # (a first run: the decays on another core)
+        compile_predictor_in_background(self.predictor)   # (a first run: the decays on another core)
         self.nu = check_run_options(self.geometry, self.cfl, self.left, self.right)
         self._build()
 
