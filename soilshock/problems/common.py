@@ -73,8 +73,9 @@ def estimate(case) -> dict | None:
     """The estimated cost of running ``case``: steps, cell-updates and wall time (None: not estimated).
 
     The step is taken as the CFL step of the smallest cell at the fastest initial signal
-    (``cfl * smallest / speed``): a shock or a squeezed cell makes it smaller, so this is a lower
-    bound of the steps, good to an order of magnitude.
+    (``cfl * smallest / (dimension * speed)``: in 2D the step is cfl 2 A / sum over the faces of
+    L (|u.n| + a), h / 2a for a square cell): a shock or a squeezed cell makes it smaller, so this
+    is a lower bound of the steps, good to an order of magnitude.
     """
     from ..io.case import end_time
     from .registry import problem_type
@@ -86,7 +87,7 @@ def estimate(case) -> dict | None:
     if not (size.speed > 0 and size.smallest > 0):
         return None
     t_end = end_time(case)
-    dt = cfl_of(case) * size.smallest / size.speed
+    dt = cfl_of(case) * size.smallest / (size.dimension * size.speed)
     steps = t_end / dt
     updates = steps * size.cells
     rate = RATE.get(size.dimension, RATE[2])
@@ -115,7 +116,7 @@ def cost_note(case) -> str | None:
     size = est["size"]
     text = (f"this run is estimated at {est['steps']:.3g} steps of {est['cells']:.4g} cells (dt about "
             f"{est['dt']:.3g} s: cfl x the smallest cell, {size.smallest:.3g} m ({format_path(size.smallest_key)}), "
-            f"over the fastest wave, {size.speed:.4g} m/s), about {_duration(est['seconds'])} at "
+            f"over {'' if size.dimension == 1 else f'{size.dimension} x '}the fastest wave, {size.speed:.4g} m/s), about {_duration(est['seconds'])} at "
             f"{est['rate']:.2g} cell-updates/s")
     if est["steps"] > max_steps:
         text += f"; it would stop at solver.max_steps = {max_steps}"

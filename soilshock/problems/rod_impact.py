@@ -80,6 +80,8 @@ class RodImpact:
     stop_at_rest: bool = False   # end the run when the rod's mean velocity (in the soil's frame) has fallen to zero
     section_follows_rod: bool = False   # the section is read at section_distance behind the rod's current end
                                         # (False: at the point where the end was at the start, fixed in the soil)
+    soil_sides: str = "transmitting"   # the soil's bottom and outer side: "transmitting" or "wall" (a rigid,
+                                       # free-slip container)
 
     @property
     def section_distance(self) -> float:
@@ -113,6 +115,11 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
         raise ValueError(f"rear must be 'transmitting' or 'free', got {case.rear!r}")
     if steel.name == sand.name:
         raise ValueError(f"the rod and the soil must be different materials, got {steel.name!r} for both")
+    if case.soil_sides not in ("transmitting", "wall"):
+        raise ValueError(f"soil_sides must be 'transmitting' or 'wall', got {case.soil_sides!r}")
+    if case.soil_sides == "wall" and case.inverse:
+        raise ValueError("soil_sides = 'wall' with the inverse experiment: a container moving onto the rod is "
+                         "not modelled")
     h = case.cell
     g = grid_layout(h, case.rod_length, case.sand_depth, case.sand_radius, case.rod_radius, case.edge_cell,
                     case.edge_growth)
@@ -133,8 +140,8 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                Region2D(0.0, g.x1 + beyond, -beyond, g.y1 + beyond, SideState(sand.reference_density, u=u_soil),
                         material=sand)]
     return Simulation2D("axisymmetric", sand, (x0, g.x1, g.nx), (0.0, g.y1, ny), regions,
-                        boundaries={"left": Boundary(case.rear), "right": Boundary("transmitting"),
-                                    "top": Boundary("transmitting")},
+                        boundaries={"left": Boundary(case.rear), "right": Boundary(case.soil_sides),
+                                    "top": Boundary(case.soil_sides)},
                         predictor=case.predictor, cfl=case.cfl, adaptive_tolerance=case.adaptive_tolerance,
                         motion="surfaces", order=case.order, slide_friction=case.slide_friction,
                         tension_cutoff=case.tension_cutoff,
@@ -246,7 +253,33 @@ def force_recorder(case: RodImpact, hist: ForceHistory, every: int = 1):
             velocity, ratio = rod_motion(s, rod, yield_rod)
             hist.velocity.append(velocity + v_frame)
             hist.rod_stress_ratio = max(hist.rod_stress_ratio, ratio)
+        hist.simulation = s   # (the summary reads the soil's motion from the last state)
     return record
+
+
+#: a transmitting target's far sides moving faster than this fraction of the impact velocity, or than half
+#: the rod's velocity at the end: too small a target for the rod's rest (the summary warns)
+DRIFT_WARNING = 0.01
+
+
+def soil_drift(sim: "Simulation2D", soil: str) -> tuple[float, float]:
+    """How the soil moves as a whole: its momentum over its mass along x on the grid, and the largest
+    mass-weighted mean outward normal velocity of its two far sides (the bottom x = x1: u_x over the soil
+    cells of the last cell row; the outer side y = y1: u_y over those of the last column) [m/s].
+
+    With transmitting far sides a target is a half-space only while the rod's momentum has not reached
+    them; once it has, the target drifts off with it, and a slow rod comes to rest on moving soil."""
+    soil_id = next(k for k, m in enumerate(sim.materials) if m.name == soil)
+    cells = sim.mid == soil_id
+    c = sim.cons
+    mass = float(np.sum(c[..., 0][cells]))
+    drift = float(np.sum(c[..., 1][cells]) / mass) if mass > 0 else 0.0
+    sides = []
+    for side, k in ((np.s_[-1, :], 1), (np.s_[:, -1], 2)):
+        m, on = c[side][:, 0], cells[side]
+        if np.any(on):
+            sides.append(float(np.sum(c[side][:, k][on]) / np.sum(m[on])))
+    return drift, max(sides, default=0.0)
 
 
 def rod_motion(sim: "Simulation2D", rod: str, yield_stress: float) -> tuple[float, float]:
@@ -294,6 +327,7 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      order=case.solver.order, slide_friction=prob.slide_friction, inverse=prob.inverse,
                      tension_cutoff=case.solver.tension_cutoff, edge_cell=prob.edge_cell, edge_growth=prob.edge_growth,
                      stop_at_rest=prob.stop_at_rest, section_follows_rod=prob.section_follows_rod,
+                     soil_sides=prob.soil_sides,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 
@@ -308,7 +342,7 @@ class RodImpactProblem(Section):
     (x > 0) at rest; beside the rod is void.  One structured grid of square
     cells of side ``cell``; the contact is a Lagrangian interface, the rod's
     side and rear and the soil's surface are free surfaces, the soil's far
-    sides transmitting (docs/models.md, section 15).  Recorded every step:
+    sides transmitting or a rigid container (``soil_sides``; docs/models.md, section 15).  Recorded every step:
     the contact force on the rod's end, the force across the rod at
     ``section`` from its end, the penetration on the axis.
     """
@@ -336,6 +370,11 @@ class RodImpactProblem(Section):
                           "onto the rod at rest (the forces are the direct impact's by Galilean invariance; the "
                           "section is read where the direct impact reads it, the penetration relative to the soil)")
     soil_depth: Length = Field(0.060, gt=0, description="depth of the soil along the axis")
+    soil_sides: Literal["transmitting", "wall"] = Field(
+        "transmitting", description="the soil's bottom and outer side: transmitting (the soil goes on; once the "
+        "rod's momentum has reached them, the target drifts off with it, and a slow rod comes to rest on the "
+        "moving soil, not in the laboratory: the summary says how fast the soil's far sides move) or wall (a "
+        "rigid free-slip container that keeps the momentum: its reflections are part of the result)")
     soil_radius: Length = Field(0.040, gt=0, description="radius of the soil")
     cell: Length = Field(1e-3, gt=0, description="cell size (square cells)")
     edge_cell: Length | None = Field(None, gt=0, description="radial cell size at the rod's radius: the cells "
@@ -373,6 +412,9 @@ class RodImpactProblem(Section):
                                self.section if self.section is not None else "five diameters (the default)"))
         if self.edge_cell is not None and not self.edge_cell <= h:
             errors.append(err(("edge_cell",), f"must not exceed the cell size ({h:g} m)", self.edge_cell))
+        if self.soil_sides == "wall" and self.inverse:
+            errors.append(err(("soil_sides",), "wall (a rigid container) is not modelled with the inverse "
+                              "experiment (inverse = true), whose soil moves onto the rod", self.soil_sides))
         if self.slide_friction > 0 and not self.slide_line:
             errors.append(err(("slide_friction",), "acts on the slide line: needs slide_line = true",
                               self.slide_friction))
@@ -406,7 +448,7 @@ def check(case: "Case", errors: list) -> None:
     for key in ("left", "right", "bottom", "top"):
         if getattr(case.boundaries, key) != getattr(default_ends, key):
             errors.append(err(("boundaries", key), "not used by a rod_impact problem (the rod's sides "
-                              "are free, the soil's far sides transmitting)", NO_VALUE))
+                              "are free, the soil's far sides are set by problem.soil_sides)", NO_VALUE))
 
 
 def _grid(prob: "RodImpactProblem") -> GridLayout:
@@ -509,7 +551,8 @@ class RodForces:
         for key, value, default in (("order", pb.order, 1), ("slide friction", pb.slide_friction, 0.0),
                                     ("section follows the rod", pb.section_follows_rod, False),
                                     ("inverse experiment", pb.inverse, False),
-                                    ("tension cut-off", pb.tension_cutoff, "faces")):
+                                    ("tension cut-off", pb.tension_cutoff, "faces"),
+                                    ("soil sides", pb.soil_sides, "transmitting")):
             if value != default:  # (the header of a run of the defaults stays as it was)
                 out[key] = value
         return out
@@ -521,11 +564,27 @@ class RodForces:
         if not h.contact:
             return []
         k = max(range(len(h.contact)), key=lambda i: h.contact[i])
-        return [f"contact force: first {h.contact[0] / 1e3:.4g} kN, largest {h.contact[k] / 1e3:.4g} kN at "
-                f"{format_time(h.t[k])}, last {h.contact[-1] / 1e3:.4g} kN; penetration "
-                f"{h.penetration[-1] * 1e3:.3g} mm; the rod's velocity {h.velocity[-1]:.4g} m/s; its largest von "
-                f"Mises stress {h.rod_stress_ratio:.3g} of its yield stress"
-                + (" (no plastic strain)" if h.rod_stress_ratio < 1.0 else " (it yields)")]
+        notes = [f"contact force: first {h.contact[0] / 1e3:.4g} kN, largest {h.contact[k] / 1e3:.4g} kN at "
+                 f"{format_time(h.t[k])}, last {h.contact[-1] / 1e3:.4g} kN; penetration "
+                 f"{h.penetration[-1] * 1e3:.3g} mm; the rod's velocity {h.velocity[-1]:.4g} m/s; its largest von "
+                 f"Mises stress {h.rod_stress_ratio:.3g} of its yield stress"
+                 + (" (no plastic strain)" if h.rod_stress_ratio < 1.0 else " (it yields)")]
+        pb = self.problem
+        if h.simulation is not None and not pb.inverse:
+            drift, far = soil_drift(h.simulation, pb.materials()[1].name)
+            notes.append(f"the soil: momentum over mass {drift:.3g} m/s along the axis; its far sides move "
+                         f"outward at up to {far:.3g} m/s ({pb.soil_sides})")
+            v_end = h.velocity[-1]
+            riding = v_end > 0.0 and far >= 0.5 * v_end
+            if pb.stop_at_rest and pb.soil_sides == "transmitting" and (riding or far > DRIFT_WARNING * pb.velocity):
+                notes.append(f"warning: the target is too small for the rod's rest: its far sides move at "
+                             f"{far:.3g} m/s (" + (f"the rod at {v_end:.3g} m/s" if riding else
+                                                   f"more than {DRIFT_WARNING:.0%} of the impact velocity")
+                             + "). The rod's momentum has reached them and the target drifts off with it, so "
+                             "the rod comes to rest on moving soil and its penetration goes on with the soil. "
+                             "Give a larger soil_depth and soil_radius, or soil_sides = 'wall' (a rigid "
+                             "container); docs/verification.md 8.7")
+        return notes
 
     def plot(self, path: Path, title: str) -> Path:
         return plot_forces(path, self.hist, title, self.problem.section_distance * 1e3)

@@ -223,6 +223,20 @@ def test_an_enormous_run_is_announced(capsys, source, sets, words):
                                                                           or "solver.max_steps" in out)
 
 
+@pytest.mark.parametrize("source,sets", [(TABLE1, []), (EX / "rod_impact" / "fig4.toml", ["problem.cell='2 mm'"])])
+def test_the_estimated_step_is_the_first_step_s_lower_bound(source, sets):
+    """The estimate's dt (problem.common.estimate) against the step the simulation takes first: a lower
+    bound, within 5 %.  The 2D step is cfl 2 A / sum L (|u.n| + a), h / 2a for a square cell: the estimate
+    had taken the 1D rule, twice the 2D step, and announced half the steps of a rod impact."""
+    from soilshock.problems.common import estimate
+    from soilshock.problems.registry import problem_type
+
+    case = load_case(source, sets)
+    sim = problem_type(case).build(case)
+    dt = estimate(case)["dt"]
+    assert dt * (1 - 1e-12) <= sim.stable_dt() <= 1.05 * dt, (dt, sim.stable_dt())
+
+
 def test_an_ordinary_run_is_not_announced(capsys):
     assert main(["validate", str(TABLE1)]) == 0
     assert "estimated" not in capsys.readouterr().out

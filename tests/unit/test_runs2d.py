@@ -82,10 +82,12 @@ def test_a_run_that_folds_stops_named_with_its_history_written(tmp_path):
     ("problem.soil_material='clay'", "problem.soil_material", "unknown material"),
     ("solver.cells=100", "solver.cells", "not used by a rod_impact"),
     ("problem.velocity='200 MPa'", "problem.velocity", "velocity"),
+    ("problem.soil_sides='rigid'", "problem.soil_sides", "wall"),
+    (["problem.inverse=true", "problem.soil_sides='wall'"], "problem.soil_sides", "inverse"),
 ])
 def test_bad_rod_impact_input_is_named(override, path, words):
     with pytest.raises(CaseError) as exc:
-        load_case(FIG4, [override])
+        load_case(FIG4, override if isinstance(override, list) else [override])
     msg = str(exc.value)
     assert path in msg and words in msg, msg
 
@@ -162,6 +164,43 @@ def test_a_rod_stopped_by_the_soil_ends_the_run_at_rest_and_its_velocity_balance
     # the rod beyond the section)
     S = np.array(f["section"])
     assert np.mean(S) / np.mean(F) == pytest.approx(0.45, abs=0.01)
+
+
+SHORT_ROD_AT_REST = ["problem.rod_length='20 mm'", "problem.section='11 mm'", "problem.velocity='10 m/s'",
+                     "problem.cell='2 mm'", "problem.soil_depth='40 mm'", "problem.time='2 ms'", "output.times=[]",
+                     "problem.stop_at_rest=true"]
+
+
+def test_a_rod_in_a_rigid_container_gives_its_momentum_to_the_container_s_bottom(tmp_path):
+    """``soil_sides = 'wall'``: a rigid free-slip container.  No mass leaves and nothing but the bottom
+    pushes along the axis (the rod's rear and the soil's surface are free, the outer wall slips), so the
+    grid's x-momentum changes by the impulse of the bottom's force alone, to round-off; without the walls
+    (transmitting sides) it does not, and the summary warns that the small target drifts off."""
+    import math
+
+    P0 = 7800.0 * 0.010 ** 2 * 0.020 / 2.0 * 10.0   # the rod's momentum per radian [kg m/s]
+    for sides in ("wall", "transmitting"):
+        rec = []
+
+        def balance(sim):
+            _, px, _ = sim.totals()
+            rec.append((sim.t, px, sim.side_forces()[1]))
+
+        out = tmp_path / sides
+        res = run_case(load_case(FIG4, SHORT_ROD_AT_REST + [f"problem.soil_sides='{sides}'"]), out,
+                       progress=False, figure=False, callbacks=[balance])
+        assert res.completed and any("the rod came to rest" in n for n in res.notes)
+        t, px, bottom = np.array(rec).T
+        impulse = np.cumsum(bottom * np.diff(np.concatenate([[0.0], t])))
+        assert math.isclose(px[0], P0, rel_tol=1e-12)
+        error = np.max(np.abs(px - (P0 - impulse))) / P0
+        warned = any(n.startswith("warning: the target is too small") for n in res.notes)
+        if sides == "wall":
+            assert error < 1e-12 and impulse[-1] > P0    # (the soil springs back from the bottom)
+            assert not warned
+        else:
+            assert error > 0.1   # (momentum leaves with the soil that flows out)
+            assert warned, res.notes
 
 
 def test_a_target_deeper_and_wider_than_a_metre_is_soil_to_its_last_cell():
