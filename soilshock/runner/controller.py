@@ -482,7 +482,7 @@ class Run:
         stopped (by ``solver.max_steps`` or on request)."""
         sim = self.sim
         if self._ended:
-            return RunEnd("completed", "", self._ended)
+            return RunEnd("completed", "problem_end", self._ended)
         if sim.t >= self.t_end * (1 - TIME_RTOL):
             return RunEnd("completed")
         max_steps = self.case.solver.max_steps

@@ -86,7 +86,8 @@ class RunEnd:
     """How a run's stepping ended: ``status`` completed | stopped; a stop's ``reason`` and ``message``."""
 
     status: str
-    reason: str = ""      # "stop_after" (asked for) | "max_steps" (solver.max_steps) | "" (completed)
+    reason: str = ""      # "stop_after" (asked for) | "max_steps" (solver.max_steps) | "problem_end" (completed
+                          # before the end time: the problem's own end, EndOfRun) | "" (completed at the end time)
     message: str = ""     # the note the summary prints, results.h5's message
 
     @property
@@ -500,7 +501,8 @@ class FieldsSnapshots(Tracker):
     """fields_NNNN.h5 + fields_NNNN.xmf of a 2D run (io/fields2d.py, ParaView).
 
     Written at t = 0, at each snapshot time, and of the last state when the
-    run fails or stops at ``solver.max_steps``; the attributes add the
+    run fails, stops at ``solver.max_steps`` or ends before its end time at the
+    problem's own end (a rod come to rest); the attributes add the
     resolved case, title, version, problem type, predictor and index.
     """
 
@@ -602,7 +604,9 @@ class FieldsSnapshots(Tracker):
             self.write(run.sim)
 
     def finish(self, run, end: RunEnd) -> None:
-        if end.reason == "max_steps":
+        # (the end time is a snapshot time; a run that ends before it keeps its last state too: a rod come
+        # to rest, its crater)
+        if end.reason in ("max_steps", "problem_end") and self.written[-1:] != [float(run.sim.t)]:
             self.write(run.sim)
 
     @property

@@ -105,5 +105,5 @@ def test_penetration_example_runs_to_rest_and_draws_its_histories(tmp_path, caps
     pen = _module(ROOT / "examples" / "rod_impact" / "penetration.py")
     assert pen.main([str(tmp_path / "run"), "--out", str(tmp_path / "pen.png")]) == 0
     line = capsys.readouterr().out.splitlines()[1].split()
-    assert line[:2] == ["10", "m/s"] and line[8] == "True"          # at rest
+    assert line[:2] == ["10", "m/s"] and line[4] == "transmitting" and line[9] == "True"   # at rest
     assert (tmp_path / "pen.png").stat().st_size > 20_000

@@ -152,6 +152,9 @@ def test_a_rod_stopped_by_the_soil_ends_the_run_at_rest_and_its_velocity_balance
     assert res.completed and res.t < 1e-3
     assert any("the rod came to rest" in n for n in res.notes)
     assert "no plastic strain" in res.summary()       # (steel's yield stress is 1200 MPa)
+    # the state at rest is written (the end time, a snapshot time, is not reached): the crater
+    with h5py.File(sorted(tmp_path.glob("fields_*.h5"))[-1], "r") as h:
+        assert h.attrs["time"] == res.t > 0
     f = read_forces(tmp_path / "forces.csv")
     t, F, v = (np.array(f[k]) for k in ("t", "contact", "velocity"))
     assert v[-1] <= 0.0 < v[-2]
