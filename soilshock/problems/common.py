@@ -62,9 +62,9 @@ from .size import BYTES_PER_CELL, available_memory, size_errors  # noqa: E402,F4
 __all__ += ["BYTES_PER_CELL", "available_memory", "size_errors", "RATE", "LONG_RUN", "estimate", "cost_note",
             "state_speed", "end_errors", "auto_motion", "motion_errors", "moving_faces", "state_motion"]
 
-#: cell-updates per second of wall time this estimate assumes (measured 1.5e6 .. 9e6 in 1D and
-#: 0.8e6 .. 0.9e6 in 2D on one core)
-RATE = {1: 2e6, 2: 5e5}
+#: cell-updates per second of wall time this estimate assumes (measured 1.5e6 .. 9e6 in 1D and, whole
+#: runs on one core, 0.9e6 .. 2.2e6 in 2D: the rod in sand 1.0e6 .. 1.4e6, Fig. 4 2.15e6)
+RATE = {1: 2e6, 2: 1e6}
 #: a run estimated to take longer than this [s] of wall time is announced before it starts
 LONG_RUN = 3600.0
 
