@@ -77,6 +77,10 @@ class RodImpact:
     edge_cell: float | None = None  # [m] radial cell size at r = rod_radius, growing by edge_growth per cell to
                                     # ``cell`` on both sides (None: uniform); resolves the relief at the rod's corner
     edge_growth: float = 1.15
+    far_growth: float | None = None    # the soil's cells grow by this per cell beyond uniform_depth along the
+                                       # axis and uniform_radius across it (None: uniform to the far sides)
+    uniform_depth: float | None = None   # [m] (None: the rod's length)
+    uniform_radius: float | None = None  # [m] (None: ten rod radii)
     stop_at_rest: bool = False   # end the run when the rod's mean velocity (in the soil's frame) has fallen to zero
     section_follows_rod: bool = False   # the section is read at section_distance behind the rod's current end
                                         # (False: at the point where the end was at the start, fixed in the soil)
@@ -122,15 +126,16 @@ def rod_impact_simulation(case: RodImpact) -> "Simulation2D":
                          "not modelled")
     h = case.cell
     g = grid_layout(h, case.rod_length, case.sand_depth, case.sand_radius, case.rod_radius, case.edge_cell,
-                    case.edge_growth)
+                    case.edge_growth, case.far_growth, case.uniform_depth, case.uniform_radius)
     if g.ny_rod < 2 or g.ny_uniform <= g.ny_rod:
         raise ValueError(f"cell = {h:g} m: the rod needs at least 2 cells across its radius and the sand must "
                          f"be wider than the rod (rod_radius {case.rod_radius:g} m, sand_radius "
                          f"{case.sand_radius:g} m)")
     x0, ny, r_rod = g.x0, g.ny, g.r_rod
     nodes = None
-    if g.y is not None:   # a node row at the rod's radius itself
-        X, Y = np.meshgrid(np.linspace(x0, g.x1, g.nx + 1), g.y, indexing="ij")
+    if g.x is not None or g.y is not None:   # graded cells (a node row at the rod's radius itself)
+        X, Y = np.meshgrid(np.linspace(x0, g.x1, g.nx + 1) if g.x is None else g.x,
+                           np.linspace(0.0, g.y1, g.ny + 1) if g.y is None else g.y, indexing="ij")
         nodes = (X, Y)
     u_rod, u_soil = (0.0, -case.velocity) if case.inverse else (case.velocity, 0.0)
     # (the regions reach beyond the grid on every side but the rod's radius and the soil's surface x = 0)
@@ -157,23 +162,67 @@ class GridLayout(NamedTuple):
     nx: int             # cells along x
     ny: int             # cells along y
     y1: float           # the soil's radius on the grid [m]
-    y: np.ndarray | None  # the node radii with edge_cell (graded_radii), else None: uniform
+    y: np.ndarray | None  # the node radii with edge_cell or far_growth, else None: uniform
     r_rod: float        # the rod's radius on the grid (its node row) [m]
     ny_rod: int         # uniform cells across the rod's radius
-    ny_uniform: int     # uniform cells across the soil's radius
+    ny_uniform: int     # uniform cells across the soil's radius (with far_growth: to uniform_radius)
+    x: np.ndarray | None = None   # the node positions along x with far_growth, else None: uniform
 
 
 def grid_layout(h: float, rod_length: float, depth: float, radius: float, rod_radius: float,
-                edge_cell: float | None, edge_growth: float) -> GridLayout:
-    """The grid of a rod impact on cells of size h: for the simulation, and for a case's size and domain."""
-    nx_rod, nx_soil = round(rod_length / h), round(depth / h)
-    ny = ny_uniform = round(radius / h)
+                edge_cell: float | None, edge_growth: float, far_growth: float | None = None,
+                uniform_depth: float | None = None, uniform_radius: float | None = None) -> GridLayout:
+    """The grid of a rod impact on cells of size h: for the simulation, and for a case's size and domain.
+
+    With ``far_growth`` the soil's cells are h to ``uniform_depth`` along the axis and to
+    ``uniform_radius`` across it (defaults: the rod's length, ten rod radii), then grow by
+    ``far_growth`` a cell to the far sides at ``depth`` and ``radius`` exactly (growing_nodes)."""
+    nx_rod = round(rod_length / h)
     ny_rod = round(rod_radius / h)
-    y, r_rod = None, ny_rod * h
+    x = None
+    if far_growth is None:
+        nx_soil = round(depth / h)
+        x1 = nx_soil * h
+        ny_uniform = round(radius / h)
+    else:
+        soil_x = growing_nodes(rod_length if uniform_depth is None else uniform_depth, depth, h, far_growth)
+        x = np.concatenate([np.linspace(-nx_rod * h, 0.0, nx_rod + 1)[:-1], soil_x])
+        nx_soil, x1 = len(soil_x) - 1, depth
+        ny_uniform = round((10.0 * rod_radius if uniform_radius is None else uniform_radius) / h)
+    y, ny, r_rod = None, ny_uniform, ny_rod * h
     if edge_cell is not None:
-        y = graded_radii(rod_radius, ny * h, h, edge_cell, edge_growth)
-        ny, r_rod = len(y) - 1, rod_radius
-    return GridLayout(-nx_rod * h, nx_soil * h, nx_rod + nx_soil, ny, ny_uniform * h, y, r_rod, ny_rod, ny_uniform)
+        y = graded_radii(rod_radius, ny_uniform * h, h, edge_cell, edge_growth)
+        r_rod = rod_radius
+    if far_growth is not None:
+        far = growing_nodes(ny_uniform * h, radius, h, far_growth)[ny_uniform + 1:]
+        y = np.concatenate([np.linspace(0.0, ny_uniform * h, ny_uniform + 1) if y is None else y, far])
+    y1 = ny_uniform * h
+    if y is not None:
+        ny, y1 = len(y) - 1, float(y[-1])
+    return GridLayout(-nx_rod * h, x1, nx_rod + nx_soil, ny, y1, y, r_rod, ny_rod, ny_uniform, x)
+
+
+def growing_nodes(uniform: float, end: float, h: float, growth: float) -> np.ndarray:
+    """Nodes on [0, end]: cells of size h to round(uniform / h) h, then growing by ``growth`` a cell
+    (h growth, h growth², ...), as many as fit, all scaled up alike to end exactly at ``end`` (so no cell
+    is smaller than h: the time step stays the uniform cells')."""
+    n = max(1, round(uniform / h))
+    nodes = list(np.linspace(0.0, n * h, n + 1))
+    rest = end - n * h
+    if rest < h:
+        raise ValueError(f"the soil's far side ({end:g} m) must lie a cell ({h:g} m) beyond its uniform "
+                         f"cells ({n * h:g} m) at least")
+    sizes, d = [], h * growth
+    while sum(sizes) + d <= rest:
+        sizes.append(d)
+        d *= growth
+    if not sizes:
+        sizes = [rest]
+    scale = rest / sum(sizes)
+    for size in sizes:
+        nodes.append(nodes[-1] + size * scale)
+    nodes[-1] = end
+    return np.array(nodes)
 
 
 def graded_radii(R: float, S: float, h: float, he: float, growth: float) -> np.ndarray:
@@ -327,7 +376,8 @@ def rod_impact_from_case(case: "Case") -> RodImpact:
                      order=case.solver.order, slide_friction=prob.slide_friction, inverse=prob.inverse,
                      tension_cutoff=case.solver.tension_cutoff, edge_cell=prob.edge_cell, edge_growth=prob.edge_growth,
                      stop_at_rest=prob.stop_at_rest, section_follows_rod=prob.section_follows_rod,
-                     soil_sides=prob.soil_sides,
+                     soil_sides=prob.soil_sides, far_growth=prob.far_growth, uniform_depth=prob.uniform_depth,
+                     uniform_radius=prob.uniform_radius,
                      rod_material=case.material_at(prob.rod_material, ("problem", "rod_material")),
                      sand_material=case.material_at(prob.soil_material, ("problem", "soil_material")))
 
@@ -383,6 +433,15 @@ class RodImpactProblem(Section):
                                      "the smallest cell). Default: uniform cells")
     edge_growth: float = Field(1.15, gt=1, le=2, description="growth of the radial cell size per cell away from "
                                "the rod's radius, with edge_cell [-]")
+    far_growth: float | None = Field(None, gt=1, le=1.5, description="the soil's cells grow by this factor a "
+                                     "cell beyond uniform_depth along the axis and uniform_radius across it, to "
+                                     "the far sides: a large target (whose sides send back little, and late) for "
+                                     "about the cells of a small one (docs/verification.md 8.7) [-]. Default: "
+                                     "uniform cells to the far sides")
+    uniform_depth: Length | None = Field(None, gt=0, description="with far_growth: the depth of the soil's "
+                                         "uniform cells (default: the rod's length)")
+    uniform_radius: Length | None = Field(None, gt=0, description="with far_growth: the radius of the soil's "
+                                          "uniform cells (default: ten rod radii)")
     section: Length | None = Field(None, gt=0, description="distance from the rod's end of the section whose "
                                    "force is recorded (default five diameters, the paper's)")
     time: Time = Field(25e-6, gt=0, description="end time of the run")
@@ -412,6 +471,24 @@ class RodImpactProblem(Section):
                                self.section if self.section is not None else "five diameters (the default)"))
         if self.edge_cell is not None and not self.edge_cell <= h:
             errors.append(err(("edge_cell",), f"must not exceed the cell size ({h:g} m)", self.edge_cell))
+        if self.far_growth is None:
+            for name in ("uniform_depth", "uniform_radius"):
+                if getattr(self, name) is not None:
+                    errors.append(err((name,), "sets where the cells start to grow: needs far_growth",
+                                      getattr(self, name)))
+        else:
+            for name, far, uniform in (("uniform_depth", self.soil_depth, self.rod_length),
+                                       ("uniform_radius", self.soil_radius, 10.0 * self.rod_radius)):
+                value = getattr(self, name)
+                n = max(1, round((uniform if value is None else value) / h))
+                if not n * h + h <= far * (1 + 1e-12):
+                    errors.append(err((name,), f"must end a cell ({h:g} m) before the soil's far side "
+                                      f"({far:g} m): {n} cells of {h:g} m", value if value is not None
+                                      else f"{uniform:g} m (the default)"))
+            if max(1, round((10.0 * self.rod_radius if self.uniform_radius is None else self.uniform_radius)
+                            / h)) <= round(self.rod_radius / h):
+                errors.append(err(("uniform_radius",), f"must exceed the rod radius ({self.rod_radius:g} m) "
+                                  f"by a cell ({h:g} m) at least", self.uniform_radius))
         if self.soil_sides == "wall" and self.inverse:
             errors.append(err(("soil_sides",), "wall (a rigid container) is not modelled with the inverse "
                               "experiment (inverse = true), whose soil moves onto the rod", self.soil_sides))
@@ -455,7 +532,8 @@ def _grid(prob: "RodImpactProblem") -> GridLayout:
     """The grid of a case (as rod_impact_simulation lays it out; an edge_cell above the cell, which the
     case's check refuses, taken as the cell)."""
     return grid_layout(prob.cell, prob.rod_length, prob.soil_depth, prob.soil_radius, prob.rod_radius,
-                       None if prob.edge_cell is None else min(prob.edge_cell, prob.cell), prob.edge_growth)
+                       None if prob.edge_cell is None else min(prob.edge_cell, prob.cell), prob.edge_growth,
+                       prob.far_growth, prob.uniform_depth, prob.uniform_radius)
 
 
 def domain(case: "Case") -> tuple:

@@ -84,6 +84,10 @@ def test_a_run_that_folds_stops_named_with_its_history_written(tmp_path):
     ("problem.velocity='200 MPa'", "problem.velocity", "velocity"),
     ("problem.soil_sides='rigid'", "problem.soil_sides", "wall"),
     (["problem.inverse=true", "problem.soil_sides='wall'"], "problem.soil_sides", "inverse"),
+    ("problem.uniform_depth='30 mm'", "problem.uniform_depth", "needs far_growth"),
+    (["problem.far_growth=1.1", "problem.uniform_depth='60 mm'"], "problem.uniform_depth", "before the soil's far"),
+    (["problem.far_growth=1.1", "problem.uniform_radius='10 mm'"], "problem.uniform_radius", "exceed the rod"),
+    ("problem.far_growth=2", "problem.far_growth", "1.5"),
 ])
 def test_bad_rod_impact_input_is_named(override, path, words):
     with pytest.raises(CaseError) as exc:
@@ -204,6 +208,48 @@ def test_a_rod_in_a_rigid_container_gives_its_momentum_to_the_container_s_bottom
         else:
             assert error > 0.1   # (momentum leaves with the soil that flows out)
             assert warned, res.notes
+
+
+def test_growing_cells_are_the_cell_to_the_uniform_part_then_grow_to_end_exactly():
+    from soilshock.problems.rod_impact import growing_nodes
+
+    x = growing_nodes(0.4, 3.2, 5e-3, 1.05)
+    d = np.diff(x)
+    assert x[0] == 0.0 and x[-1] == 3.2 and np.allclose(d[:80], 5e-3, rtol=1e-12, atol=0)
+    ratios = d[81:] / d[80:-1]
+    assert np.allclose(ratios, 1.05, rtol=1e-9) and d[80] >= 5e-3 * 1.05 * (1 - 1e-12)
+    assert d[80] < 5e-3 * 1.05 ** 2                    # (all scaled up alike by less than one growth)
+    with pytest.raises(ValueError, match="a cell"):
+        growing_nodes(0.4, 0.403, 5e-3, 1.05)
+
+
+def test_a_large_target_of_growing_cells_stops_the_rod_whatever_its_sides(tmp_path):
+    """``far_growth``: the soil's cells grow beyond a uniform core, so a target large enough for its far
+    sides not to matter costs the cells of a small one.  The short 10 m/s rod in a 40 x 40 mm target of
+    uniform 2 mm cells stops 2.7 % deeper with transmitting sides than in a rigid container (the sides'
+    reflections are back within the stop); in a 200 x 100 mm target of 2 mm cells to 40 x 30 mm and
+    growing by 1.1 a cell beyond (under a third of the cells of the same target uniform), at the same
+    depth to 0.2 %."""
+    from soilshock.problems.rod_impact import grid_layout
+
+    base = SHORT_ROD_AT_REST[:4] + ["problem.time='2 ms'", "output.times=[]", "problem.stop_at_rest=true"]
+    targets = {"small": ["problem.soil_depth='40 mm'", "problem.soil_radius='40 mm'"],
+               "growing": ["problem.soil_depth='200 mm'", "problem.soil_radius='100 mm'", "problem.far_growth=1.1",
+                           "problem.uniform_depth='40 mm'", "problem.uniform_radius='30 mm'"]}
+    depth, cells = {}, {}
+    for name, extra in targets.items():
+        for sides in ("transmitting", "wall"):
+            case = load_case(FIG4, base + extra + [f"problem.soil_sides='{sides}'"])
+            out = tmp_path / f"{name}_{sides}"
+            res = run_case(case, out, progress=False, figure=False)
+            assert res.completed and any("the rod came to rest" in n for n in res.notes), (name, sides)
+            depth[name, sides] = read_forces(out / "forces.csv")["penetration"][-1]
+            with h5py.File(out / "fields_0000.h5", "r") as h:
+                cells[name] = h["cells/material"].size
+    uniform = grid_layout(2e-3, 0.020, 0.200, 0.100, 0.010, None, 1.15)
+    assert cells["growing"] < uniform.nx * (uniform.ny + 1) / 3, cells     # (+1: the slide line's empty row)
+    assert abs(depth["small", "transmitting"] / depth["small", "wall"] - 1) > 0.02, depth
+    assert depth["growing", "transmitting"] == pytest.approx(depth["growing", "wall"], rel=0.002), depth
 
 
 def test_a_target_deeper_and_wider_than_a_metre_is_soil_to_its_last_cell():
