@@ -116,7 +116,8 @@ def cost_note(case) -> str | None:
     size = est["size"]
     text = (f"this run is estimated at {est['steps']:.3g} steps of {est['cells']:.4g} cells (dt about "
             f"{est['dt']:.3g} s: cfl x the smallest cell, {size.smallest:.3g} m ({format_path(size.smallest_key)}), "
-            f"over {'' if size.dimension == 1 else f'{size.dimension} x '}the fastest wave, {size.speed:.4g} m/s), about {_duration(est['seconds'])} at "
+            f"over {'' if size.dimension == 1 else f'{size.dimension} x '}the fastest wave, {size.speed:.4g} m/s), "
+            f"about {_duration(est['seconds'])} at "
             f"{est['rate']:.2g} cell-updates/s")
     if est["steps"] > max_steps:
         text += f"; it would stop at solver.max_steps = {max_steps}"

@@ -194,8 +194,8 @@ def grid_layout(h: float, rod_length: float, depth: float, radius: float, rod_ra
         y = graded_radii(rod_radius, ny_uniform * h, h, edge_cell, edge_growth)
         r_rod = rod_radius
     if far_growth is not None:
-        far = growing_nodes(ny_uniform * h, radius, h, far_growth)[ny_uniform + 1:]
-        y = np.concatenate([np.linspace(0.0, ny_uniform * h, ny_uniform + 1) if y is None else y, far])
+        radial = growing_nodes(ny_uniform * h, radius, h, far_growth)
+        y = radial if y is None else np.concatenate([y, radial[ny_uniform + 1:]])
     y1 = ny_uniform * h
     if y is not None:
         ny, y1 = len(y) - 1, float(y[-1])
@@ -210,8 +210,8 @@ def growing_nodes(uniform: float, end: float, h: float, growth: float) -> np.nda
     nodes = list(np.linspace(0.0, n * h, n + 1))
     rest = end - n * h
     if rest < h:
-        raise ValueError(f"the soil's far side ({end:g} m) must lie a cell ({h:g} m) beyond its uniform "
-                         f"cells ({n * h:g} m) at least")
+        raise ValueError(f"must end a cell ({h:g} m) before the soil's far side ({end:g} m) at least: "
+                         f"{n} cells of {h:g} m")
     sizes, d = [], h * growth
     while sum(sizes) + d <= rest:
         sizes.append(d)
@@ -480,10 +480,10 @@ class RodImpactProblem(Section):
             for name, far, uniform in (("uniform_depth", self.soil_depth, self.rod_length),
                                        ("uniform_radius", self.soil_radius, 10.0 * self.rod_radius)):
                 value = getattr(self, name)
-                n = max(1, round((uniform if value is None else value) / h))
-                if not n * h + h <= far * (1 + 1e-12):
-                    errors.append(err((name,), f"must end a cell ({h:g} m) before the soil's far side "
-                                      f"({far:g} m): {n} cells of {h:g} m", value if value is not None
+                try:   # (the layout's own check: validate refuses what the run would)
+                    growing_nodes(uniform if value is None else value, far, h, self.far_growth)
+                except ValueError as exc:
+                    errors.append(err((name,), str(exc), value if value is not None
                                       else f"{uniform:g} m (the default)"))
             if max(1, round((10.0 * self.rod_radius if self.uniform_radius is None else self.uniform_radius)
                             / h)) <= round(self.rod_radius / h):
