@@ -97,6 +97,16 @@ def build_material(spec: MaterialSpec, name: str = "material") -> Material:
     mat = Material(name=name, spec=spec, params=out.vector())
     for member in spec.members():
         member.check_built(mat)
+    rho0 = float(spec.reference_density)
+    if not mat.longitudinal_speed(rho0) > 0.0:
+        # every decay solver starts from the impedance rho a of the state at rest (linearized:
+        # eq. 2.5; nonlinear: the Newton start), and the time step divides by a: at a = 0 the
+        # linearized decay carries no stress and the nonlinear one divides by zero.  The sand's
+        # loading curve p = M eps^n (n > 1) has zero slope at rho0, so without a shear modulus it
+        # has no sound speed at rest
+        raise ValueError(f"the longitudinal sound speed at reference_density {rho0:g} kg/m^3 is 0 (bulk "
+                         f"dp/drho = 0 there and no shear modulus): the decay solvers need a > 0 at rest; "
+                         f"give the material a strength with a shear_modulus, or an EOS stiffer at rho0")
     return mat
 
 

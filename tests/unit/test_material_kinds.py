@@ -41,15 +41,19 @@ STRENGTH_EXAMPLES = {
     "mises": {"shear_modulus": 150e6, "yield_stress": 15e6},
     "grigoryan": {"shear_modulus": 100e6, "yield_cohesion": 0.5e6, "yield_slope": 1.25, "yield_cap": 200e6},
 }
-SAND = eos.KINDS["sand"].EXAMPLE
+SAND = eos.KINDS["sand"].EXAMPLE   # with an elastic strength: its loading curve has no slope at rest
+SAND_EOS = {k: v for k, v in SAND.items() if k not in ("strength", "shear_modulus")}
 
 
 def example(family: str, kind: str) -> dict:
     """A valid flat material whose ``family`` is ``kind``."""
     if family == "eos":
         return dict(eos.KINDS[kind].EXAMPLE)
-    extra = (UNLOADING_EXAMPLES if family == "unloading" else STRENGTH_EXAMPLES)[kind]
-    return {**SAND, family: kind, **extra}
+    if family == "unloading":
+        return {**SAND, family: kind, **UNLOADING_EXAMPLES[kind]}
+    if kind == "none":  # a fluid needs an EOS with a sound speed at rest (the sand's has none)
+        return {**eos.KINDS["linear"].EXAMPLE, family: kind}
+    return {**SAND_EOS, family: kind, **STRENGTH_EXAMPLES[kind]}
 
 
 def nested(flat: dict) -> dict:

@@ -28,6 +28,7 @@ from soilshock.materials.presets import PRESETS
 from soilshock.units import UnitError, to_si
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "models.md"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 @pytest.fixture(autouse=True)
@@ -672,3 +673,27 @@ def test_docs_table_example_builds():
                 rs = m.spec.loading_density[-2]
                 assert m.sound_speed(rs * (1 - 1e-9), rs) >= m.sound_speed(rs, rs)
     assert found >= 1
+
+
+def test_a_material_with_no_sound_speed_at_rest_is_refused_naming_it():
+    # the sand's loading curve p = M eps^1.8 has zero slope at rho0: without a shear modulus the
+    # linearized decay of steel striking it carried no stress and the nonlinear one divided by zero
+    with pytest.raises(ValueError, match=r"longitudinal sound speed at reference_density 1760 kg/m\^3 is 0"):
+        preset("sand", strength={"kind": "none"})
+    # the same EOS with a shear modulus has a = sqrt(4 mu / (3 rho0)) at rest, and builds
+    m = preset("sand", strength={"kind": "elastic", "shear_modulus": 1e8})
+    assert m.longitudinal_speed(1760.0) == pytest.approx(math.sqrt(4e8 / (3 * 1760.0)), rel=1e-12)
+
+
+def test_a_case_with_a_material_of_no_sound_speed_is_refused_before_any_output(tmp_path, capsys):
+    from soilshock.cli import main
+
+    case = tmp_path / "case.toml"
+    text = (EXAMPLES / "rod_impact" / "fig4.toml").read_text().replace('soil_material = "sand"',
+                                                                      'soil_material = "loose"')
+    case.write_text(text + '\n[materials.loose]\npreset = "sand"\nstrength = { kind = "none" }\n')
+    for cmd in ("validate", "run"):
+        assert main([cmd, str(case), "--out", str(tmp_path / "out")] if cmd == "run" else [cmd, str(case)]) == 2
+        err = capsys.readouterr().err
+        assert "materials.loose" in err and "sound speed" in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()

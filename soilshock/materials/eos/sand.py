@@ -103,7 +103,10 @@ Spec = SandEOS
 
 #: a material of this kind (the tests build it and check the kernel against the dispatch)
 EXAMPLE = {"reference_density": 1760.0, "eos": "sand", "hugoniot_c0": 500.0, "hugoniot_slope": 2.41,
-           "power_modulus": 2.1e9, "power_exponent": 1.8, "compaction_density": 1860.0, "hugoniot_density": 2150.0}
+           "power_modulus": 2.1e9, "power_exponent": 1.8, "compaction_density": 1860.0, "hugoniot_density": 2150.0,
+           # the loading curve has zero slope at rho0: the shear modulus gives the sound speed at rest
+           # that every material needs (materials.model.build_material)
+           "strength": "elastic", "shear_modulus": 1.0e8}
 
 
 @unmanaged
