@@ -1,6 +1,7 @@
 """Rod impact (Fig. 4) studies of issue 11: the forces by cell, order, tension cut-off, friction, frame.
 
-    python benchmarks/rod_force_studies.py [--cells 2,1] [--time 50] [--only NAME,...] [--out FILE.json]
+    python benchmarks/rod_force_studies.py [--cells 2,1] [--time 50] [--only NAME,...] [--soil NAME]
+                                           [--threads N] [--out FILE.json]
 
 Each study is the rod_impact problem at 200 m/s (the defaults of soilshock.problems.rod_impact:
 400 mm of rod, 60 x 40 mm of sand) with one thing changed (the order, the principal tension
@@ -88,12 +89,35 @@ STUDIES = {
 }
 
 
+#: the soil's strength changed, everything else the sand (docs/verification.md 8.2: how the force's
+#: convergence depends on the strength); Y of the Grigoryan kind is min(cap, b + k p)
+SOILS = {
+    "sand": {},
+    "mises0.5": {"strength": {"kind": "grigoryan", "shear_modulus": 1e8, "yield_cohesion": 0.5e6, "yield_slope": 0.0}},
+    "mises20": {"strength": {"kind": "grigoryan", "shear_modulus": 1e8, "yield_cohesion": 20e6, "yield_slope": 0.0}},
+    "mises80": {"strength": {"kind": "grigoryan", "shear_modulus": 1e8, "yield_cohesion": 80e6, "yield_slope": 0.0}},
+    "cap20": {"strength": {"kind": "grigoryan", "shear_modulus": 1e8, "yield_cohesion": 0.5e6, "yield_slope": 1.25,
+                           "yield_cap": 20e6}},
+    "cap80": {"strength": {"kind": "grigoryan", "shear_modulus": 1e8, "yield_cohesion": 0.5e6, "yield_slope": 1.25,
+                           "yield_cap": 80e6}},
+}
+
+
+def soil_material(name: str):
+    """The sand preset with the strength of SOILS[name] (None: the problem's own sand)."""
+    from soilshock.materials.presets import preset
+
+    return preset("sand", **SOILS[name]) if SOILS[name] else None
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cells", default="2,1")
     ap.add_argument("--time", type=float, default=50.0, help="end time [us]")
     ap.add_argument("--only", default="")
     ap.add_argument("--predictor", default="nonlinear")
+    ap.add_argument("--soil", default="sand", choices=sorted(SOILS), help="the soil's strength (SOILS)")
+    ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", default="")
     args = ap.parse_args()
     only = set(filter(None, args.only.split(",")))
@@ -102,8 +126,10 @@ def main() -> None:
         for name, kw in STUDIES.items():
             if only and name not in only:
                 continue
-            r = run(cell, args.time * 1e-6, predictor=args.predictor, **dict(kw))
+            r = run(cell, args.time * 1e-6, predictor=args.predictor, sand_material=soil_material(args.soil),
+                    threads=args.threads, **dict(kw))
             r["study"] = name
+            r["soil"] = args.soil
             results.append(r)
             print(json.dumps({k: v for k, v in r.items() if k != "end_face"}), flush=True)
             if args.out:

@@ -210,6 +210,29 @@ def test_a_rod_in_a_rigid_container_gives_its_momentum_to_the_container_s_bottom
             assert warned, res.notes
 
 
+@pytest.mark.parametrize("R,S,h,he,g", [(0.01, 0.04, 5e-3, 2.5e-3, 1.15), (0.0071, 0.04, 3e-3, 2.5e-3, 1.05),
+                                        (0.013, 0.3, 1e-3, 0.125e-3, 1.5), (0.01, 0.04, 1e-3, 0.125e-3, 1.15)])
+def test_cells_graded_to_the_rod_edge_leave_no_thin_cell_at_the_axis(R, S, h, he, g):
+    """The cells left between the growing ones and the axis (or the soil's radius) are no smaller than
+    the last growing cell: before, cell 5 mm with edge_cell 2.5 mm left a 1.32 mm cell at the axis,
+    which set the time step (the run's estimate assumes edge_cell).  Where a side cannot be cut into
+    cells between edge_cell and cell, its cells are its length over ceil(length / cell)."""
+    import math
+
+    from soilshock.problems.rod_impact import graded_radii
+
+    y = graded_radii(R, S, h, he, g)
+    dy = np.diff(y)
+    assert y[0] == 0.0 and y[-1] == S and np.any(y == R)
+    floor = min(he, R / math.ceil(R / h), (S - R) / math.ceil((S - R) / h))
+    assert dy.min() >= floor * (1 - 1e-12) and dy.max() <= h * (1 + 1e-12)
+    k = int(np.flatnonzero(y == R)[0])
+    # the edge cell at R on both sides, unless a side is too short to grow in: then it is uniform
+    for side in (dy[:k][::-1], dy[k:]):
+        assert side[0] == pytest.approx(he) or np.allclose(side, side[0], rtol=1e-12)
+    assert max(np.max(dy[1:] / dy[:-1]), np.max(dy[:-1] / dy[1:])) <= 2 * g
+
+
 def test_growing_cells_are_the_cell_to_the_uniform_part_then_grow_to_end_exactly():
     from soilshock.problems.rod_impact import growing_nodes
 
