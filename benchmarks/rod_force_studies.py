@@ -118,6 +118,10 @@ def main() -> None:
     ap.add_argument("--predictor", default="nonlinear")
     ap.add_argument("--soil", default="sand", choices=sorted(SOILS), help="the soil's strength (SOILS)")
     ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--rod-length", type=float, default=None,
+                    help="modelled rod length [mm] (default the problem's 400 mm; 250 mm gives the same forces to "
+                         "50 us: the reflection from the rear, at steel's 5875 m/s, reaches the section 100 mm up at "
+                         "68 us and the end at 85 us; with 200 mm the section's force at 50 us is 4 %% low)")
     ap.add_argument("--out", default="")
     args = ap.parse_args()
     only = set(filter(None, args.only.split(",")))
@@ -127,7 +131,8 @@ def main() -> None:
             if only and name not in only:
                 continue
             r = run(cell, args.time * 1e-6, predictor=args.predictor, sand_material=soil_material(args.soil),
-                    threads=args.threads, **dict(kw))
+                    threads=args.threads, **({"rod_length": args.rod_length * 1e-3} if args.rod_length else {}),
+                    **dict(kw))
             r["study"] = name
             r["soil"] = args.soil
             results.append(r)
