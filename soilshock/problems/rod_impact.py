@@ -227,8 +227,8 @@ def growing_nodes(uniform: float, end: float, h: float, growth: float) -> np.nda
 
 def graded_radii(R: float, S: float, h: float, he: float, growth: float) -> np.ndarray:
     """Node radii on [0, S] with cells of size ``he`` at R, growing by ``growth`` per cell away from R
-    up to ``h`` (then uniform, no larger than ``h`` nor smaller than the last growing cell, to end
-    exactly at 0 and S)."""
+    up to ``h`` (then uniform, no larger than ``h`` nor smaller than the last growing cell over
+    ``growth``, to end exactly at 0 and S)."""
     if not (0 < he <= h and growth > 1.0):
         raise ValueError(f"edge_cell must be in (0, cell] and edge_growth > 1, got {he!r}, {growth!r}")
 
@@ -240,9 +240,10 @@ def graded_radii(R: float, S: float, h: float, he: float, growth: float) -> np.n
             d *= growth
         rest = length - sum(sizes)
         n = max(1, math.ceil(rest / h - 1e-9))
-        # the rest's cells no smaller than the last graded one: a thin rest (cell 5 mm, edge_cell
-        # 2.5 mm, R = 10 mm left 1.32 mm at the axis) would set the time step below the edge cell's
-        while sizes and rest / n < sizes[-1]:
+        # the rest's cells shrink from the last graded one by no more than the growth: a thin rest
+        # (cell 5 mm, edge_cell 2.5 mm, R = 10 mm left 1.32 mm at the axis) would set the time step
+        # below the edge cell's; it is merged with the last graded cells
+        while sizes and rest / n < sizes[-1] / growth:
             rest += sizes.pop()
             n = max(1, math.ceil(rest / h - 1e-9))
         sizes += [rest / n] * n

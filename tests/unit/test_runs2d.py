@@ -214,9 +214,9 @@ def test_a_rod_in_a_rigid_container_gives_its_momentum_to_the_container_s_bottom
                                         (0.013, 0.3, 1e-3, 0.125e-3, 1.5), (0.01, 0.04, 1e-3, 0.125e-3, 1.15)])
 def test_cells_graded_to_the_rod_edge_leave_no_thin_cell_at_the_axis(R, S, h, he, g):
     """The cells left between the growing ones and the axis (or the soil's radius) are no smaller than
-    the last growing cell: before, cell 5 mm with edge_cell 2.5 mm left a 1.32 mm cell at the axis,
-    which set the time step (the run's estimate assumes edge_cell).  Where a side cannot be cut into
-    cells between edge_cell and cell, its cells are its length over ceil(length / cell)."""
+    the last growing cell over the growth: before, cell 5 mm with edge_cell 2.5 mm left a 1.32 mm cell
+    at the axis, which set the time step (the run's estimate assumes edge_cell).  Where a side cannot
+    be cut into such cells no larger than cell, its cells are its length over ceil(length / cell)."""
     import math
 
     from soilshock.problems.rod_impact import graded_radii
@@ -224,7 +224,7 @@ def test_cells_graded_to_the_rod_edge_leave_no_thin_cell_at_the_axis(R, S, h, he
     y = graded_radii(R, S, h, he, g)
     dy = np.diff(y)
     assert y[0] == 0.0 and y[-1] == S and np.any(y == R)
-    floor = min(he, R / math.ceil(R / h), (S - R) / math.ceil((S - R) / h))
+    floor = min(he / g, R / math.ceil(R / h), (S - R) / math.ceil((S - R) / h))
     assert dy.min() >= floor * (1 - 1e-12) and dy.max() <= h * (1 + 1e-12)
     k = int(np.flatnonzero(y == R)[0])
     # the edge cell at R on both sides, unless a side is too short to grow in: then it is uniform
