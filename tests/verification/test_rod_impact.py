@@ -259,3 +259,22 @@ def test_the_rods_free_and_pushing_ends_stay_in_uniaxial_stress():
     for ends in (rows[:2], rows[-2:]):   # the free rear, the end on the sand
         shear = np.abs(sig[G2.STT][ends, :2] - sig[G2.SYY][ends, :2])
         assert np.max(shear) < 0.25 * axial, (ends, shear / 1e6, axial / 1e6)
+
+
+@pytest.mark.slow
+def test_the_rod_force_on_a_weak_soil_converges_at_first_order():
+    """The contact force of Fig. 4's rod on the sand's EOS with a constant strength of 0.5 MPa, far
+    below the dynamic pressure rho0 v^2 = 70 MPa, converges under refinement at order 1 from 25 us on:
+    the successive differences on 2, 1, 0.5 mm shrink by 0.37 at 25 us (docs/verification.md 8.2;
+    the sand's, with its 80-100 MPa strength ahead of the rod, by 0.84).  About 45 s."""
+    weak = preset("sand", strength={"kind": "grigoryan", "shear_modulus": 1e8, "yield_cohesion": 0.5e6,
+                                    "yield_slope": 0.0})
+    forces = []
+    for h in (2e-3, 1e-3, 0.5e-3):
+        hist = run_rod_impact(RodImpact(velocity=200.0, cell=h, rod_length=0.25, sand_material=weak), 25e-6)
+        assert hist.stopped is None
+        k = int(np.argmin(np.abs(np.array(hist.t) - 25e-6)))
+        assert abs(hist.t[k] - 25e-6) < 1e-9
+        forces.append(hist.contact[k])
+    d1, d2 = forces[0] - forces[1], forces[1] - forces[2]
+    assert d1 > 0 and d2 > 0 and d2 / d1 <= 0.6, forces
