@@ -40,13 +40,21 @@ def run(cell_mm: float, t_end: float, **kw) -> dict:
             if abs(s.t - tt) <= 1e-12 * tt:
                 profiles[f"{tt * 1e6:.0f}us"] = end_face_profile(s)
 
+    from soilshock.solver import SimulationError
+
     t0 = time.perf_counter()
-    sim.run(t_end, stop_times=[t for t in TIMES if t < t_end], on_step=on_step)
+    stopped = None
+    try:
+        sim.run(t_end, stop_times=[t for t in TIMES if t < t_end], on_step=on_step)
+    except SimulationError as exc:  # a fine grid that goes bad keeps the times it reached (and says why)
+        stopped = str(exc)
     wall = time.perf_counter() - t0
     t = np.array(hist.t)
     out = {"cell_mm": cell_mm, "wall_s": wall, "steps": sim.step, "penetration_mm": 1e3 * hist.penetration[-1]}
+    if stopped:
+        out["stopped"] = stopped
     for tt in TIMES:
-        if tt <= t_end * (1 + 1e-12):
+        if tt <= min(t_end, hist.t[-1]) * (1 + 1e-12):
             k = int(np.argmin(np.abs(t - tt)))
             out[f"contact_{tt * 1e6:.0f}us_kN"] = hist.contact[k] / 1e3
             out[f"section_{tt * 1e6:.0f}us_kN"] = hist.section[k] / 1e3
